@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages the project needs (only those missing) and builds into build/.
+# Idempotent: a second run installs nothing and rebuilds incrementally.
+#   deploy/setup.sh [--no-build] [--build-type Release|Debug] [--jobs N]
+set -euo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_type=Release
+jobs=$(nproc)
+do_build=1
+
+usage() {
+  sed -n '2,4p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+}
+
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --no-build) do_build=0 ;;
+    --build-type) build_type=${2:?--build-type needs a value}; shift ;;
+    --jobs) jobs=${2:?--jobs needs a value}; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "setup.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+# Build and runtime dependencies (DESIGN.md). libmujoco-dev is for the benchmark only.
+packages=(
+  build-essential cmake pkg-config
+  libbullet-dev libeigen3-dev libspdlog-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libmujoco-dev valgrind
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q '^install ok installed$'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup.sh: installing ${missing[*]}"
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo=sudo; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -q
+  $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+else
+  echo "setup.sh: all packages present"
+fi
+
+if [ "$do_build" -eq 1 ]; then
+  cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE="$build_type"
+  cmake --build "$here/build" -j "$jobs"
+fi

@@ -1,0 +1,22 @@
+// imp: the user's command. Subcommands: episode (more arrive with the learner and services).
+#include "imp/cli/episode_command.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"imp: learning robot joint impedance (Bullet arm, DHC learner)"};
+  app.require_subcommand(1);
+  imp::cli::EpisodeArgs episode;
+  CLI::App* episode_cmd = imp::cli::add_episode_command(app, episode);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 prints help for --help (exit 0) and the error otherwise; bad usage exits 2.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (episode_cmd->parsed()) return imp::cli::run_episode_command(episode);
+  return 2;
+}

@@ -1,0 +1,10 @@
+add_library(imp_generator
+  src/lemniscate.cpp
+  src/random_trajectory.cpp
+  src/force_signal.cpp
+  src/trajectory_spec.cpp
+)
+add_library(imp::generator ALIAS imp_generator)
+target_include_directories(imp_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(imp_generator PUBLIC imp::common Eigen3::Eigen)
+imp_set_warnings(imp_generator)

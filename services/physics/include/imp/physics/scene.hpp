@@ -1,0 +1,117 @@
+#pragma once
+// The scene: an immutable description of the physical model (arms, actuation, partner,
+// gravity, timing). Built once from a scene file; an episode is a function of the scene and
+// the driven signals (STYLE.md: fixed parameters apart from changing state).
+//
+// Frames and units: SI (m, kg, s, rad, N, N m). World z is up. An arm stands on a static
+// pedestal (the paper's S0); its links point along the link's local +z, so at q = 0 the arm
+// points straight up. Hinge axes are in the link frame (default +y: the arm moves in the
+// world x-z plane and positive q tips the link towards +x when the base yaw is 0).
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace imp::physics {
+
+enum class ActuationMode {
+  none,            ///< passive joint: only gravity, the partner and the limits act
+  torque_pid,      ///< tau = kp e + ki int(e) + kd de/dt, clamped to torque_limit
+  velocity_motor,  ///< the paper's: PID output is a target velocity for a motor with max impulse
+};
+
+/// Per-joint controller parameters. The learner overrides kp, ki, kd and max_impulse of the
+/// learner arm's joints (see Impedance); the rest are fixed by the scene.
+struct JointActuation {
+  ActuationMode mode = ActuationMode::torque_pid;
+  double kp = 0.0;  ///< torque_pid: N m/rad; velocity_motor: 1/s (rad/s per rad of error)
+  double ki = 0.0;  ///< torque_pid: N m/(rad s); velocity_motor: 1/s^2
+  double kd = 0.0;  ///< torque_pid: N m s/rad; velocity_motor: dimensionless
+  double torque_limit = 500.0;   ///< N m, torque_pid output bound
+  double max_impulse = 1.0;      ///< N m s per physics step, velocity_motor bound (Bullet's)
+  double velocity_limit = 10.0;  ///< rad/s, velocity_motor target bound
+};
+
+struct JointSpec {
+  std::string name;
+  Eigen::Vector3d axis{0.0, 1.0, 0.0};  ///< unit vector in the link frame
+  double lower = -1.5707963267948966;   ///< rad
+  double upper = 1.5707963267948966;    ///< rad
+  double initial = 0.0;                 ///< rad, angle at the start of every episode
+  double damping = 0.0;                 ///< N m s/rad, viscous friction in the joint
+  JointActuation actuation;
+};
+
+struct LinkSpec {
+  std::string name;
+  double length = 6.0;  ///< m, along the link's z axis
+  double mass = 1.0;    ///< kg, uniform box
+  double width = 0.2;   ///< m, square cross-section (sets the inertia; links never collide)
+};
+
+enum class ArmRole {
+  learner,  ///< its impedance is what an episode evaluates; it owns the interaction port
+  teacher   ///< driven along the trajectory with the scene's gains (configuration 3)
+};
+
+enum class TargetSource {
+  trajectory,  ///< follows the sampled trajectory's joint targets
+  initial      ///< holds its initial angles
+};
+
+struct ArmSpec {
+  std::string name;
+  ArmRole role = ArmRole::learner;
+  TargetSource targets = TargetSource::trajectory;
+  Eigen::Vector3d base_position{0.0, 0.0, 0.0};  ///< m, foot of the pedestal, world frame
+  double base_yaw = 0.0;                         ///< rad, rotation of the arm about world z
+  double base_height = 3.0;                      ///< m, pedestal S0: first joint at this height
+  std::vector<LinkSpec> links;                   ///< L0, L1, L2 ... (one joint per link)
+  std::vector<JointSpec> joints;                 ///< J0 joins S0-L0, J1 joins L0-L1, ...
+};
+
+enum class PartnerType {
+  none,
+  spring_to_path,  ///< spring from the learner's end effector to a body on the sampled path
+  force,           ///< the sampled force acts at the learner's end effector
+  arm_coupling     ///< spring between the end effectors of the teacher and the learner
+};
+
+struct PartnerSpec {
+  PartnerType type = PartnerType::none;
+  double stiffness = 0.0;    ///< N/m, interaction spring
+  double damping = 0.0;      ///< N s/m, interaction spring
+  double rest_length = 0.0;  ///< m
+};
+
+struct Timing {
+  double control_period = 1.0 / 60.0;  ///< s, one control step (targets and impedance update)
+  std::size_t steps = 360;             ///< control steps per episode (one lemniscate revolution)
+  std::size_t substeps = 4;            ///< physics steps per control step (joint servo rate)
+  double physics_dt() const { return control_period / static_cast<double>(substeps); }
+};
+
+struct Scene {
+  std::string name = "paper-arm";
+  Eigen::Vector3d gravity{0.0, 0.0, -9.81};  ///< m/s^2
+  Timing timing;
+  std::vector<ArmSpec> arms;  ///< exactly one learner; at most one teacher
+  PartnerSpec partner;
+
+  std::size_t learner_index() const;
+  const ArmSpec& learner() const { return arms[learner_index()]; }
+  /// Index of the teacher arm, or arms.size() if there is none.
+  std::size_t teacher_index() const;
+};
+
+/// The paper's arm (Fig. 8-9): pedestal 3 m, links 6, 6, 3 m of 1 kg, joints +-pi/2, with the
+/// project's default torque-PID gains; no partner.
+ArmSpec paper_arm();
+Scene default_scene();
+
+const char* to_string(ActuationMode mode);
+const char* to_string(PartnerType type);
+
+}  // namespace imp::physics

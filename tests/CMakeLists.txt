@@ -1,0 +1,45 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# imp_add_test(<name> SOURCES ... LIBS ...): one gtest executable, its tests registered in ctest.
+function(imp_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} imp_test_support GTest::gtest_main)
+  imp_set_warnings(${name})
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES ENVIRONMENT "IMP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+add_library(imp_test_support INTERFACE)
+target_include_directories(imp_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(imp_test_support INTERFACE
+  IMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" IMP_TEST_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/assets")
+
+imp_add_test(common_test
+  SOURCES unit/common/json_config_test.cpp
+  LIBS imp::common)
+
+imp_add_test(generator_test
+  SOURCES unit/generator/lemniscate_test.cpp
+          unit/generator/random_trajectory_test.cpp
+          unit/generator/force_signal_test.cpp
+          unit/generator/trajectory_spec_test.cpp
+  LIBS imp::generator)
+
+imp_add_test(physics_test
+  SOURCES unit/physics/scene_test.cpp
+          unit/physics/pendulum_test.cpp
+          unit/physics/controller_test.cpp
+          unit/physics/episode_test.cpp
+  LIBS imp::physics)
+
+imp_add_test(cli_test
+  SOURCES unit/cli/episode_command_test.cpp
+  LIBS imp::physics)
+target_compile_definitions(cli_test PRIVATE IMP_CLI_PATH="$<TARGET_FILE:imp>")
+add_dependencies(cli_test imp)
+
+if(IMP_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
