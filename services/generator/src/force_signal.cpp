@@ -71,7 +71,8 @@ ForceSignal::ForceSignal(const ForceSignalSpec& spec) : spec_(spec) {
   direction_ = spec.direction / norm;
   spec_.direction = direction_;
   switch (spec.kind) {
-    case ForceSignalKind::step: break;
+    case ForceSignalKind::step:
+      break;
     case ForceSignalKind::sine:
       require(std::isfinite(spec.frequency) && spec.frequency > 0.0, "frequency must be > 0");
       break;
@@ -96,8 +97,10 @@ double ForceSignal::scalar(double t) const {
   if (!(tau >= 0.0)) return 0.0;
   const double a = spec_.amplitude;
   switch (spec_.kind) {
-    case ForceSignalKind::step: return a;
-    case ForceSignalKind::sine: return a * std::sin(kTwoPi * spec_.frequency * tau);
+    case ForceSignalKind::step:
+      return a;
+    case ForceSignalKind::sine:
+      return a * std::sin(kTwoPi * spec_.frequency * tau);
     case ForceSignalKind::chirp: {
       // Instantaneous frequency f0 + (f1 - f0) tau / D during the sweep, f1 after it; the
       // phase is its exact integral.
@@ -117,10 +120,10 @@ double ForceSignal::scalar(double t) const {
       double sum = 0.0;
       for (std::size_t i = 0; i < count; ++i) {
         const double k = static_cast<double>(i + 1);
-        const double f = count == 1 ? spec_.frequency
-                                    : spec_.frequency + (spec_.end_frequency - spec_.frequency) *
-                                                            static_cast<double>(i) /
-                                                            (k_total - 1.0);
+        const double f = count == 1
+                             ? spec_.frequency
+                             : spec_.frequency + (spec_.end_frequency - spec_.frequency) *
+                                                     static_cast<double>(i) / (k_total - 1.0);
         const double phase = -kPi * k * (k - 1.0) / k_total;
         sum += std::sin(kTwoPi * f * tau + phase);
       }

@@ -42,8 +42,7 @@ JointTargetsSpec parse_joints(const Node& node) {
     out.kind = HoldSpec{};
     return out;
   }
-  node.expect_keys(
-      {"type", "seed", "waypoints", "margin", "max_velocity", "max_acceleration"});
+  node.expect_keys({"type", "seed", "waypoints", "margin", "max_velocity", "max_acceleration"});
   RandomTrajectorySpec r;
   r.seed = seed_or(node, r.seed);
   r.waypoints = static_cast<std::size_t>(
@@ -108,8 +107,7 @@ ForceSignalSpec parse_force(const Node& node) {
                       "end_frequency", "components"});
   } else {
     f.kind = ForceSignalKind::prbs;
-    node.expect_keys(
-        {"type", "signal", "amplitude", "direction", "start_time", "dwell", "seed"});
+    node.expect_keys({"type", "signal", "amplitude", "direction", "start_time", "dwell", "seed"});
   }
   f.amplitude = non_negative_or(node, "amplitude", f.amplitude);
   if (node.has("direction")) {
@@ -166,9 +164,9 @@ TrajectorySpec load_trajectory_spec(const std::string& path) {
 SampledTrajectory sample_trajectory(const TrajectorySpec& spec, const SamplingContext& context) {
   const std::size_t joints = context.start.size();
   require(context.lower.size() == joints && context.upper.size() == joints,
-          "start, lower and upper must have the same size (got " + std::to_string(joints) +
-              ", " + std::to_string(context.lower.size()) + ", " +
-              std::to_string(context.upper.size()) + ")");
+          "start, lower and upper must have the same size (got " + std::to_string(joints) + ", " +
+              std::to_string(context.lower.size()) + ", " + std::to_string(context.upper.size()) +
+              ")");
   require(context.steps >= 1, "steps must be >= 1");
   require(context.control_period > 0.0 && std::isfinite(context.control_period),
           "control_period must be positive and finite");
@@ -188,9 +186,8 @@ SampledTrajectory sample_trajectory(const TrajectorySpec& spec, const SamplingCo
   if (const auto* random = std::get_if<RandomTrajectorySpec>(&spec.joints.kind)) {
     RandomTrajectorySpec r = *random;
     if (context.seed_override) r.seed = *context.seed_override;
-    JointSamples js = random_interpolated_trajectory(r, context.start, context.lower,
-                                                     context.upper, context.control_period,
-                                                     samples);
+    JointSamples js = random_interpolated_trajectory(r, context.start, context.lower, context.upper,
+                                                     context.control_period, samples);
     out.q_target = std::move(js.q);
     out.qd_target = std::move(js.qd);
   } else {  // hold

@@ -190,7 +190,9 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
     for (std::size_t s = 0; s < timing.substeps; ++s) {
       for (std::size_t i = 0; i < nj; ++i) {
         const std::size_t a = arm_of[i], j = joint_of[i];
-        const double e = target[i] - world_->q(a, j);
+        // First-order hold: the servo follows the target's tangent inside the control step,
+        // so that a moving target does not kick the stiff joints once per control step.
+        const double e = target[i] + target_vel[i] * (static_cast<double>(s) * dt) - world_->q(a, j);
         const double de = target_vel[i] - world_->qd(a, j);
         const double out = servos[i].update(actuation[i], e, de, dt);
         if (actuation[i].mode == ActuationMode::torque_pid) {

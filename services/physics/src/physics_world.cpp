@@ -209,6 +209,32 @@ EndEffectorState PhysicsWorld::end_effector(std::size_t a) const {
   return {to_eigen(tip), to_eigen(v)};
 }
 
+double PhysicsWorld::mechanical_energy(std::size_t a) const {
+  const Arm& arm = impl_->arm_at(a);
+  const btMultiBody* mb = arm.body;
+  const btVector3 g = impl_->world.getGravity();
+  double energy = 0.0;
+  btVector3 omega{0, 0, 0};
+  for (int i = 0; i < mb->getNumLinks(); ++i) {
+    const btTransform& link = mb->getLink(i).m_cachedWorldTransform;
+    const btVector3 com = link.getOrigin();
+    btVector3 v{0, 0, 0};
+    for (int j = 0; j <= i; ++j) {
+      const btTransform& lj = mb->getLink(j).m_cachedWorldTransform;
+      const btVector3 pivot = lj * btVector3{0, 0, -arm.spec.links[j].length / 2.0};
+      const btVector3 axis = lj.getBasis() * to_bt(arm.spec.joints[j].axis);
+      v += mb->getJointVel(j) * axis.cross(com - pivot);
+    }
+    omega += mb->getJointVel(i) * (link.getBasis() * to_bt(arm.spec.joints[i].axis));
+    const btVector3 local_omega = link.getBasis().transpose() * omega;
+    const btVector3 inertia = mb->getLinkInertia(i);
+    const double m = mb->getLinkMass(i);
+    energy += 0.5 * m * v.length2() +
+              0.5 * (inertia * local_omega * local_omega).dot(btVector3{1, 1, 1}) - m * g.dot(com);
+  }
+  return energy;
+}
+
 void PhysicsWorld::add_joint_torque(std::size_t arm, std::size_t joint, double torque) {
   impl_->arm_at(arm).body->addJointTorque(static_cast<int>(joint), torque);
 }

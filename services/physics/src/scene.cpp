@@ -27,7 +27,7 @@ ArmSpec paper_arm() {
   arm.name = "arm";
   const double lengths[3] = {6.0, 6.0, 3.0};
   const double kp[3] = {28000.0, 7000.0, 3000.0};
-  const double kd[3] = {3900.0, 970.0, 130.0};
+  const double kd[3] = {2000.0, 400.0, 70.0};
   const double ki[3] = {28000.0, 7000.0, 3000.0};
   const double torque_limit[3] = {2000.0, 1000.0, 500.0};
   for (int i = 0; i < 3; ++i) {

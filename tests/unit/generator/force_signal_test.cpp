@@ -80,11 +80,16 @@ INSTANTIATE_TEST_SUITE_P(AllKinds, EveryKind,
                                            ForceSignalKind::prbs),
                          [](const ::testing::TestParamInfo<ForceSignalKind>& param_info) {
                            switch (param_info.param) {
-                             case ForceSignalKind::step: return "step";
-                             case ForceSignalKind::sine: return "sine";
-                             case ForceSignalKind::chirp: return "chirp";
-                             case ForceSignalKind::multisine: return "multisine";
-                             case ForceSignalKind::prbs: return "prbs";
+                             case ForceSignalKind::step:
+                               return "step";
+                             case ForceSignalKind::sine:
+                               return "sine";
+                             case ForceSignalKind::chirp:
+                               return "chirp";
+                             case ForceSignalKind::multisine:
+                               return "multisine";
+                             case ForceSignalKind::prbs:
+                               return "prbs";
                            }
                            return "unknown";
                          });

@@ -131,15 +131,15 @@ TEST(RandomTrajectory, IsVelocityContinuous) {
   for (const auto& spec : spec_variety()) {
     const JointSamples js = generate(spec);
     const std::size_t n = js.joints;
-    const double spacing = static_cast<double>(kSamples - 1) * kPeriod /
-                           static_cast<double>(spec.waypoints);
+    const double spacing =
+        static_cast<double>(kSamples - 1) * kPeriod / static_cast<double>(spec.waypoints);
     const double bound = kPeriod * kPeriod / 6.0 * 2.0 * spec.max_acceleration / spacing;
     for (std::size_t k = 1; k + 1 < js.samples; ++k) {
       for (std::size_t j = 0; j < n; ++j) {
         // Central difference of a piecewise cubic: |error| <= h^2 / 6 max|q'''|, and
         // q''' = (qdd(t_i+1) - qdd(t_i)) / spacing <= 2 amax / spacing between knots spaced
-        // T / waypoints apart. Measured up to 99.7% of this (rigorous) bound over these specs; 1% and
-        // 1e-9 rad/s of slack for rounding.
+        // T / waypoints apart. Measured up to 99.7% of this (rigorous) bound over these specs; 1%
+        // and 1e-9 rad/s of slack for rounding.
         const double fd = (js.q[(k + 1) * n + j] - js.q[(k - 1) * n + j]) / (2.0 * kPeriod);
         ASSERT_NEAR(fd, js.qd[k * n + j], 1.01 * bound + 1e-9)
             << "seed " << spec.seed << " k " << k;

@@ -28,10 +28,10 @@ std::string parse_error(const json& j) {
   return "";
 }
 
-#define EXPECT_PARSE_ERROR(j, fragment)                                          \
-  do {                                                                           \
-    const std::string message = parse_error(j);                                  \
-    EXPECT_NE(message.find(fragment), std::string::npos)                         \
+#define EXPECT_PARSE_ERROR(j, fragment)                                                    \
+  do {                                                                                     \
+    const std::string message = parse_error(j);                                            \
+    EXPECT_NE(message.find(fragment), std::string::npos)                                   \
         << "expected an error containing '" << (fragment) << "', got '" << message << "'"; \
   } while (0)
 
@@ -87,16 +87,16 @@ TEST(TrajectorySpec, ParsesAFullConfiguration2Spec) {
   EXPECT_EQ(f->end_frequency, 3.0);
   EXPECT_EQ(f->duration, 5.0);
 
-  const TrajectorySpec prbs = parse(json::parse(
-      R"({"partner": {"type": "force", "signal": "prbs", "dwell": 0.5, "seed": 99}})"));
+  const TrajectorySpec prbs = parse(
+      json::parse(R"({"partner": {"type": "force", "signal": "prbs", "dwell": 0.5, "seed": 99}})"));
   const auto* p = std::get_if<ForceSignalSpec>(&prbs.partner.kind);
   ASSERT_NE(p, nullptr);
   EXPECT_EQ(p->kind, ForceSignalKind::prbs);
   EXPECT_EQ(p->dwell, 0.5);
   EXPECT_EQ(p->seed, 99u);
 
-  const TrajectorySpec multi = parse(json::parse(
-      R"({"partner": {"type": "force", "signal": "multisine", "components": 12}})"));
+  const TrajectorySpec multi = parse(
+      json::parse(R"({"partner": {"type": "force", "signal": "multisine", "components": 12}})"));
   EXPECT_EQ(std::get<ForceSignalSpec>(multi.partner.kind).components, 12u);
 }
 
@@ -146,8 +146,9 @@ TEST(TrajectorySpec, RejectsUnknownKeysWithTheirPath) {
 TEST(TrajectorySpec, RejectsWrongTypes) {
   EXPECT_PARSE_ERROR(json::parse(R"({"partner": {"type": "lemniscate", "size": "big"}})"),
                      "$.partner.size: expected a number, got \"big\"");
-  EXPECT_PARSE_ERROR(json::parse(R"({"joints": {"type": "random_interpolated", "waypoints": 2.5}})"),
-                     "$.joints.waypoints: expected an integer");
+  EXPECT_PARSE_ERROR(
+      json::parse(R"({"joints": {"type": "random_interpolated", "waypoints": 2.5}})"),
+      "$.joints.waypoints: expected an integer");
   EXPECT_PARSE_ERROR(json::parse(R"({"partner": {"type": "lemniscate", "centre": [1, 2]}})"),
                      "$.partner.centre: expected an array of 3 numbers");
   EXPECT_PARSE_ERROR(json::parse(R"({"joints": "hold"})"), "$.joints: expected an object");

@@ -3,7 +3,8 @@
 //
 // Timing: the episode has scene.timing.steps control steps of control_period seconds, each
 // made of `substeps` physics steps. Joint targets and the impedance change at control steps;
-// the joint servos (PID) run at every physics step; the partner's path or force is
+// the joint servos (PID) run at every physics step and follow the target's tangent
+// (q_target + qd_target * time into the step: a first-order hold); the partner's path or force is
 // interpolated linearly between the trajectory's samples. Row k of the record describes the
 // state at the end of control step k (time (k+1) * control_period).
 //

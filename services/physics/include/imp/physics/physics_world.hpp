@@ -36,6 +36,8 @@ class PhysicsWorld {
   double q(std::size_t arm, std::size_t joint) const;   ///< rad
   double qd(std::size_t arm, std::size_t joint) const;  ///< rad/s
   EndEffectorState end_effector(std::size_t arm) const;
+  /// Kinetic + gravitational potential energy of the arm's links (J), potential zero at z = 0.
+  double mechanical_energy(std::size_t arm) const;
 
   void add_joint_torque(std::size_t arm, std::size_t joint, double torque);  ///< N m
   /// Velocity-motor joints: the target velocity (rad/s) and max impulse (N m s) of this step.

@@ -1,0 +1,38 @@
+# Benchmarks (not tests: nothing here is registered with ctest).
+#   physics_bench: our EpisodeRunner vs a bare Bullet btMultiBody loop vs MuJoCo on the
+#   paper-config1 arm; see docs/benchmarks.md. callgrind_physics.sh counts instructions.
+
+add_executable(physics_bench
+  physics_bench.cpp
+  bench_common.cpp
+  bare_bullet_loop.cpp
+  mujoco_arm.cpp
+)
+target_link_libraries(physics_bench PRIVATE imp::physics imp::generator PkgConfig::BULLET)
+target_compile_definitions(physics_bench PRIVATE IMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+find_package(mujoco QUIET)
+if(mujoco_FOUND)
+  # Debian's libmujoco-dev 2.2.2 lists /usr/include/libqhull_r/ in the target's include
+  # directories, which only exists with libqhull-dev; CMake refuses to generate with a missing
+  # path. mujoco.h does not need qhull: drop include directories that do not exist.
+  get_target_property(_imp_mujoco_inc mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+  set(_imp_mujoco_inc_ok "")
+  foreach(_dir IN LISTS _imp_mujoco_inc)
+    if(EXISTS "${_dir}")
+      list(APPEND _imp_mujoco_inc_ok "${_dir}")
+    else()
+      message(STATUS "physics_bench: ignoring missing MuJoCo include directory ${_dir}")
+    endif()
+  endforeach()
+  set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES
+                                                  "${_imp_mujoco_inc_ok}")
+  target_link_libraries(physics_bench PRIVATE mujoco::mujoco)
+  target_compile_definitions(physics_bench PRIVATE IMP_HAVE_MUJOCO=1)
+  message(STATUS "physics_bench: MuJoCo ${mujoco_VERSION} found")
+else()
+  message(STATUS "physics_bench: find_package(mujoco) failed, building without the MuJoCo engine")
+  target_compile_definitions(physics_bench PRIVATE
+    IMP_MUJOCO_SKIP_REASON="find_package(mujoco) found no mujocoConfig.cmake at configure time")
+endif()
+imp_set_warnings(physics_bench)

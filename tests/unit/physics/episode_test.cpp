@@ -1,0 +1,218 @@
+// The episode runner on the shipped scenes: tracking, determinism, statuses, callbacks.
+#include "imp/generator/trajectory_spec.hpp"
+#include "imp/physics/episode.hpp"
+#include "imp/physics/episode_io.hpp"
+#include "imp/physics/scene_file.hpp"
+#include "imp_test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+namespace imp::physics {
+namespace {
+
+struct Config {
+  Scene scene;
+  gen::SampledTrajectory trajectory;
+};
+
+Config load_config(int n, std::optional<std::uint64_t> seed = std::nullopt) {
+  const std::string c = "paper-config" + std::to_string(n) + ".json";
+  Config cfg;
+  cfg.scene = load_scene(test::source_path("deploy/scenes/" + c));
+  const auto spec = gen::load_trajectory_spec(test::source_path("deploy/trajectories/" + c));
+  cfg.trajectory = gen::sample_trajectory(spec, sampling_context(cfg.scene, seed));
+  return cfg;
+}
+
+// Bitwise equality of everything the runner produced (via the exact CSV and the summary).
+std::string fingerprint(const EpisodeResult& r) {
+  std::ostringstream out;
+  write_record_csv(out, r.record);
+  out << summary_to_json(r.summary).dump();
+  return out.str();
+}
+
+TEST(Episode, AllShippedConfigurationsRunStably) {
+  for (int n = 1; n <= 3; ++n) {
+    SCOPED_TRACE(n);
+    Config cfg = load_config(n);
+    EpisodeRunner runner(cfg.scene);
+    const EpisodeResult r = runner.run(cfg.trajectory, scene_impedance(cfg.scene));
+    ASSERT_EQ(r.summary.status, EpisodeStatus::ok) << r.summary.reason;
+    EXPECT_EQ(r.summary.steps_completed, 360u);
+    EXPECT_EQ(r.record.steps.size(), 360u);
+    // Measured here: tracking RMSE below 0.03 rad on every joint with the default gains.
+    for (double e : r.summary.tracking_rmse) EXPECT_LT(e, 0.05);
+    EXPECT_EQ(r.summary.limit_hits, 0u);
+    // No servo chatter: a discrete loop that oscillates at the physics rate shows joint
+    // velocities that the motion between control steps does not (gains with
+    // dt * eig(M^-1 Kd) > 2 did exactly that at 1-2 rad/s while q looked fine).
+    double worst = 0.0;
+    for (std::size_t k = 1; k < r.record.steps.size(); ++k) {
+      const auto& a = r.record.steps[k - 1];
+      const auto& b = r.record.steps[k];
+      for (std::size_t j = 0; j < b.q.size(); ++j) {
+        const double mean_rate = (b.q[j] - a.q[j]) / cfg.scene.timing.control_period;
+        worst = std::max(worst, std::fabs(0.5 * (a.qd[j] + b.qd[j]) - mean_rate));
+      }
+    }
+    EXPECT_LT(worst, 0.05) << "rad/s";
+  }
+}
+
+TEST(Episode, IsBitIdenticalWhateverRanBefore) {
+  Config cfg = load_config(1);
+  const Impedance base = scene_impedance(cfg.scene);
+  Impedance soft = base;
+  for (auto& j : soft.joints) j.kp *= 0.1;
+
+  EpisodeRunner runner(cfg.scene);
+  const std::string first = fingerprint(runner.run(cfg.trajectory, base));
+  runner.run(cfg.trajectory, soft);  // a different episode in between
+  const std::string again = fingerprint(runner.run(cfg.trajectory, base));
+  EpisodeRunner fresh(cfg.scene);
+  const std::string other_runner = fingerprint(fresh.run(cfg.trajectory, base));
+  EXPECT_EQ(first, again);
+  EXPECT_EQ(first, other_runner);
+  EXPECT_NE(first, fingerprint(runner.run(cfg.trajectory, soft)));
+}
+
+TEST(Episode, PidTracksASlowTarget) {
+  Scene scene = default_scene();
+  gen::TrajectorySpec spec;
+  gen::RandomTrajectorySpec slow;
+  slow.max_velocity = 0.2;
+  slow.max_acceleration = 0.5;
+  spec.joints.kind = slow;
+  EpisodeRunner runner(scene);
+  const auto traj = gen::sample_trajectory(spec, sampling_context(scene));
+  const EpisodeResult r = runner.run(traj, scene_impedance(scene));
+  ASSERT_EQ(r.summary.status, EpisodeStatus::ok);
+  // Measured here: below 4e-3 rad on every joint.
+  for (double e : r.summary.tracking_rmse) EXPECT_LT(e, 0.01);
+}
+
+TEST(Episode, SpringEnergyIsHalfKTimesElongationSquared) {
+  Config cfg = load_config(1);
+  EpisodeRunner runner(cfg.scene);
+  const EpisodeResult r = runner.run(cfg.trajectory, scene_impedance(cfg.scene));
+  const double k = cfg.scene.partner.stiffness;
+  double mean = 0.0;
+  for (const StepRecord& row : r.record.steps) {
+    EXPECT_NEAR(row.spring_energy, 0.5 * k * row.spring_elongation * row.spring_elongation, 1e-9);
+    mean += row.spring_energy;
+  }
+  EXPECT_NEAR(r.summary.mean_spring_energy, mean / 360.0, 1e-9);
+  EXPECT_GT(r.summary.mean_spring_energy, 0.0);
+  EXPECT_DOUBLE_EQ(r.summary.energy_transferred, r.record.steps.back().energy_transferred);
+}
+
+TEST(Episode, SofterJointsStoreMoreEnergyInTheirVirtualSprings) {
+  // Lower kp: larger errors; 0.5 kp e^2 grows as the error grows faster than kp falls.
+  Config cfg = load_config(1);
+  EpisodeRunner runner(cfg.scene);
+  Impedance stiff = scene_impedance(cfg.scene);
+  Impedance soft = stiff;
+  for (auto& j : soft.joints) {
+    j.kp *= 0.05;
+    j.ki *= 0.05;
+  }
+  const auto a = runner.run(cfg.trajectory, stiff).summary;
+  const auto b = runner.run(cfg.trajectory, soft).summary;
+  ASSERT_EQ(b.status, EpisodeStatus::ok);
+  EXPECT_GT(b.tracking_rmse[0], a.tracking_rmse[0]);
+  EXPECT_GT(b.mean_joint_spring_energy, a.mean_joint_spring_energy);
+}
+
+TEST(Episode, MismatchedInputsAreReportedNotSimulated) {
+  Config cfg = load_config(1);
+  EpisodeRunner runner(cfg.scene);
+  Impedance wrong_size = scene_impedance(cfg.scene);
+  wrong_size.joints.pop_back();
+  auto r = runner.run(cfg.trajectory, wrong_size);
+  EXPECT_EQ(r.summary.status, EpisodeStatus::invalid_input);
+  EXPECT_NE(r.summary.reason.find("impedance has 2 joints"), std::string::npos);
+
+  Impedance nan = scene_impedance(cfg.scene);
+  nan.joints[1].kd = std::nan("");
+  r = runner.run(cfg.trajectory, nan);
+  EXPECT_EQ(r.summary.status, EpisodeStatus::invalid_input);
+  EXPECT_NE(r.summary.reason.find("kd of joint 1"), std::string::npos);
+
+  gen::SampledTrajectory no_partner = cfg.trajectory;
+  no_partner.partner = gen::PartnerKind::none;
+  r = runner.run(no_partner, scene_impedance(cfg.scene));
+  EXPECT_EQ(r.summary.status, EpisodeStatus::invalid_input);
+  EXPECT_NE(r.summary.reason.find("needs a trajectory with a partner path"), std::string::npos);
+  EXPECT_EQ(r.summary.steps_completed, 0u);
+}
+
+TEST(Episode, ADivergingStateEndsWithAStatusAndReason) {
+  // A derivative gain far past the discrete stability bound (kd dt / I >> 2) on the distal
+  // joint, with no torque limit to save it.
+  Config cfg = load_config(1);
+  cfg.scene.arms[0].joints[2].actuation.torque_limit = 1e9;
+  EpisodeRunner runner(cfg.scene);
+  Impedance imp = scene_impedance(cfg.scene);
+  imp.joints[2].kd = 1e6;
+  const EpisodeResult r = runner.run(cfg.trajectory, imp);
+  EXPECT_EQ(r.summary.status, EpisodeStatus::diverged);
+  EXPECT_NE(r.summary.reason.find("arm.J"), std::string::npos) << r.summary.reason;
+  EXPECT_LT(r.summary.steps_completed, 360u);
+}
+
+TEST(Episode, CallbackCanChangeTheImpedanceDuringTheEpisode) {
+  Config cfg = load_config(1);
+  EpisodeRunner runner(cfg.scene);
+  const Impedance imp = scene_impedance(cfg.scene);
+  const auto plain = runner.run(cfg.trajectory, imp);
+
+  std::size_t calls = 0;
+  EpisodeOptions options;
+  options.on_step = [&](const StepObservation& obs, Impedance& current) {
+    EXPECT_EQ(obs.step, calls);
+    EXPECT_EQ(obs.q->size(), 3u);
+    ++calls;
+    if (obs.step == 180) {
+      for (auto& j : current.joints) j.kp *= 0.1;
+    }
+  };
+  const auto changed = runner.run(cfg.trajectory, imp, options);
+  EXPECT_EQ(calls, 360u);
+  ASSERT_EQ(changed.summary.status, EpisodeStatus::ok);
+  // Identical until the change, different after it.
+  EXPECT_EQ(plain.record.steps[179].q, changed.record.steps[179].q);
+  EXPECT_NE(plain.record.steps[359].q, changed.record.steps[359].q);
+
+  options.on_step = [](const StepObservation& obs, Impedance& current) {
+    if (obs.step == 10) current.joints[0].kp = -1.0;
+  };
+  const auto bad = runner.run(cfg.trajectory, imp, options);
+  EXPECT_EQ(bad.summary.status, EpisodeStatus::invalid_input);
+  EXPECT_NE(bad.summary.reason.find("step 10"), std::string::npos);
+}
+
+TEST(Episode, VelocityMotorHoldsThePostureWithinItsImpulse) {
+  // Configuration 2: the motors hold the posture against the force while max_impulse allows;
+  // a much smaller max impulse lets the force move the arm (larger error).
+  Config cfg = load_config(2);
+  EpisodeRunner runner(cfg.scene);
+  Impedance strong = scene_impedance(cfg.scene);
+  Impedance weak = strong;
+  for (auto& j : weak.joints) j.max_impulse *= 0.05;
+  const auto a = runner.run(cfg.trajectory, strong).summary;
+  const auto b = runner.run(cfg.trajectory, weak).summary;
+  ASSERT_EQ(a.status, EpisodeStatus::ok) << a.reason;
+  ASSERT_EQ(b.status, EpisodeStatus::ok) << b.reason;
+  EXPECT_LT(a.tracking_rmse[0], 0.01);
+  EXPECT_GT(b.tracking_rmse[0], 10 * a.tracking_rmse[0] + 1e-3);
+  // The motor's torque never exceeds max_impulse / dt.
+  EXPECT_LE(b.peak_torque, weak.joints[0].max_impulse / cfg.scene.timing.physics_dt() * 1.000001);
+}
+
+}  // namespace
+}  // namespace imp::physics
