@@ -145,7 +145,8 @@ struct BareBulletArm::Impl {
       const Eigen::Vector3d& v1 = traj.partner_velocity[k + 1];
       for (std::size_t s = 0; s < substeps; ++s) {
         for (int j = 0; j < n; ++j) {
-          const double e = target[j] - body->getJointPos(j);
+          // First-order hold inside the control step, as EpisodeRunner (same arithmetic).
+          const double e = target[j] + target_vel[j] * (static_cast<double>(s) * dt) - body->getJointPos(j);
           const double de = target_vel[j] - body->getJointVel(j);
           body->addJointTorque(j, pid_torque(pid[j], integral[j], e, de, dt));
         }

@@ -8,14 +8,14 @@
 # and that includes the per-episode reset (well under 0.1% of an episode).
 #
 # Usage: tests/bench/callgrind_physics.sh [path/to/physics_bench]
-#   env: N (episodes, default 5), ENGINES (default "ours bare mujoco"),
+#   env: N (episodes, default 5), ENGINES (default "ours bare mujoco mujoco_nc"),
 #        KEEP=dir (keep the callgrind.out files there, for callgrind_annotate)
 # Takes about a minute on a 2-core machine with N=5.
 set -euo pipefail
 
 bench=${1:-build/tests/bench/physics_bench}
 n=${N:-5}
-engines=${ENGINES:-"ours bare mujoco"}
+engines=${ENGINES:-"ours bare mujoco mujoco_nc"}
 if [[ ! -x $bench ]]; then
   echo "no executable $bench (build it: cmake --build build --target physics_bench)" >&2
   exit 2
@@ -35,7 +35,7 @@ total_ir() {
 }
 
 declare -A per_step
-printf '%-7s %16s %16s %14s\n' engine "Ir(N=$n)" "Ir(N=$((2 * n)))" "Ir/step"
+printf '%-9s %16s %16s %14s\n' engine "Ir(N=$n)" "Ir(N=$((2 * n)))" "Ir/step"
 for e in $engines; do
   irs=()
   steps=()
@@ -52,18 +52,19 @@ for e in $engines; do
   done
   per_step[$e]=$(awk -v a="${irs[0]}" -v b="${irs[1]}" -v s="${steps[0]}" -v t="${steps[1]}" \
                    'BEGIN { printf "%.0f", (b - a) / (t - s) }')
-  printf '%-7s %16s %16s %14s\n' "$e" "${irs[0]}" "${irs[1]}" "${per_step[$e]}"
+  printf '%-9s %16s %16s %14s\n' "$e" "${irs[0]}" "${irs[1]}" "${per_step[$e]}"
 done
 
 ratio() {
   local a=${per_step[$1]:-} b=${per_step[$2]:-}
-  [[ -n $a && -n $b ]] && awk -v a="$a" -v b="$b" -v w="$1/$2" 'BEGIN { printf "%-12s %.3f\n", w, a / b }'
+  [[ -n $a && -n $b ]] && awk -v a="$a" -v b="$b" -v w="$1/$2" 'BEGIN { printf "%-16s %.3f\n", w, a / b }'
   return 0
 }
 echo "ratios of Ir/step:"
 ratio ours bare
 ratio ours mujoco
 ratio bare mujoco
+ratio ours mujoco_nc
 echo "(reference for this arm at dt 1/240, PHYSICS-PITFALLS.md: mujoco 20.3k, bare Bullet 28.2k)"
 [[ -n ${KEEP:-} ]] && echo "callgrind files kept in $out (callgrind_annotate $out/callgrind.ours.$((2 * n)).out)"
 exit 0

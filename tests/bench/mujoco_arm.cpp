@@ -179,7 +179,8 @@ struct MujocoArm::Impl {
         // and xaxis are up to date (after mj_step they are one step stale).
         mj_step1(m, d);
         for (int j = 0; j < n; ++j) {
-          const double e = target[j] - d->qpos[qadr[j]];
+          // First-order hold inside the control step, as EpisodeRunner (same arithmetic).
+          const double e = target[j] + target_vel[j] * (static_cast<double>(s) * dt) - d->qpos[qadr[j]];
           const double de = target_vel[j] - d->qvel[vadr[j]];
           d->qfrc_applied[vadr[j]] = pid_torque(pid[j], integral[j], e, de, dt);
         }

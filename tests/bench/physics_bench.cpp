@@ -3,6 +3,7 @@
 //   ours    imp::physics::EpisodeRunner (PhysicsWorld on a Bullet btMultiBody), record = false
 //   bare    a hand-written loop over the same btMultiBody (bare_bullet_loop.cpp)
 //   mujoco  the same arm in MuJoCo 2.2 (mujoco_arm.cpp)
+//   mujoco_nc  the same with <flag contact="disable"/> (skips MuJoCo's broadphase)
 // Prints episodes/s and microseconds per physics step (median of --reps repetitions of
 // --episodes episodes after a warm-up) and the ratios. Not a test; see docs/benchmarks.md.
 // --callgrind runs one engine once, without warm-up or checks, for tests/bench/callgrind_physics.sh.
@@ -20,6 +21,7 @@
 #include <cstdlib>
 #include <exception>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,13 +43,14 @@ struct Options {
 
 void usage(const char* argv0) {
   std::printf(
-      "usage: %s [--episodes N] [--reps R] [--warmup W] [--only ours|bare|mujoco] [--callgrind]\n"
+      "usage: %s [--episodes N] [--reps R] [--warmup W] [--only ENGINE] [--callgrind]\n"
       "          [--root DIR]\n"
       "  Times paper-config1 episodes in our EpisodeRunner, a bare Bullet loop and MuJoCo.\n"
       "  --episodes N   episodes per repetition (default 50)\n"
       "  --reps R       timed repetitions, the median is reported (default 5)\n"
       "  --warmup W     untimed episodes per engine first (default 10)\n"
-      "  --only X       run only engine X (no cross-engine checks)\n"
+      "  --only ENGINE  run only ENGINE: ours, bare, mujoco or mujoco_nc (MuJoCo with\n"
+      "                 contact disabled); no cross-engine checks\n"
       "  --callgrind    with --only: run N episodes once, no warm-up, no checks, no timing\n"
       "                 (used by tests/bench/callgrind_physics.sh)\n"
       "  --root DIR     source tree holding deploy/ (default: the build's source dir)\n",
@@ -85,8 +88,8 @@ bool parse(int argc, char** argv, Options& o) {
       o.warmup = count("--warmup");
     } else if (a == "--only") {
       o.only = value("--only");
-      if (o.only != "ours" && o.only != "bare" && o.only != "mujoco") {
-        std::fprintf(stderr, "--only: ours, bare or mujoco, not %s\n", o.only.c_str());
+      if (o.only != "ours" && o.only != "bare" && o.only != "mujoco" && o.only != "mujoco_nc") {
+        std::fprintf(stderr, "--only: ours, bare, mujoco or mujoco_nc, not %s\n", o.only.c_str());
         return false;
       }
     } else if (a == "--callgrind") {
@@ -158,11 +161,17 @@ int run(const Options& o) {
     mujoco = std::make_unique<bench::MujocoArm>(scene);
     engines.push_back({"mujoco", [&] { mujoco->run_episode(in.trajectory, nullptr); }, {}, {}});
   }
+  std::unique_ptr<bench::MujocoArm> mujoco_nc;
+  if (wanted("mujoco_nc")) {
+    mujoco_nc = std::make_unique<bench::MujocoArm>(scene, /*contact=*/false);
+    engines.push_back(
+        {"mujoco_nc", [&] { mujoco_nc->run_episode(in.trajectory, nullptr); }, {}, {}});
+  }
 #else
 #ifndef IMP_MUJOCO_SKIP_REASON
 #define IMP_MUJOCO_SKIP_REASON "built without IMP_HAVE_MUJOCO"
 #endif
-  if (wanted("mujoco")) {
+  if (wanted("mujoco") || wanted("mujoco_nc")) {
     std::printf("mujoco: skipped (%s)\n", IMP_MUJOCO_SKIP_REASON);
     if (!all) return 1;
   }
@@ -210,6 +219,9 @@ int run(const Options& o) {
       const bench::Diff d = bench::compare(a, b);
       std::printf("    joint %zu: RMS %.3e rad, max %.3e rad\n", j, d.rms, d.max);
     }
+    std::vector<double> q_nc;
+    mujoco_nc->run_episode(in.trajectory, &q_nc);
+    print_diff("mujoco vs _nc:", q_mj, q_nc);
 #endif
     std::vector<double> zero(q_ours.size(), 0.0);
     std::printf("  (for scale: RMS of q itself %.3e rad)\n", bench::compare(q_ours, zero).rms);
@@ -232,22 +244,25 @@ int run(const Options& o) {
 
   std::printf("\n%zu reps x %zu episodes (warm-up %zu), median [min, max]:\n", o.reps, o.episodes,
               o.warmup);
-  std::printf("  %-7s %12s %26s\n", "engine", "episodes/s", "us/physics step");
-  double us_of[3] = {0, 0, 0};  // ours, bare, mujoco
+  std::printf("  %-9s %12s %26s\n", "engine", "episodes/s", "us/physics step");
+  std::map<std::string, double> us_of;
   for (Engine& e : engines) {
     const double us = median(e.us_per_step);
-    std::printf("  %-7s %12.1f %10.3f [%.3f, %.3f]\n", e.name.c_str(), median(e.episodes_per_s),
+    std::printf("  %-9s %12.1f %10.3f [%.3f, %.3f]\n", e.name.c_str(), median(e.episodes_per_s),
                 us, *std::min_element(e.us_per_step.begin(), e.us_per_step.end()),
                 *std::max_element(e.us_per_step.begin(), e.us_per_step.end()));
-    us_of[e.name == "ours" ? 0 : e.name == "bare" ? 1 : 2] = us;
+    us_of[e.name] = us;
   }
-  auto ratio = [&](const char* what, double a, double b) {
-    if (a > 0 && b > 0) std::printf("  %-12s %.3f\n", what, a / b);
+  auto ratio = [&](const std::string& a, const std::string& b) {
+    if (us_of.count(a) && us_of.count(b)) {
+      std::printf("  %-16s %.3f\n", (a + "/" + b).c_str(), us_of[a] / us_of[b]);
+    }
   };
   std::printf("ratios of us/step:\n");
-  ratio("ours/bare", us_of[0], us_of[1]);
-  ratio("ours/mujoco", us_of[0], us_of[2]);
-  ratio("bare/mujoco", us_of[1], us_of[2]);
+  ratio("ours", "bare");
+  ratio("ours", "mujoco");
+  ratio("bare", "mujoco");
+  ratio("ours", "mujoco_nc");
   if (sink == 12345.678) std::printf("%g\n", sink);  // keeps the results alive
   return 0;
 }
