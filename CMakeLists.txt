@@ -28,6 +28,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 # Double-precision Bullet: the -float64 libraries and BT_USE_DOUBLE_PRECISION must go together
 # (btScalar is part of the mangled names, see PHYSICS-PITFALLS.md).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
@@ -35,6 +36,7 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 add_subdirectory(common)
 add_subdirectory(services/generator)
 add_subdirectory(services/physics)
+add_subdirectory(services/learner)
 add_subdirectory(services/cli)
 
 include(CTest)

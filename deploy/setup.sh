@@ -29,6 +29,7 @@ packages=(
   build-essential cmake pkg-config
   libbullet-dev libeigen3-dev libspdlog-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libnlopt-dev gnuplot-nox
   libmujoco-dev valgrind
 )
 

@@ -34,6 +34,12 @@ imp_add_test(physics_test
           unit/physics/episode_test.cpp
   LIBS imp::physics)
 
+imp_add_test(learner_test
+  SOURCES unit/learner/network_test.cpp
+          unit/learner/nlopt_optimizer_test.cpp
+          unit/learner/dhc_test.cpp
+  LIBS imp::learner)
+
 imp_add_test(cli_test
   SOURCES unit/cli/episode_command_test.cpp
   LIBS imp::physics)

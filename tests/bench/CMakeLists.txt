@@ -33,6 +33,6 @@ if(mujoco_FOUND)
 else()
   message(STATUS "physics_bench: find_package(mujoco) failed, building without the MuJoCo engine")
   target_compile_definitions(physics_bench PRIVATE
-    IMP_MUJOCO_SKIP_REASON="find_package(mujoco) found no mujocoConfig.cmake at configure time")
+    "IMP_MUJOCO_SKIP_REASON=\"find_package(mujoco) failed at configure time (libmujoco-dev?)\"")
 endif()
 imp_set_warnings(physics_bench)

@@ -8,6 +8,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLink.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace bench {
@@ -38,8 +39,16 @@ struct BareBulletArm::Impl {
   double stiffness = 0.0, damping = 0.0;
   double dt = 0.0;
   std::size_t steps = 0, substeps = 0;
+  Mode mode = Mode::world;
+  btVector3 gravity{0, 0, 0};
+  std::vector<double> lower, upper;
+  static constexpr double limit_margin = 0.05;  // rad
+  std::size_t fallbacks = 0;
+  btAlignedObjectArray<btScalar> scratch_r;
+  btAlignedObjectArray<btVector3> scratch_v;
+  btAlignedObjectArray<btMatrix3x3> scratch_m;
 
-  explicit Impl(const Scene& scene) {
+  Impl(const Scene& scene, Mode how) : mode(how) {
     if (scene.arms.size() != 1) throw std::invalid_argument("bare loop: one arm only");
     if (scene.partner.type != imp::physics::PartnerType::spring_to_path ||
         scene.partner.rest_length != 0.0) {
@@ -55,7 +64,11 @@ struct BareBulletArm::Impl {
     steps = scene.timing.steps;
     substeps = scene.timing.substeps;
 
-    world.setGravity(btVector3{scene.gravity.x(), scene.gravity.y(), scene.gravity.z()});
+    gravity = btVector3{scene.gravity.x(), scene.gravity.y(), scene.gravity.z()};
+    world.setGravity(gravity);
+    scratch_r.resize(n + 1);
+    scratch_v.resize(n + 1);
+    scratch_m.resize(n + 1);
     body = new btMultiBody(n, 0.0, btVector3{0, 0, 0}, /*fixedBase=*/true, /*canSleep=*/false);
     btTransform base;
     base.setIdentity();
@@ -73,6 +86,8 @@ struct BareBulletArm::Impl {
       body->setupRevolute(i, m, inertia, i - 1, btQuaternion::getIdentity(), axis.back(),
                           parent_com_to_pivot, btVector3{0, 0, L / 2.0}, true);
       initial.push_back(arm.joints[i].initial);
+      lower.push_back(arm.joints[i].lower);
+      upper.push_back(arm.joints[i].upper);
       half_length.push_back(L / 2.0);
     }
     body->finalizeMultiDof();
@@ -132,6 +147,18 @@ struct BareBulletArm::Impl {
     body->updateCollisionObjectWorldTransforms(scratch_rot, scratch_pos);
   }
 
+  bool far_from_limits() const {
+    for (int j = 0; j < n; ++j) {
+      const double q = body->getJointPos(j);
+      const double q_next = q + body->getJointVel(j) * dt;
+      if (std::min(q, q_next) < lower[j] + limit_margin ||
+          std::max(q, q_next) > upper[j] - limit_margin) {
+        return false;
+      }
+    }
+    return true;
+  }
+
   void run(const imp::gen::SampledTrajectory& traj, std::vector<double>* q_log) {
     reset();
     const int last = n - 1;
@@ -170,7 +197,21 @@ struct BareBulletArm::Impl {
         }
         body->addLinkForce(last, f);
         body->addLinkTorque(last, (tip - tip_link.getOrigin()).cross(f));
-        world.stepSimulation(dt, 1, dt);
+        if (mode == Mode::direct && far_from_limits()) {
+          // What stepSimulation does for this body when no constraint pushes: gravity as link
+          // forces, ABA (qdd, then qd += qdd dt), positions, link transforms.
+          for (int j = 0; j < n; ++j) body->addLinkForce(j, gravity * body->getLinkMass(j));
+          body->computeAccelerationsArticulatedBodyAlgorithmMultiDof(dt, scratch_r, scratch_v,
+                                                                     scratch_m, false, false, false);
+          body->clearForcesAndTorques();
+          body->stepPositionsMultiDof(dt);
+        } else {
+          if (mode == Mode::direct) {
+            ++fallbacks;
+            body->updateCollisionObjectWorldTransforms(scratch_rot, scratch_pos);
+          }
+          world.stepSimulation(dt, 1, dt);
+        }
         body->forwardKinematics(scratch_rot, scratch_pos);
       }
       if (q_log) {
@@ -180,7 +221,9 @@ struct BareBulletArm::Impl {
   }
 };
 
-BareBulletArm::BareBulletArm(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+BareBulletArm::BareBulletArm(const Scene& scene, Mode mode)
+    : impl_(std::make_unique<Impl>(scene, mode)) {}
+std::size_t BareBulletArm::fallback_steps() const { return impl_->fallbacks; }
 BareBulletArm::~BareBulletArm() = default;
 
 void BareBulletArm::run_episode(const imp::gen::SampledTrajectory& traj,

@@ -17,8 +17,16 @@ namespace bench {
 
 class BareBulletArm {
  public:
+  /// world: btMultiBodyDynamicsWorld::stepSimulation(dt, 1, dt) every step.
+  /// direct: the btMultiBody is stepped by hand (gravity forces, ABA with the velocity
+  ///   update, stepPositionsMultiDof, forwardKinematics), skipping the world's collision
+  ///   detection, islands and constraint solver, while no joint is within `limit_margin` of a
+  ///   limit (predicted one step ahead); a step near a limit falls back to stepSimulation.
+  ///   A prototype for "what would make ours faster", see docs/benchmarks.md.
+  enum class Mode { world, direct };
+
   /// Uses the scene's learner arm (single arm), its gains, the partner spring and the timing.
-  explicit BareBulletArm(const imp::physics::Scene& scene);
+  explicit BareBulletArm(const imp::physics::Scene& scene, Mode mode = Mode::world);
   ~BareBulletArm();
   BareBulletArm(const BareBulletArm&) = delete;
   BareBulletArm& operator=(const BareBulletArm&) = delete;
@@ -26,6 +34,9 @@ class BareBulletArm {
   /// One episode from an exact reset. If q_log is given, appends the joint angles at the end
   /// of every control step (steps x joints).
   void run_episode(const imp::gen::SampledTrajectory& traj, std::vector<double>* q_log);
+
+  /// direct mode: physics steps that fell back to stepSimulation since construction.
+  std::size_t fallback_steps() const;
 
  private:
   struct Impl;

@@ -8,14 +8,14 @@
 # and that includes the per-episode reset (well under 0.1% of an episode).
 #
 # Usage: tests/bench/callgrind_physics.sh [path/to/physics_bench]
-#   env: N (episodes, default 5), ENGINES (default "ours bare mujoco mujoco_nc"),
+#   env: N (episodes, default 5), ENGINES (default "ours bare direct mujoco mujoco_nc"),
 #        KEEP=dir (keep the callgrind.out files there, for callgrind_annotate)
 # Takes about a minute on a 2-core machine with N=5.
 set -euo pipefail
 
 bench=${1:-build/tests/bench/physics_bench}
 n=${N:-5}
-engines=${ENGINES:-"ours bare mujoco mujoco_nc"}
+engines=${ENGINES:-"ours bare direct mujoco mujoco_nc"}
 if [[ ! -x $bench ]]; then
   echo "no executable $bench (build it: cmake --build build --target physics_bench)" >&2
   exit 2
@@ -65,6 +65,8 @@ ratio ours bare
 ratio ours mujoco
 ratio bare mujoco
 ratio ours mujoco_nc
+ratio direct mujoco
+ratio direct mujoco_nc
 echo "(reference for this arm at dt 1/240, PHYSICS-PITFALLS.md: mujoco 20.3k, bare Bullet 28.2k)"
 [[ -n ${KEEP:-} ]] && echo "callgrind files kept in $out (callgrind_annotate $out/callgrind.ours.$((2 * n)).out)"
 exit 0

@@ -3,7 +3,9 @@
 //   ours    imp::physics::EpisodeRunner (PhysicsWorld on a Bullet btMultiBody), record = false
 //   bare    a hand-written loop over the same btMultiBody (bare_bullet_loop.cpp)
 //   mujoco  the same arm in MuJoCo 2.2 (mujoco_arm.cpp)
-//   mujoco_nc  the same with <flag contact="disable"/> (skips MuJoCo's broadphase)
+//   direct  prototype: the bare loop stepping the btMultiBody without the world (see
+//           BareBulletArm::Mode::direct)
+//   mujoco_nc  the same MuJoCo model with <flag contact="disable"/> (skips MuJoCo's broadphase)
 // Prints episodes/s and microseconds per physics step (median of --reps repetitions of
 // --episodes episodes after a warm-up) and the ratios. Not a test; see docs/benchmarks.md.
 // --callgrind runs one engine once, without warm-up or checks, for tests/bench/callgrind_physics.sh.
@@ -17,6 +19,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -49,8 +52,9 @@ void usage(const char* argv0) {
       "  --episodes N   episodes per repetition (default 50)\n"
       "  --reps R       timed repetitions, the median is reported (default 5)\n"
       "  --warmup W     untimed episodes per engine first (default 10)\n"
-      "  --only ENGINE  run only ENGINE: ours, bare, mujoco or mujoco_nc (MuJoCo with\n"
-      "                 contact disabled); no cross-engine checks\n"
+      "  --only ENGINE  run only ENGINE: ours, bare, direct (bare Bullet without the world,\n"
+      "                 a prototype), mujoco or mujoco_nc (MuJoCo with contact disabled);\n"
+      "                 no cross-engine checks\n"
       "  --callgrind    with --only: run N episodes once, no warm-up, no checks, no timing\n"
       "                 (used by tests/bench/callgrind_physics.sh)\n"
       "  --root DIR     source tree holding deploy/ (default: the build's source dir)\n",
@@ -88,8 +92,10 @@ bool parse(int argc, char** argv, Options& o) {
       o.warmup = count("--warmup");
     } else if (a == "--only") {
       o.only = value("--only");
-      if (o.only != "ours" && o.only != "bare" && o.only != "mujoco" && o.only != "mujoco_nc") {
-        std::fprintf(stderr, "--only: ours, bare, mujoco or mujoco_nc, not %s\n", o.only.c_str());
+      if (o.only != "ours" && o.only != "bare" && o.only != "direct" && o.only != "mujoco" &&
+          o.only != "mujoco_nc") {
+        std::fprintf(stderr, "--only: ours, bare, direct, mujoco or mujoco_nc, not %s\n",
+                     o.only.c_str());
         return false;
       }
     } else if (a == "--callgrind") {
@@ -155,6 +161,11 @@ int run(const Options& o) {
     bare = std::make_unique<bench::BareBulletArm>(scene);
     engines.push_back({"bare", [&] { bare->run_episode(in.trajectory, nullptr); }, {}, {}});
   }
+  std::unique_ptr<bench::BareBulletArm> direct;
+  if (wanted("direct")) {
+    direct = std::make_unique<bench::BareBulletArm>(scene, bench::BareBulletArm::Mode::direct);
+    engines.push_back({"direct", [&] { direct->run_episode(in.trajectory, nullptr); }, {}, {}});
+  }
 #ifdef IMP_HAVE_MUJOCO
   std::unique_ptr<bench::MujocoArm> mujoco;
   if (wanted("mujoco")) {
@@ -201,9 +212,47 @@ int run(const Options& o) {
     std::printf(" rad, limit hits %zu\n", ours.summary.limit_hits);
     std::vector<double> q_ours;
     for (const auto& row : ours.record.steps) q_ours.insert(q_ours.end(), row.q.begin(), row.q.end());
+    {
+      // Row k holds q at t_(k+1) and the target sample of t_k; the summary's tracking RMSE
+      // compares those. The same RMSE against the sample at t_(k+1), for comparison.
+      const std::size_t nj = in.trajectory.joints;
+      std::printf("  tracking RMSE vs q_target(t_k+1):");
+      for (std::size_t j = 0; j < nj; ++j) {
+        double sq = 0.0;
+        for (std::size_t k = 0; k < ours.record.steps.size(); ++k) {
+          const double e = in.trajectory.target(k + 1, j) - ours.record.steps[k].q[j];
+          sq += e * e;
+        }
+        std::printf(" %.3e", std::sqrt(sq / static_cast<double>(ours.record.steps.size())));
+      }
+      std::printf(" rad\n");
+    }
     std::vector<double> q_bare;
     bare->run_episode(in.trajectory, &q_bare);
     print_diff("ours vs bare:", q_ours, q_bare);
+    std::vector<double> q_direct;
+    direct->run_episode(in.trajectory, &q_direct);
+    print_diff("bare vs direct:", q_bare, q_direct);
+    std::printf("  direct: %zu of %zu physics steps fell back to stepSimulation (near a limit)\n",
+                direct->fallback_steps(), steps_per_episode);
+    {
+      // The fallback: limits at +-0.2 rad, which this trajectory runs into.
+      imp::physics::Scene tight = scene;
+      for (auto& j : tight.arms[0].joints) {
+        j.lower = -0.2;
+        j.upper = 0.2;
+      }
+      bench::BareBulletArm tight_bare(tight);
+      bench::BareBulletArm tight_direct(tight, bench::BareBulletArm::Mode::direct);
+      std::vector<double> qa, qb;
+      tight_bare.run_episode(in.trajectory, &qa);
+      tight_direct.run_episode(in.trajectory, &qb);
+      double peak = 0.0;
+      for (double q : qa) peak = std::max(peak, std::fabs(q));
+      print_diff("limits 0.2:", qa, qb);
+      std::printf("  (limits +-0.2 rad: max |q| %.4f rad, direct fell back on %zu of %zu steps)\n",
+                  peak, tight_direct.fallback_steps(), steps_per_episode);
+    }
 #ifdef IMP_HAVE_MUJOCO
     for (const std::string& line : mujoco->check_model()) std::printf("  mujoco %s\n", line.c_str());
     std::vector<double> q_mj;
@@ -263,6 +312,8 @@ int run(const Options& o) {
   ratio("ours", "mujoco");
   ratio("bare", "mujoco");
   ratio("ours", "mujoco_nc");
+  ratio("direct", "mujoco");
+  ratio("direct", "mujoco_nc");
   if (sink == 12345.678) std::printf("%g\n", sink);  // keeps the results alive
   return 0;
 }

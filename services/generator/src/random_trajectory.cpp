@@ -1,5 +1,7 @@
 #include "imp/generator/random_trajectory.hpp"
 
+#include "imp/common/random.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -7,41 +9,6 @@
 
 namespace imp::gen {
 namespace {
-
-// --- deterministic random numbers ----------------------------------------------------------
-// splitmix64 expands the seed into the state of xoshiro256**; doubles take the top 53 bits.
-// Both are fully specified integer algorithms, so every machine draws the same numbers.
-
-std::uint64_t splitmix64(std::uint64_t& x) {
-  std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-class Xoshiro256 {
- public:
-  explicit Xoshiro256(std::uint64_t seed) {
-    for (auto& word : s_) word = splitmix64(seed);
-  }
-  std::uint64_t next() {
-    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-    const std::uint64_t t = s_[1] << 17;
-    s_[2] ^= s_[0];
-    s_[3] ^= s_[1];
-    s_[1] ^= s_[2];
-    s_[0] ^= s_[3];
-    s_[2] ^= t;
-    s_[3] = rotl(s_[3], 45);
-    return result;
-  }
-  /// Uniform in [0, 1): the top 53 bits times 2^-53.
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-
- private:
-  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  std::uint64_t s_[4];
-};
 
 // --- clamped cubic spline ------------------------------------------------------------------
 

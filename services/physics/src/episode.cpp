@@ -247,6 +247,12 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
       return fail(EpisodeStatus::diverged, "step " + std::to_string(k) +
                                                ": non-finite interaction force");
     }
+    // Errors compare like with like: the state at t_{k+1} with the target at t_{k+1}.
+    for (std::size_t i = 0; i < nj; ++i) {
+      if (scene_.arms[arm_of[i]].targets == TargetSource::trajectory) {
+        target[i] = traj.target(k + 1, joint_of[i]);
+      }
+    }
     double joint_energy = 0.0;
     for (std::size_t i = 0, j = 0; i < nj; ++i) {
       if (arm_of[i] != learner) continue;

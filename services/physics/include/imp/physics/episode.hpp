@@ -37,7 +37,7 @@ const char* to_string(EpisodeStatus status);
 /// One control step, all arms' joints concatenated in scene order (see EpisodeRecord::joint_names).
 struct StepRecord {
   double time = 0.0;                ///< s, end of the step
-  std::vector<double> q_target;     ///< rad, commanded during the step
+  std::vector<double> q_target;     ///< rad, the target at `time` (errors are q_target - q)
   std::vector<double> q;            ///< rad
   std::vector<double> qd;           ///< rad/s
   std::vector<double> torque;       ///< N m, joint torque of the step's last physics step

@@ -1,0 +1,16 @@
+find_library(NLOPT_LIBRARY nlopt REQUIRED)
+find_path(NLOPT_INCLUDE_DIR nlopt.h REQUIRED)
+
+add_library(imp_learner
+  src/network.cpp
+  src/optimizer.cpp
+  src/dhc.cpp
+  src/nlopt_optimizer.cpp
+)
+add_library(imp::learner ALIAS imp_learner)
+target_include_directories(imp_learner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(imp_learner SYSTEM PRIVATE ${NLOPT_INCLUDE_DIR})
+target_link_libraries(imp_learner
+  PUBLIC imp::common imp::physics imp::generator Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE ${NLOPT_LIBRARY} Threads::Threads)
+imp_set_warnings(imp_learner)
