@@ -6,6 +6,11 @@ add_library(imp_learner
   src/optimizer.cpp
   src/dhc.cpp
   src/nlopt_optimizer.cpp
+  src/policy.cpp
+  src/experiment.cpp
+  src/evaluator.cpp
+  src/run_files.cpp
+  src/learning_run.cpp
 )
 add_library(imp::learner ALIAS imp_learner)
 target_include_directories(imp_learner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

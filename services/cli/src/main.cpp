@@ -1,5 +1,6 @@
-// imp: the user's command. Subcommands: episode (more arrive with the learner and services).
+// imp: the user's command. Subcommands: episode, learn, plot.
 #include "imp/cli/episode_command.hpp"
+#include "imp/cli/learn_command.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -10,6 +11,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   imp::cli::EpisodeArgs episode;
   CLI::App* episode_cmd = imp::cli::add_episode_command(app, episode);
+  imp::cli::LearnArgs learn;
+  CLI::App* learn_cmd = imp::cli::add_learn_command(app, learn);
+  imp::cli::PlotArgs plot;
+  CLI::App* plot_cmd = imp::cli::add_plot_command(app, plot);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -18,5 +23,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   if (episode_cmd->parsed()) return imp::cli::run_episode_command(episode);
+  if (learn_cmd->parsed()) return imp::cli::run_learn_command(learn);
+  if (plot_cmd->parsed()) return imp::cli::run_plot_command(plot);
   return 2;
 }

@@ -1,0 +1,119 @@
+#include "imp/cli/learn_command.hpp"
+
+#include "imp/learner/evaluator.hpp"
+#include "imp/learner/experiment.hpp"
+#include "imp/learner/learning_run.hpp"
+#include "imp/learner/run_files.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <fstream>
+#include <iostream>
+
+namespace imp::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+bool file_exists(const std::string& path) { return std::ifstream(path).good(); }
+
+}  // namespace
+
+CLI::App* add_learn_command(CLI::App& app, LearnArgs& a) {
+  CLI::App* cmd = app.add_subcommand(
+      "learn",
+      "Learn an impedance policy in-process (no DDS); results go to runs/<experiment>-<time>/");
+  cmd->add_option("experiment", a.experiment_file, "Experiment file (JSON)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--resume", a.resume_dir,
+                  "Continue the run in this directory from its checkpoint")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--out", a.out_dir, "Parent directory of the run (default: the experiment's "
+                                      "output_dir, usually runs/)");
+  cmd->add_option("--budget", a.budget, "Episodes to evaluate (overrides the experiment)");
+  cmd->add_option("--seed", a.seed, "Optimizer seed (overrides the experiment)");
+  cmd->add_option("--progress-interval", a.progress_interval,
+                  "Seconds between progress lines on stderr")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--quiet", a.quiet, "No progress lines");
+  return cmd;
+}
+
+int run_learn_command(const LearnArgs& a) {
+  if (a.experiment_file.empty() == a.resume_dir.empty()) {
+    std::cerr << "imp learn: give either an experiment file or --resume RUN_DIR\n";
+    return 2;
+  }
+  learn::ExperimentSpec spec;
+  std::string run_dir;
+  try {
+    if (!a.resume_dir.empty()) {
+      run_dir = a.resume_dir;
+      spec = learn::load_experiment(run_dir + "/experiment.json");
+      if (a.budget || a.seed) {
+        std::cerr << "imp learn: --budget and --seed cannot change a run being resumed\n";
+        return 2;
+      }
+    } else {
+      spec = learn::load_experiment(a.experiment_file);
+      if (a.budget) spec.budget = *a.budget;
+      if (a.seed) spec.seed = *a.seed;
+    }
+  } catch (const config::ConfigError& e) {
+    std::cerr << "imp learn: " << e.what() << "\n";
+    return 2;
+  }
+
+  try {
+    learn::ExperimentSetup setup(spec);
+    if (run_dir.empty()) {
+      run_dir = learn::new_run_directory(a.out_dir.empty() ? spec.output_dir : a.out_dir,
+                                         spec.name);
+      learn::write_json_atomically(run_dir + "/experiment.json", learn::experiment_to_json(spec));
+    } else if (file_exists(run_dir + "/summary.json")) {
+      std::ifstream in(run_dir + "/summary.json");
+      const auto summary = nlohmann::json::parse(in);
+      if (summary.value("status", "") == "completed") {
+        std::cerr << "imp learn: " << run_dir << " is already complete\n";
+        std::cout << summary.dump(2) << "\n";
+        return 0;
+      }
+    }
+    std::cerr << "imp learn: " << spec.name << " (" << spec.algorithm << ", "
+              << setup.policy().weight_count() << " weights, budget " << spec.budget
+              << ") in " << run_dir << "\n";
+
+    learn::InProcessEvaluator evaluator(setup);
+    learn::LearnOptions options;
+    options.run_dir = run_dir;
+    options.resume = !a.resume_dir.empty();
+    options.progress_interval_s = a.progress_interval;
+    options.stop = &g_stop;
+    if (!a.quiet) options.progress = [](const std::string& line) {
+      std::cerr << "imp learn: " << line << "\n";
+    };
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
+    const learn::LearnResult result = learn::learn(setup, evaluator, options);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+
+    std::ifstream in(run_dir + "/summary.json");
+    std::cout << nlohmann::json::parse(in).dump(2) << "\n";
+    if (result.interrupted) {
+      std::cerr << "imp learn: interrupted; checkpoint written. Continue with: imp learn --resume "
+                << run_dir << "\n";
+    }
+    return 0;
+  } catch (const config::ConfigError& e) {
+    std::cerr << "imp learn: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "imp learn: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace imp::cli

@@ -1,0 +1,89 @@
+#pragma once
+// Experiment files (JSON): what to learn, on which scene and trajectory, with which
+// objective, optimizer, budget and seed. The schema is in docs/experiment-file.md; errors
+// name the file, the JSON path and what was expected.
+//
+// A run directory keeps a self-contained copy (experiment_to_json embeds the scene and the
+// trajectory spec), so that a resumed or replotted run never depends on files that changed.
+
+#include "imp/common/json_config.hpp"
+#include "imp/generator/sampled_trajectory.hpp"
+#include "imp/learner/optimizer.hpp"
+#include "imp/learner/policy.hpp"
+#include "imp/physics/episode.hpp"
+#include "imp/physics/scene.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace imp::learn {
+
+enum class ObjectiveKind {
+  mean_elastic_energy,  ///< the paper's: mean of spring + joint virtual-spring energy (J)
+  mean_spring_energy,   ///< the interaction spring's alone (J)
+  energy_transferred,   ///< net work of the partner on the arm through the end effector (J)
+  tracking_error        ///< mean over joints of the tracking RMSE (rad)
+};
+
+struct ObjectiveSpec {
+  ObjectiveKind kind = ObjectiveKind::mean_elastic_energy;
+  Goal goal = Goal::maximize;
+};
+
+/// The objective of a finished episode; NaN (the optimizer's worst) unless its status is ok.
+double objective_value(const ObjectiveSpec& objective, const physics::EpisodeSummary& summary);
+const char* to_string(ObjectiveKind kind);
+
+struct ExperimentSpec {
+  std::string name;
+  nlohmann::json scene;       ///< the scene file's content
+  nlohmann::json trajectory;  ///< the trajectory spec's content
+  std::string scene_origin;   ///< where they came from (for messages)
+  std::string trajectory_origin;
+  PolicySpec policy;
+  ObjectiveSpec objective;
+  std::string algorithm = "dhc";
+  nlohmann::json optimizer_parameters = nlohmann::json::object();
+  std::size_t budget = 300;  ///< episodes
+  std::optional<double> target;
+  std::uint64_t seed = 1;    ///< the optimizer's seed
+  std::string output_dir = "runs";
+};
+
+ExperimentSpec load_experiment(const std::string& path);
+/// `base_dir`: where relative scene/trajectory paths are resolved.
+ExperimentSpec parse_experiment(const config::Node& node, const std::string& base_dir);
+nlohmann::json experiment_to_json(const ExperimentSpec& spec);
+
+struct PolicyEvaluation {
+  double value = 0.0;  ///< the objective (NaN if the episode failed)
+  physics::EpisodeResult episode;
+};
+
+/// An experiment ready to evaluate policies: scene, sampled trajectory, policy, objective.
+/// Holds one episode runner: not thread-safe, one per thread.
+class ExperimentSetup {
+ public:
+  explicit ExperimentSetup(const ExperimentSpec& spec);  ///< throws config::ConfigError
+  const ExperimentSpec& spec() const { return spec_; }
+  const physics::Scene& scene() const { return scene_; }
+  const Policy& policy() const { return *policy_; }
+  const physics::Impedance& base_impedance() const { return base_; }
+  OptimizerSettings optimizer_settings() const;
+
+  PolicyEvaluation evaluate(const std::vector<double>& weights, bool record = false);
+
+ private:
+  ExperimentSpec spec_;
+  physics::Scene scene_;
+  gen::SampledTrajectory trajectory_;
+  std::unique_ptr<Policy> policy_;
+  physics::Impedance base_;
+  std::unique_ptr<physics::EpisodeRunner> runner_;
+};
+
+}  // namespace imp::learn

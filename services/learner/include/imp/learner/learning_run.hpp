@@ -1,0 +1,44 @@
+#pragma once
+// The learning loop: optimizer <-> evaluator, with the run directory's files.
+//
+// Run directory (docs/learning-runs.md):
+//   experiment.json   self-contained copy of the experiment (written by the caller)
+//   evaluations.csv   one row per evaluation, in the order the values arrived
+//   best.json         best weights, their impedance, value and episode summary
+//   checkpoint.json   optimizer state + how much of evaluations.csv it covers (atomic)
+//   summary.json      written at the end (completed or interrupted)
+// Resuming truncates evaluations.csv to what the checkpoint covers and restores the
+// optimizer, so a run killed at any instant and resumed ends bit-identical to an
+// uninterrupted one.
+
+#include "imp/learner/evaluator.hpp"
+#include "imp/learner/experiment.hpp"
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+namespace imp::learn {
+
+struct LearnOptions {
+  std::string run_dir;
+  bool resume = false;                ///< continue from run_dir/checkpoint.json if present
+  double progress_interval_s = 2.0;   ///< progress lines
+  double checkpoint_interval_s = 1.0; ///< checkpoints (also at the end and on stop)
+  std::function<void(const std::string&)> progress;  ///< receives progress lines
+  const std::atomic<bool>* stop = nullptr;           ///< set by a signal handler
+};
+
+struct LearnResult {
+  bool interrupted = false;
+  std::size_t evaluations = 0;
+  double best_value = 0.0;
+  std::vector<double> best_weights;
+  double elapsed_s = 0.0;          ///< this process's share
+  double evaluations_per_s = 0.0;  ///< this process's rate
+};
+
+/// Runs to the budget or target (or until *stop); throws std::runtime_error on I/O errors.
+LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptions& options);
+
+}  // namespace imp::learn

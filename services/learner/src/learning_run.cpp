@@ -1,0 +1,257 @@
+#include "imp/learner/learning_run.hpp"
+
+#include "imp/learner/run_files.hpp"
+#include "imp/physics/episode_io.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace imp::learn {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string exact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+nlohmann::json impedance_json(const physics::Impedance& imp) {
+  nlohmann::json j = {{"kp", nlohmann::json::array()}, {"ki", nlohmann::json::array()},
+                      {"kd", nlohmann::json::array()}, {"max_impulse", nlohmann::json::array()}};
+  for (const auto& joint : imp.joints) {
+    j["kp"].push_back(joint.kp);
+    j["ki"].push_back(joint.ki);
+    j["kd"].push_back(joint.kd);
+    j["max_impulse"].push_back(joint.max_impulse);
+  }
+  return j;
+}
+
+// evaluations.csv, appended one flushed row per result. Its byte size is what a checkpoint
+// records, so that a resumed run can cut off rows written after the checkpoint.
+class EvaluationLog {
+ public:
+  EvaluationLog(const std::string& path, const ExperimentSetup& setup, bool resume,
+                long resume_bytes)
+      : path_(path) {
+    if (resume) {
+      if (::truncate(path.c_str(), resume_bytes) != 0) {
+        throw std::runtime_error("cannot truncate " + path + " to its checkpoint");
+      }
+      file_ = std::fopen(path.c_str(), "ab");
+    } else {
+      file_ = std::fopen(path.c_str(), "wb");
+    }
+    if (!file_) throw std::runtime_error("cannot open " + path);
+    if (!resume) write_header(setup);
+  }
+  ~EvaluationLog() {
+    if (file_) std::fclose(file_);
+  }
+  EvaluationLog(const EvaluationLog&) = delete;
+  EvaluationLog& operator=(const EvaluationLog&) = delete;
+
+  void append(std::size_t evaluation, const EvaluationResult& r, double best,
+              const physics::Impedance& imp, const Policy& policy) {
+    const physics::EpisodeSummary& s = r.summary;
+    double rmse = 0.0;
+    for (double e : s.tracking_rmse) rmse += e;
+    if (!s.tracking_rmse.empty()) rmse /= static_cast<double>(s.tracking_rmse.size());
+    std::ostringstream row;
+    row << evaluation << ',' << r.id << ',' << exact(r.value) << ',' << to_string(s.status)
+        << ',' << exact(s.mean_elastic_energy) << ',' << exact(s.mean_spring_energy) << ','
+        << exact(s.mean_joint_spring_energy) << ',' << exact(s.energy_transferred) << ','
+        << exact(rmse) << ',' << exact(s.peak_torque) << ',' << s.limit_hits << ','
+        << exact(best);
+    for (const OutputMapping& o : policy.spec().outputs) {
+      const physics::JointImpedance& j = imp.joints[o.joint];
+      const double v = o.param == ImpedanceParam::kp   ? j.kp
+                       : o.param == ImpedanceParam::ki ? j.ki
+                       : o.param == ImpedanceParam::kd ? j.kd
+                                                       : j.max_impulse;
+      row << ',' << exact(v);
+    }
+    for (double w : r.weights) row << ',' << exact(w);
+    row << '\n';
+    const std::string text = row.str();
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0) {
+      throw std::runtime_error("cannot write " + path_);
+    }
+  }
+
+  long bytes() const { return std::ftell(file_); }
+
+ private:
+  void write_header(const ExperimentSetup& setup) {
+    std::string h =
+        "evaluation,id,value,status,mean_elastic_energy,mean_spring_energy,"
+        "mean_joint_spring_energy,energy_transferred,tracking_rmse,peak_torque,limit_hits,"
+        "best_value";
+    const auto& joints = setup.scene().learner().joints;
+    for (const OutputMapping& o : setup.policy().spec().outputs) {
+      h += std::string(",") + to_string(o.param) + "." + joints[o.joint].name;
+    }
+    for (std::size_t i = 0; i < setup.policy().weight_count(); ++i) h += ",w" + std::to_string(i);
+    h += '\n';
+    if (std::fwrite(h.data(), 1, h.size(), file_) != h.size() || std::fflush(file_) != 0) {
+      throw std::runtime_error("cannot write " + path_);
+    }
+  }
+
+  std::string path_;
+  std::FILE* file_ = nullptr;
+};
+
+struct Best {
+  bool known = false;
+  double value = 0.0;
+  std::size_t evaluation = 0;
+  std::vector<double> weights;
+  nlohmann::json summary;
+
+  nlohmann::json to_json(const ExperimentSetup& setup) const {
+    if (!known) return nullptr;
+    return {{"value", value},
+            {"evaluation", evaluation},
+            {"weights", weights},
+            {"impedance",
+             impedance_json(setup.policy().impedance(weights, setup.base_impedance()))},
+            {"state_dependent", setup.policy().state_dependent()},
+            {"summary", summary}};
+  }
+  void from_json(const nlohmann::json& j) {
+    known = !j.is_null();
+    if (!known) return;
+    value = j.at("value").get<double>();
+    evaluation = j.at("evaluation").get<std::size_t>();
+    weights = j.at("weights").get<std::vector<double>>();
+    summary = j.at("summary");
+  }
+};
+
+}  // namespace
+
+LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptions& options) {
+  const std::string dir = options.run_dir;
+  const std::string checkpoint_path = dir + "/checkpoint.json";
+  auto optimizer = make_optimizer(setup.spec().algorithm, setup.optimizer_settings());
+
+  Best best;
+  double elapsed_before = 0.0;
+  long csv_bytes = 0;
+  bool resumed = false;
+  if (options.resume) {
+    std::ifstream in(checkpoint_path);
+    if (in) {
+      const nlohmann::json cp = nlohmann::json::parse(in);
+      optimizer->restore(cp.at("optimizer"));
+      best.from_json(cp.at("best"));
+      csv_bytes = cp.at("evaluations_csv_bytes").get<long>();
+      elapsed_before = cp.at("elapsed_s").get<double>();
+      resumed = true;
+    }
+  }
+  EvaluationLog log(dir + "/evaluations.csv", setup, resumed, csv_bytes);
+
+  const auto start = Clock::now();
+  auto last_progress = start;
+  auto last_checkpoint = start;
+  std::size_t done_here = 0;
+  const std::size_t budget = setup.spec().budget;
+
+  auto checkpoint = [&] {
+    write_json_atomically(checkpoint_path,
+                          {{"optimizer", optimizer->save()},
+                           {"best", best.to_json(setup)},
+                           {"evaluations_csv_bytes", log.bytes()},
+                           {"elapsed_s", elapsed_before + seconds_since(start)}});
+    if (best.known) write_json_atomically(dir + "/best.json", best.to_json(setup));
+    last_checkpoint = Clock::now();
+  };
+  auto report = [&] {
+    if (!options.progress) return;
+    const OptimizerProgress p = optimizer->progress();
+    const double rate = static_cast<double>(done_here) / std::max(seconds_since(start), 1e-9);
+    const double eta = rate > 0 ? static_cast<double>(budget - std::min(budget, p.evaluations)) / rate : 0.0;
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "%zu/%zu evaluations, %.1f/s, best %.6g, current %.6g, step %.3g, "
+                  "restarts %zu, about %.0f s left",
+                  p.evaluations, budget, rate, p.evaluations ? p.best_value : 0.0,
+                  p.current_value, p.step_size, p.restarts, eta);
+    options.progress(line);
+    last_progress = Clock::now();
+  };
+
+  std::size_t in_flight = 0;
+  bool interrupted = false;
+  while (!optimizer->done()) {
+    if (options.stop && options.stop->load()) {
+      interrupted = true;
+      break;
+    }
+    while (evaluator.free_slots() > 0) {
+      auto candidate = optimizer->ask();
+      if (!candidate) break;
+      evaluator.submit(candidate->id, candidate->x);
+      ++in_flight;
+    }
+    if (in_flight == 0) break;  // nothing to wait for and nothing to ask: the run is over
+    auto result = evaluator.next_result(std::chrono::milliseconds(100));
+    if (result) {
+      --in_flight;
+      ++done_here;
+      optimizer->tell(result->id, result->value);
+      const OptimizerProgress p = optimizer->progress();
+      if (p.evaluations > 0 && (!best.known || optimizer->best_value() != best.value) &&
+          optimizer->best_x() == result->weights) {
+        best.known = true;
+        best.value = optimizer->best_value();
+        best.evaluation = p.evaluations;
+        best.weights = result->weights;
+        best.summary = physics::summary_to_json(result->summary);
+      }
+      log.append(p.evaluations, *result, p.best_value,
+                 setup.policy().impedance(result->weights, setup.base_impedance()),
+                 setup.policy());
+    }
+    if (seconds_since(last_checkpoint) >= options.checkpoint_interval_s) checkpoint();
+    if (seconds_since(last_progress) >= options.progress_interval_s) report();
+  }
+  checkpoint();
+  report();
+
+  LearnResult out;
+  out.interrupted = interrupted;
+  out.evaluations = optimizer->progress().evaluations;
+  out.best_value = optimizer->best_value();
+  out.best_weights = optimizer->best_x();
+  out.elapsed_s = seconds_since(start);
+  out.evaluations_per_s = static_cast<double>(done_here) / std::max(out.elapsed_s, 1e-9);
+  write_json_atomically(dir + "/summary.json",
+                        {{"experiment", setup.spec().name},
+                         {"algorithm", setup.spec().algorithm},
+                         {"objective", to_string(setup.spec().objective.kind)},
+                         {"status", interrupted ? "interrupted" : "completed"},
+                         {"evaluations", out.evaluations},
+                         {"budget", budget},
+                         {"best_value", out.best_value},
+                         {"best", best.to_json(setup)},
+                         {"elapsed_s", elapsed_before + out.elapsed_s},
+                         {"evaluations_per_s_last_process", out.evaluations_per_s}});
+  return out;
+}
+
+}  // namespace imp::learn

@@ -1,0 +1,115 @@
+#include "imp/learner/policy.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace imp::learn {
+
+const char* to_string(ImpedanceParam p) {
+  switch (p) {
+    case ImpedanceParam::kp: return "kp";
+    case ImpedanceParam::ki: return "ki";
+    case ImpedanceParam::kd: return "kd";
+    case ImpedanceParam::max_impulse: return "max_impulse";
+  }
+  return "?";
+}
+
+const char* to_string(Feature f) {
+  switch (f) {
+    case Feature::joint_error: return "joint_error";
+    case Feature::joint_velocity: return "joint_velocity";
+    case Feature::interaction_force: return "interaction_force";
+    case Feature::spring_energy: return "spring_energy";
+  }
+  return "?";
+}
+
+namespace {
+
+std::size_t feature_size(Feature f, std::size_t joints) {
+  switch (f) {
+    case Feature::joint_error:
+    case Feature::joint_velocity: return joints;
+    case Feature::interaction_force: return 3;
+    case Feature::spring_energy: return 1;
+  }
+  return 0;
+}
+
+std::vector<std::size_t> layer_sizes(const PolicySpec& spec, std::size_t inputs) {
+  std::vector<std::size_t> layers{inputs};
+  layers.insert(layers.end(), spec.hidden.begin(), spec.hidden.end());
+  layers.push_back(spec.outputs.size());
+  return layers;
+}
+
+std::size_t total_inputs(const PolicySpec& spec, std::size_t joints) {
+  std::size_t n = 0;
+  for (Feature f : spec.inputs) n += feature_size(f, joints);
+  return n;
+}
+
+}  // namespace
+
+Policy::Policy(PolicySpec spec, std::size_t joints)
+    : spec_(std::move(spec)),
+      joints_(joints),
+      network_(layer_sizes(spec_, total_inputs(spec_, joints)), Activation::tanh01) {
+  if (spec_.outputs.empty()) throw std::invalid_argument("policy: no outputs");
+  for (const OutputMapping& o : spec_.outputs) {
+    if (o.joint >= joints) throw std::invalid_argument("policy: output joint out of range");
+    if (!(o.lower <= o.upper) || (o.log_scale && !(o.lower > 0.0))) {
+      throw std::invalid_argument("policy: bad output range");
+    }
+  }
+}
+
+std::size_t Policy::input_size() const { return network_.input_count(); }
+
+std::vector<double> Policy::features(const physics::StepObservation& obs) const {
+  std::vector<double> in;
+  in.reserve(input_size());
+  for (Feature f : spec_.inputs) {
+    switch (f) {
+      case Feature::joint_error:
+        for (std::size_t j = 0; j < joints_; ++j) in.push_back((*obs.q_target)[j] - (*obs.q)[j]);
+        break;
+      case Feature::joint_velocity:
+        for (std::size_t j = 0; j < joints_; ++j) in.push_back((*obs.qd)[j]);
+        break;
+      case Feature::interaction_force:
+        for (int k = 0; k < 3; ++k) in.push_back(obs.interaction_force[k] / 100.0);
+        break;
+      case Feature::spring_energy: in.push_back(obs.spring_energy / 100.0); break;
+    }
+  }
+  return in;
+}
+
+physics::Impedance Policy::impedance(const std::vector<double>& weights,
+                                     const std::vector<double>& inputs,
+                                     const physics::Impedance& base) const {
+  const std::vector<double> y = network_.forward(weights, inputs);
+  physics::Impedance imp = base;
+  for (std::size_t k = 0; k < spec_.outputs.size(); ++k) {
+    const OutputMapping& o = spec_.outputs[k];
+    const double value = o.log_scale ? o.lower * std::pow(o.upper / o.lower, y[k])
+                                     : o.lower + y[k] * (o.upper - o.lower);
+    physics::JointImpedance& j = imp.joints[o.joint];
+    switch (o.param) {
+      case ImpedanceParam::kp: j.kp = value; break;
+      case ImpedanceParam::ki: j.ki = value; break;
+      case ImpedanceParam::kd: j.kd = value; break;
+      case ImpedanceParam::max_impulse: j.max_impulse = value; break;
+    }
+  }
+  return imp;
+}
+
+physics::Impedance Policy::impedance(const std::vector<double>& weights,
+                                     const physics::Impedance& base) const {
+  return impedance(weights, std::vector<double>(input_size(), 0.0), base);
+}
+
+}  // namespace imp::learn
