@@ -42,6 +42,7 @@ imp_add_test(learner_test
 
 imp_add_test(cli_test
   SOURCES unit/cli/episode_command_test.cpp
+          unit/cli/learn_command_test.cpp
   LIBS imp::physics)
 target_compile_definitions(cli_test PRIVATE IMP_CLI_PATH="$<TARGET_FILE:imp>")
 add_dependencies(cli_test imp)

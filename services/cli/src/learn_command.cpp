@@ -37,6 +37,9 @@ CLI::App* add_learn_command(CLI::App& app, LearnArgs& a) {
   cmd->add_option("--progress-interval", a.progress_interval,
                   "Seconds between progress lines on stderr")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--checkpoint-interval", a.checkpoint_interval,
+                  "Seconds between checkpoints (one is always written at the end)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet", a.quiet, "No progress lines");
   return cmd;
 }
@@ -90,6 +93,7 @@ int run_learn_command(const LearnArgs& a) {
     options.run_dir = run_dir;
     options.resume = !a.resume_dir.empty();
     options.progress_interval_s = a.progress_interval;
+    options.checkpoint_interval_s = a.checkpoint_interval;
     options.stop = &g_stop;
     if (!a.quiet) options.progress = [](const std::string& line) {
       std::cerr << "imp learn: " << line << "\n";

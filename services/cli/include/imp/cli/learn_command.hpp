@@ -17,6 +17,7 @@ struct LearnArgs {
   std::optional<std::size_t> budget;
   std::optional<std::uint64_t> seed;
   double progress_interval = 2.0;
+  double checkpoint_interval = 1.0;
   bool quiet = false;
 };
 
