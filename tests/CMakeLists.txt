@@ -38,6 +38,7 @@ imp_add_test(learner_test
   SOURCES unit/learner/network_test.cpp
           unit/learner/nlopt_optimizer_test.cpp
           unit/learner/dhc_test.cpp
+          unit/learner/experiment_test.cpp
   LIBS imp::learner)
 
 imp_add_test(cli_test

@@ -57,8 +57,9 @@ RunResult run_method(const Method& method, const Problem& problem, std::uint64_t
   Recorder rec(problem, record_trace);
   imp::Xoshiro256 restart_rng(seed ^ 0xA5A5A5A5ULL);
   std::vector<double> x0 = start;
+  std::size_t internal_restarts = 0;  // DHC's own climbs after the first
   for (std::size_t attempt = 0; !rec.exhausted(); ++attempt) {
-    rec.result.restarts = attempt;
+    rec.result.restarts = attempt + internal_restarts;
     imp::learn::OptimizerSettings s;
     s.lower = problem.lower;
     s.upper = problem.upper;
@@ -78,6 +79,8 @@ RunResult run_method(const Method& method, const Problem& problem, std::uint64_t
       reached = rec.note(c->x, score);
       opt->tell(c->id, observed);
     }
+    internal_restarts += opt->progress().restarts;
+    rec.result.restarts = attempt + internal_restarts;
     if (reached) break;
     if (opt->progress().evaluations == 0) break;  // nothing left to try
     x0 = uniform_point(problem.start_lower, problem.start_upper, restart_rng);

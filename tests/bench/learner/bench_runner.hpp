@@ -24,7 +24,7 @@ constexpr std::size_t kNotReached = std::numeric_limits<std::size_t>::max();
 struct RunResult {
   std::vector<std::size_t> evaluations_to;  ///< per target: 1-based evaluation, or kNotReached
   std::size_t evaluations = 0;              ///< used (restarts included)
-  std::size_t restarts = 0;                 ///< fresh optimizers started after the first
+  std::size_t restarts = 0;  ///< fresh starts after the first (bench restarts + DHC climbs)
   double best_score = std::numeric_limits<double>::infinity();
   std::vector<double> best_x;
   std::vector<double> trace;  ///< best score so far after each evaluation (if recorded)

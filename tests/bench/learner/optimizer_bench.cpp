@@ -201,23 +201,30 @@ std::string network_section(const Options& o, bench::Plotter& plot) {
      << "budget " << budget << " evaluations per run, " << o.seeds << " seeds. "
      << "Cells: median evaluations to the target over the runs that reached it "
      << "(successes/runs). L-BFGS counts objective+gradient evaluations.\n\n"
-     << "| method | MSE < 1e-2 | MSE < 1e-3 | median best MSE | restarts (median) | time (all runs) |\n"
-     << "|---|---|---|---|---|---|\n";
+     << "| method | MSE < 1e-2 | MSE < 1e-3 | median best MSE | restarts (median) | "
+     << "weights at a bound (median) | time (all runs) |\n"
+     << "|---|---|---|---|---|---|---|\n";
   for (std::size_t m = 0; m < ms.size(); ++m) {
-    std::vector<double> best, restarts;
+    std::vector<double> best, restarts, at_bound;
     for (const auto& r : runs[m]) {
       best.push_back(r.best_score);
       restarts.push_back(static_cast<double>(r.restarts));
+      double k = 0.0;
+      for (std::size_t i = 0; i < r.best_x.size(); ++i) {
+        if (r.best_x[i] <= problem.lower[i] || r.best_x[i] >= problem.upper[i]) k += 1.0;
+      }
+      at_bound.push_back(k);
     }
     md << "| " << ms[m].label << " | " << cell(runs[m], 0) << " | " << cell(runs[m], 1) << " | "
        << fmt("%.2e", median_of(best)) << " | " << median_of(restarts) << " | "
-       << fmt("%.1f s", seconds[m]) << " |\n";
+       << median_of(at_bound) << " | " << fmt("%.1f s", seconds[m]) << " |\n";
   }
   double overall = 1e300;
   for (const auto& rs : runs) {
     for (const auto& r : rs) overall = std::min(overall, r.best_score);
   }
-  md << "\nBest MSE any run found: " << fmt("%.2e", overall) << ".\n\n";
+  md << "\nBest MSE any run found: " << fmt("%.2e", overall)
+     << ". Runs stop at MSE < 1e-3, so the median best MSE is capped there.\n\n";
 
   // Fig. 3: DHC's best MSE so far against evaluations, every seed and the median.
   std::vector<std::vector<double>> dhc_traces;
