@@ -36,3 +36,9 @@ else()
     "IMP_MUJOCO_SKIP_REASON=\"find_package(mujoco) failed at configure time (libmujoco-dev?)\"")
 endif()
 imp_set_warnings(physics_bench)
+
+# The learner's overhead: learning loop vs bare episodes (issue: learner, benchmark e).
+add_executable(learner_overhead_bench learner_overhead_bench.cpp)
+target_link_libraries(learner_overhead_bench PRIVATE imp::learner)
+target_compile_definitions(learner_overhead_bench PRIVATE IMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+imp_set_warnings(learner_overhead_bench)

@@ -34,6 +34,9 @@ CLI::App* add_learn_command(CLI::App& app, LearnArgs& a) {
                                       "output_dir, usually runs/)");
   cmd->add_option("--budget", a.budget, "Episodes to evaluate (overrides the experiment)");
   cmd->add_option("--seed", a.seed, "Optimizer seed (overrides the experiment)");
+  cmd->add_option("--algorithm", a.algorithm,
+                  "Optimizer (overrides the experiment's; its parameters are dropped)")
+      ->check(CLI::IsMember({"dhc", "bobyqa", "crs2_lm"}));
   cmd->add_option("--progress-interval", a.progress_interval,
                   "Seconds between progress lines on stderr")
       ->check(CLI::PositiveNumber);
@@ -55,14 +58,19 @@ int run_learn_command(const LearnArgs& a) {
     if (!a.resume_dir.empty()) {
       run_dir = a.resume_dir;
       spec = learn::load_experiment(run_dir + "/experiment.json");
-      if (a.budget || a.seed) {
-        std::cerr << "imp learn: --budget and --seed cannot change a run being resumed\n";
+      if (a.budget || a.seed || !a.algorithm.empty()) {
+        std::cerr << "imp learn: --budget, --seed and --algorithm cannot change a run being "
+                     "resumed\n";
         return 2;
       }
     } else {
       spec = learn::load_experiment(a.experiment_file);
       if (a.budget) spec.budget = *a.budget;
       if (a.seed) spec.seed = *a.seed;
+      if (!a.algorithm.empty() && a.algorithm != spec.algorithm) {
+        spec.algorithm = a.algorithm;
+        spec.optimizer_parameters = nlohmann::json::object();
+      }
     }
   } catch (const config::ConfigError& e) {
     std::cerr << "imp learn: " << e.what() << "\n";

@@ -255,7 +255,9 @@ std::string network_section(const Options& o, bench::Plotter& plot) {
 
 std::string dejong_section(const Options& o, bench::Plotter& plot) {
   const auto problems = bench::de_jong_problems(o.quick ? 0.25 : 1.0);
-  const auto ms = methods();
+  auto ms = methods();
+  // DHC.md: "without the ridge (extra) vector Rosenbrock is solved 0/20".
+  ms.insert(ms.begin() + 2, bench::Method{"DHC no diagonal", "dhc", {{"diagonal", false}}});
   std::ostringstream md;
   md << "### De Jong F1-F5: evaluations to target\n\n"
      << "Median over the runs that reached the target (successes/" << o.seeds

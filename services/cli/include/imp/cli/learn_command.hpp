@@ -16,6 +16,7 @@ struct LearnArgs {
   std::string out_dir;
   std::optional<std::size_t> budget;
   std::optional<std::uint64_t> seed;
+  std::string algorithm;
   double progress_interval = 2.0;
   double checkpoint_interval = 1.0;
   bool quiet = false;
