@@ -79,7 +79,7 @@ def main():
 
     if shutil.which("gnuplot"):
         png = os.path.join(a.out, "best_vs_episodes.png")
-        script = (f"set terminal pngcairo size 900,500\nset termoption noenhanced\nset output '{png}'\n"
+        script = (f"set terminal pngcairo size 900,500 noenhanced\nset output '{png}'\n"
                   f"set title 'best value against episodes (median of {a.seeds} seeds)'\n"
                   "set xlabel 'episodes'\nset ylabel 'best objective'\nset grid\nset key bottom right\n"
                   "plot " + ", ".join(f"'{a.out}/median_best.dat' using 1:{k + 2} with lines lw 2 title '{alg}'"

@@ -29,8 +29,7 @@ std::string first_line(const std::string& path) {
 }
 
 bool run_gnuplot(const std::string& script_path, const std::string& script) {
-  // noenhanced: names like mean_elastic_energy are not subscripts.
-  std::ofstream(script_path) << "set termoption noenhanced\n" << script;
+  std::ofstream(script_path) << script;
   const std::string cmd = "gnuplot '" + script_path + "'";
   return std::system(cmd.c_str()) == 0;
 }
@@ -78,18 +77,19 @@ int run_plot_command(const PlotArgs& a) {
   bool ok = true;
 
   std::ostringstream curve;
-  curve << "set terminal pngcairo size 900,500\n"
+  curve << "set terminal pngcairo size 900,500 noenhanced\n"
         << "set output '" << dir << "/learning_curve.png'\n"
         << "set datafile separator ','\n"
         << "set title '" << spec.name << " (" << spec.algorithm << "): " << objective << "'\n"
         << "set xlabel 'evaluation'\nset ylabel '" << objective << "'\nset grid\n"
+        << "set key outside right top\n"
         << "plot '" << dir << "/evaluations.csv' using 1:3 skip 1 with points pt 7 ps 0.4 "
         << "lc rgb '#9999cc' title 'evaluated', '' using 1:12 skip 1 with lines lw 2 "
         << "lc rgb '#cc3333' title 'best so far'\n";
   ok = run_gnuplot(dir + "/learning_curve.gp", curve.str()) && ok;
 
   std::ostringstream tracking;
-  tracking << "set terminal pngcairo size 900," << 250 * arm.joints.size() << "\n"
+  tracking << "set terminal pngcairo noenhanced size 900," << 250 * arm.joints.size() << "\n"
            << "set output '" << dir << "/best_tracking.png'\n"
            << "set datafile separator ','\nset grid\nset xlabel 'time (s)'\n"
            << "set multiplot layout " << arm.joints.size() << ",1 title 'best policy: "
@@ -105,7 +105,7 @@ int run_plot_command(const PlotArgs& a) {
   ok = run_gnuplot(dir + "/best_tracking.gp", tracking.str()) && ok;
 
   std::ostringstream energy;
-  energy << "set terminal pngcairo size 900,500\n"
+  energy << "set terminal pngcairo size 900,500 noenhanced\n"
          << "set output '" << dir << "/best_energy.png'\n"
          << "set datafile separator ','\nset grid\n"
          << "set title 'best policy: elastic energy over the episode'\n"
