@@ -39,6 +39,7 @@ imp_add_test(learner_test
           unit/learner/nlopt_optimizer_test.cpp
           unit/learner/dhc_test.cpp
           unit/learner/experiment_test.cpp
+          unit/learner/function_fit_test.cpp
   LIBS imp::learner)
 
 imp_add_test(cli_test

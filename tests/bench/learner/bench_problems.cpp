@@ -81,7 +81,7 @@ std::vector<Problem> de_jong_problems(double budget_scale) {
   std::vector<Problem> out;
   out.push_back(plain("F1 sphere n=3", "f1_3", 3, -5.12, 5.12, sphere, 1e-6, b(5000)));
   out.push_back(plain("F1 sphere n=10", "f1_10", 10, -5.12, 5.12, sphere, 1e-6, b(10000)));
-  out.push_back(plain("F1 sphere n=30", "f1_30", 30, -5.12, 5.12, sphere, 1e-6, b(20000)));
+  out.push_back(plain("F1 sphere n=30", "f1_30", 30, -5.12, 5.12, sphere, 1e-6, b(10000)));
   out.push_back(plain("F2 Rosenbrock n=2", "f2", 2, -2.048, 2.048, rosenbrock, 1e-6, b(20000)));
   out.push_back(plain("F3 step n=5", "f3", 5, -5.12, 5.12, step, 0.0, b(20000)));
   {
