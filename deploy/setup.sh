@@ -29,7 +29,8 @@ packages=(
   build-essential cmake pkg-config
   libbullet-dev libeigen3-dev libspdlog-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libnlopt-dev gnuplot-nox
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libnlopt-dev gnuplot-nox tcpdump
   libmujoco-dev valgrind
 )
 

@@ -42,3 +42,6 @@ add_executable(learner_overhead_bench learner_overhead_bench.cpp)
 target_link_libraries(learner_overhead_bench PRIVATE imp::learner)
 target_compile_definitions(learner_overhead_bench PRIVATE IMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 imp_set_warnings(learner_overhead_bench)
+
+# Optimizer benchmarks: function approximation, De Jong, DHC vs NLopt (docs/optimizer-benchmarks.md).
+add_subdirectory(learner)

@@ -7,7 +7,6 @@
 #include <deque>
 #include <limits>
 #include <map>
-#include <set>
 #include <stdexcept>
 
 namespace imp::learn {
@@ -115,9 +114,15 @@ class Dhc final : public Optimizer {
       throw std::invalid_argument("dhc: lower and upper must have the same, non-zero size");
     }
     for (std::size_t i = 0; i < n; ++i) {
-      if (!(s.lower[i] < s.upper[i])) {
-        throw std::invalid_argument("dhc: lower[" + std::to_string(i) + "] must be < upper");
+      if (!(std::isfinite(s.lower[i]) && std::isfinite(s.upper[i]) && s.lower[i] < s.upper[i])) {
+        throw std::invalid_argument("dhc: bounds of variable " + std::to_string(i) +
+                                    ": expected finite lower < upper, got [" +
+                                    std::to_string(s.lower[i]) + ", " + std::to_string(s.upper[i]) +
+                                    "]");
       }
+    }
+    if (s.target && !std::isfinite(*s.target)) {
+      throw std::invalid_argument("dhc: expected a finite target");
     }
     if (!s.start.empty()) {
       if (s.start.size() != n) throw std::invalid_argument("dhc: start has the wrong size");
@@ -149,8 +154,10 @@ class Dhc final : public Optimizer {
     const bool pending = std::any_of(issued_.begin(), issued_.end(),
                                      [&](const Issued& i) { return i.id == id; });
     if (!pending) {
-      if (discarded_.count(id)) return;  // a speculation that a success made unnecessary
-      throw std::invalid_argument("dhc: tell for unknown candidate " + std::to_string(id));
+      // Already committed, or a speculation that a success made unnecessary: ignored.
+      if (id < next_id_) return;
+      throw std::invalid_argument("dhc: tell for candidate " + std::to_string(id) +
+                                  ", which was never asked");
     }
     results_[id] = value;
     while (!issued_.empty() && results_.count(issued_.front().id)) {
@@ -227,14 +234,11 @@ class Dhc final : public Optimizer {
     s.rng = j.at("rng").get<Xoshiro256::State>();
     s.evaluations = j.at("evaluations").get<std::size_t>();
     s.restarts = j.at("restarts").get<std::size_t>();
-    // A climb whose start was asked but not committed is asked again.
-    if (s.phase == State::awaiting_start) s.phase = State::need_start;
     committed_ = s;
     next_id_ = j.at("next_id").get<std::uint64_t>();
     asked_ = j.at("asked").get<std::size_t>();
     issued_.clear();
     results_.clear();
-    discarded_.clear();
   }
 
  private:
@@ -413,7 +417,6 @@ class Dhc final : public Optimizer {
     ++committed_.evaluations;
     if (moved) {
       // Everything speculated after this point assumed it would fail.
-      for (const Issued& i : issued_) discarded_.insert(i.id);
       for (const Issued& i : issued_) results_.erase(i.id);
       issued_.clear();
     }
@@ -425,7 +428,6 @@ class Dhc final : public Optimizer {
   State speculative_;
   std::deque<Issued> issued_;
   std::map<std::uint64_t, double> results_;
-  std::set<std::uint64_t> discarded_;
   std::uint64_t next_id_ = 1;
   std::size_t asked_ = 0;
 };

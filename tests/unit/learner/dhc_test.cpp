@@ -163,6 +163,23 @@ TEST(Dhc, RejectsBadSettings) {
   EXPECT_THROW(make_dhc(s), std::invalid_argument);
 }
 
+TEST(Dhc, LateAndDuplicateTellsAreIgnored) {
+  auto dhc = make_dhc(box(2, -1.0, 1.0, 100));
+  const auto start = dhc->ask();
+  ASSERT_TRUE(start);
+  EXPECT_FALSE(dhc->ask());  // nothing is speculated past a climb's start
+  dhc->tell(start->id, 10.0);
+  const auto a = dhc->ask();
+  const auto b = dhc->ask();  // speculative: assumes a fails
+  ASSERT_TRUE(a && b);
+  dhc->tell(a->id, -1.0);  // a success: b's speculation is discarded
+  EXPECT_NO_THROW(dhc->tell(b->id, 0.0));
+  EXPECT_NO_THROW(dhc->tell(a->id, 5.0));  // duplicate of a committed result
+  EXPECT_EQ(dhc->progress().evaluations, 2u);
+  EXPECT_EQ(dhc->best_value(), -1.0);
+  EXPECT_THROW(dhc->tell(b->id + 100, 0.0), std::invalid_argument);
+}
+
 TEST(Dhc, NonFiniteValuesAreTheWorst) {
   auto dhc = make_dhc(box(2, -1.0, 1.0, 500));
   run_sequential(*dhc, [](const std::vector<double>& x) {
