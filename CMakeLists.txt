@@ -29,10 +29,13 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
 # Double-precision Bullet: the -float64 libraries and BT_USE_DOUBLE_PRECISION must go together
 # (btScalar is part of the mangled names, see PHYSICS-PITFALLS.md).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
+add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(services/generator)
 add_subdirectory(services/physics)

@@ -1,12 +1,22 @@
 find_library(NLOPT_LIBRARY nlopt REQUIRED)
 find_path(NLOPT_INCLUDE_DIR nlopt.h REQUIRED)
 
-add_library(imp_learner
+# What a worker needs to turn weights into an impedance and an episode into a value.
+add_library(imp_policy
   src/network.cpp
+  src/policy.cpp
+  src/policy_file.cpp
+)
+add_library(imp::policy ALIAS imp_policy)
+target_include_directories(imp_policy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(imp_policy PUBLIC imp::common imp::physics nlohmann_json::nlohmann_json)
+imp_set_warnings(imp_policy)
+
+# Optimizers, experiments and the learning loop.
+add_library(imp_learner
   src/optimizer.cpp
   src/dhc.cpp
   src/nlopt_optimizer.cpp
-  src/policy.cpp
   src/experiment.cpp
   src/evaluator.cpp
   src/run_files.cpp
@@ -16,6 +26,7 @@ add_library(imp::learner ALIAS imp_learner)
 target_include_directories(imp_learner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(imp_learner SYSTEM PRIVATE ${NLOPT_INCLUDE_DIR})
 target_link_libraries(imp_learner
-  PUBLIC imp::common imp::physics imp::generator Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC imp::policy imp::common imp::physics imp::generator Eigen3::Eigen
+         nlohmann_json::nlohmann_json
   PRIVATE ${NLOPT_LIBRARY} Threads::Threads)
 imp_set_warnings(imp_learner)

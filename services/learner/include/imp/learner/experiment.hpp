@@ -10,6 +10,7 @@
 #include "imp/generator/sampled_trajectory.hpp"
 #include "imp/learner/optimizer.hpp"
 #include "imp/learner/policy.hpp"
+#include "imp/learner/policy_file.hpp"
 #include "imp/physics/episode.hpp"
 #include "imp/physics/scene.hpp"
 
@@ -21,22 +22,6 @@
 #include <string>
 
 namespace imp::learn {
-
-enum class ObjectiveKind {
-  mean_elastic_energy,  ///< the paper's: mean of spring + joint virtual-spring energy (J)
-  mean_spring_energy,   ///< the interaction spring's alone (J)
-  energy_transferred,   ///< net work of the partner on the arm through the end effector (J)
-  tracking_error        ///< mean over joints of the tracking RMSE (rad)
-};
-
-struct ObjectiveSpec {
-  ObjectiveKind kind = ObjectiveKind::mean_elastic_energy;
-  Goal goal = Goal::maximize;
-};
-
-/// The objective of a finished episode; NaN (the optimizer's worst) unless its status is ok.
-double objective_value(const ObjectiveSpec& objective, const physics::EpisodeSummary& summary);
-const char* to_string(ObjectiveKind kind);
 
 struct ExperimentSpec {
   std::string name;

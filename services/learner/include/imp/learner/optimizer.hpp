@@ -13,6 +13,8 @@
 // - save() captures the whole committed state; restore() on a fresh optimizer of the same
 //   settings continues exactly. Candidates in flight at save() are asked again after restore().
 
+#include "imp/learner/goal.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
@@ -24,8 +26,6 @@
 #include <vector>
 
 namespace imp::learn {
-
-enum class Goal { minimize, maximize };
 
 struct OptimizerSettings {
   Goal goal = Goal::minimize;

@@ -1,0 +1,125 @@
+#pragma once
+// Typed writers and readers with QoS presets per topic kind. A reader's listener only moves
+// samples into a queue (it never throws and does no work); the owning thread takes them.
+
+#include "imp/dds/participant.hpp"
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace imp::dds {
+
+enum class TopicKind {
+  state,   ///< reliable, transient-local, keep-last 1 per key (status, scenes, trajectories)
+  stream,  ///< reliable, volatile, keep-all (requests and results)
+  log      ///< reliable, transient-local, keep-last 1000 (log records, progress history)
+};
+
+eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind);
+eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind);
+
+/// `PubSub` is a fastddsgen PubSubType; its data type is `Data`.
+template <class PubSub, class Data>
+class Writer {
+ public:
+  Writer(Node& node, const std::string& topic_name, TopicKind kind) {
+    auto* topic = node.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
+    writer_ = node.publisher()->create_datawriter(topic, writer_qos(kind));
+    if (!writer_) throw std::runtime_error("cannot create DDS writer on " + topic_name);
+  }
+  /// False when the middleware refused the sample (e.g. resources exhausted).
+  bool write(const Data& sample) {
+    return writer_->write(const_cast<Data*>(&sample));
+  }
+  /// Readers currently matched.
+  int matched() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus s;
+    writer_->get_publication_matched_status(s);
+    return s.current_count;
+  }
+
+ private:
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+
+template <class PubSub, class Data>
+class Reader {
+ public:
+  Reader(Node& node, const std::string& topic_name, TopicKind kind) : listener_(this) {
+    auto* topic = node.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
+    reader_ = node.subscriber()->create_datareader(topic, reader_qos(kind), &listener_);
+    if (!reader_) throw std::runtime_error("cannot create DDS reader on " + topic_name);
+  }
+  ~Reader() { reader_->set_listener(nullptr); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  /// Every sample received since the last call (possibly none).
+  std::vector<Data> take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Data> out(std::make_move_iterator(queue_.begin()),
+                          std::make_move_iterator(queue_.end()));
+    queue_.clear();
+    return out;
+  }
+  /// Waits up to `timeout` for at least one sample, then takes all.
+  std::vector<Data> wait_take(std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); });
+    std::vector<Data> out(std::make_move_iterator(queue_.begin()),
+                          std::make_move_iterator(queue_.end()));
+    queue_.clear();
+    return out;
+  }
+  /// Writers currently matched.
+  int matched() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus s;
+    reader_->get_subscription_matched_status(s);
+    return s.current_count;
+  }
+
+ private:
+  class Listener : public eprosima::fastdds::dds::DataReaderListener {
+   public:
+    explicit Listener(Reader* owner) : owner_(owner) {}
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+      try {
+        Data sample;
+        eprosima::fastdds::dds::SampleInfo info;
+        while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+          if (!info.valid_data) continue;
+          {
+            std::lock_guard<std::mutex> lock(owner_->mutex_);
+            owner_->queue_.push_back(sample);
+          }
+          owner_->cv_.notify_one();
+        }
+      } catch (...) {
+        // Never let an exception into the middleware's thread; the sample is dropped.
+      }
+    }
+
+   private:
+    Reader* owner_;
+  };
+
+  Listener listener_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Data> queue_;
+};
+
+}  // namespace imp::dds

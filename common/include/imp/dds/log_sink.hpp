@@ -1,0 +1,30 @@
+#pragma once
+// A spdlog sink that publishes every log record on imp/log (service, id, host, pid, level,
+// time, message), so that `imp tail` and the logger see all services' logs.
+
+#include "imp/dds/endpoints.hpp"
+
+#include <imp/msg/impPubSubTypes.h>
+#include <spdlog/sinks/base_sink.h>
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace imp::dds {
+
+class DdsLogSink final : public spdlog::sinks::base_sink<std::mutex> {
+ public:
+  DdsLogSink(Node& node, std::string service, std::string service_id);
+
+ protected:
+  void sink_it_(const spdlog::details::log_msg& msg) override;
+  void flush_() override {}
+
+ private:
+  Writer<imp::msg::LogRecordPubSubType, imp::msg::LogRecord> writer_;
+  std::string service_, service_id_, host_;
+  unsigned pid_;
+};
+
+}  // namespace imp::dds

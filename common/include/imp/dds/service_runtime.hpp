@@ -1,0 +1,60 @@
+#pragma once
+// What every service executable shares: the conventional options (DESIGN.md: --config,
+// --dds-profile, --domain, --id, --log-level), its DDS node, a logger that writes to stderr
+// and to imp/log, its status on imp/service/status, and SIGINT/SIGTERM handling.
+
+#include "imp/dds/endpoints.hpp"
+#include "imp/dds/participant.hpp"
+
+#include <CLI/CLI.hpp>
+#include <imp/msg/impPubSubTypes.h>
+#include <spdlog/logger.h>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace imp::dds {
+
+struct ServiceOptions {
+  DdsConfig dds;
+  std::string id;  ///< empty: "<kind>-<host>-<pid>"
+  std::string log_level = "info";
+};
+
+/// Adds --dds-profile, --domain, --id, --log-level and --config (an INI/TOML file whose keys
+/// are the long option names) to `app`.
+void add_service_options(CLI::App& app, ServiceOptions& options);
+
+std::string host_name();
+
+/// The build identity: workers with the same one give bit-identical results.
+std::string build_id();
+
+class ServiceRuntime {
+ public:
+  /// Throws std::runtime_error (bad profile, DDS failure) and std::invalid_argument (bad
+  /// --log-level).
+  ServiceRuntime(std::string kind, const ServiceOptions& options);
+  ~ServiceRuntime();
+
+  const std::string& kind() const { return kind_; }
+  const std::string& id() const { return id_; }
+  Node& node() { return *node_; }
+  spdlog::logger& log() { return *logger_; }
+  /// True once SIGINT or SIGTERM arrived.
+  bool stopping() const;
+
+  void publish_status(const std::string& state, std::uint32_t slots = 0,
+                      std::uint32_t in_flight = 0, std::uint64_t completed = 0);
+
+ private:
+  std::string kind_;
+  std::string id_;
+  std::unique_ptr<Node> node_;
+  std::shared_ptr<spdlog::logger> logger_;
+  std::unique_ptr<Writer<imp::msg::ServiceStatusPubSubType, imp::msg::ServiceStatus>> status_;
+};
+
+}  // namespace imp::dds

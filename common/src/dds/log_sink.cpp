@@ -1,0 +1,32 @@
+#include "imp/dds/log_sink.hpp"
+
+#include "imp/dds/service_runtime.hpp"
+#include "imp/dds/topics.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+
+namespace imp::dds {
+
+DdsLogSink::DdsLogSink(Node& node, std::string service, std::string service_id)
+    : writer_(node, topic::log, TopicKind::log),
+      service_(std::move(service)),
+      service_id_(std::move(service_id)),
+      host_(host_name()),
+      pid_(static_cast<unsigned>(::getpid())) {}
+
+void DdsLogSink::sink_it_(const spdlog::details::log_msg& msg) {
+  imp::msg::LogRecord r;
+  r.service(service_);
+  r.service_id(service_id_);
+  r.host(host_);
+  r.pid(pid_);
+  const auto level = spdlog::level::to_string_view(msg.level);
+  r.level(std::string(level.data(), level.size()));
+  r.time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(msg.time.time_since_epoch()).count());
+  r.message(std::string(msg.payload.data(), msg.payload.size()));
+  writer_.write(r);
+}
+
+}  // namespace imp::dds

@@ -1,0 +1,87 @@
+#include "imp/dds/service_runtime.hpp"
+
+#include "imp/dds/log_sink.hpp"
+#include "imp/dds/topics.hpp"
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <stdexcept>
+
+namespace imp::dds {
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+}  // namespace
+
+void add_service_options(CLI::App& app, ServiceOptions& o) {
+  app.set_config("--config", "", "Read options from this INI/TOML file (keys: long option names)");
+  app.add_option("--dds-profile", o.dds.profile_file,
+                 "Fast DDS XML profile (deploy/profiles/); default: loopback only, or "
+                 "$IMP_DDS_PROFILE")
+      ->check(CLI::ExistingFile);
+  app.add_option("--domain", o.dds.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--id", o.id, "Service id (default: <kind>-<host>-<pid>)");
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error or critical")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical"}));
+}
+
+std::string host_name() {
+  char buf[256] = {0};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+std::string build_id() { return std::string("imp-") + __DATE__ + "-" + __TIME__; }
+
+ServiceRuntime::ServiceRuntime(std::string kind, const ServiceOptions& options)
+    : kind_(std::move(kind)) {
+  id_ = options.id.empty() ? kind_ + "-" + host_name() + "-" + std::to_string(::getpid())
+                           : options.id;
+  DdsConfig dds = options.dds;
+  dds.name = id_;
+  node_ = std::make_unique<Node>(dds);
+  auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+  auto network = std::make_shared<DdsLogSink>(*node_, kind_, id_);
+  logger_ = std::make_shared<spdlog::logger>(id_, spdlog::sinks_init_list{console, network});
+  logger_->set_level(spdlog::level::from_str(options.log_level));
+  logger_->flush_on(spdlog::level::warn);
+  status_ = std::make_unique<Writer<imp::msg::ServiceStatusPubSubType, imp::msg::ServiceStatus>>(
+      *node_, topic::service_status, TopicKind::state);
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  logger_->info("{} {} started on domain {} ({})", kind_, id_, dds.domain,
+                node_->loopback_only() ? "loopback only" : "profile " + effective_profile(dds));
+}
+
+ServiceRuntime::~ServiceRuntime() {
+  publish_status("stopping");
+  logger_->info("{} stopped", id_);
+  logger_.reset();
+}
+
+bool ServiceRuntime::stopping() const { return g_stop.load(); }
+
+void ServiceRuntime::publish_status(const std::string& state, std::uint32_t slots,
+                                    std::uint32_t in_flight, std::uint64_t completed) {
+  imp::msg::ServiceStatus s;
+  s.service_id(id_);
+  s.kind(kind_);
+  s.host(host_name());
+  s.pid(static_cast<std::uint32_t>(::getpid()));
+  s.state(state);
+  s.slots(slots);
+  s.in_flight(in_flight);
+  s.completed(completed);
+  s.build_id(build_id());
+  s.time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                std::chrono::system_clock::now().time_since_epoch())
+                .count());
+  status_->write(s);
+}
+
+}  // namespace imp::dds
