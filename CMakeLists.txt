@@ -40,6 +40,7 @@ add_subdirectory(common)
 add_subdirectory(services/generator)
 add_subdirectory(services/physics)
 add_subdirectory(services/learner)
+add_subdirectory(services/logger)
 add_subdirectory(services/cli)
 
 include(CTest)

@@ -6,6 +6,7 @@ add_library(imp_policy
   src/network.cpp
   src/policy.cpp
   src/policy_file.cpp
+  src/policy_episode.cpp
 )
 add_library(imp::policy ALIAS imp_policy)
 target_include_directories(imp_policy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -30,3 +31,14 @@ target_link_libraries(imp_learner
          nlohmann_json::nlohmann_json
   PRIVATE ${NLOPT_LIBRARY} Threads::Threads)
 imp_set_warnings(imp_learner)
+
+# The distributed evaluator (DDS glue) and the imp-learner service.
+add_library(imp_learner_dds dds/dds_evaluator.cpp)
+add_library(imp::learner_dds ALIAS imp_learner_dds)
+target_include_directories(imp_learner_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
+target_link_libraries(imp_learner_dds PUBLIC imp::learner imp::dds imp::idl)
+imp_set_warnings(imp_learner_dds)
+
+add_executable(imp-learner dds/main.cpp)
+target_link_libraries(imp-learner PRIVATE imp::learner_dds)
+imp_set_warnings(imp-learner)

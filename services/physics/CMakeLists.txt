@@ -14,3 +14,14 @@ target_link_libraries(imp_physics
   PUBLIC imp::common imp::generator Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::BULLET)
 imp_set_warnings(imp_physics)
+
+# The episode worker's logic (no DDS): what imp-physics runs for each request.
+add_library(imp_physics_worker src/episode_worker.cpp)
+add_library(imp::physics_worker ALIAS imp_physics_worker)
+target_link_libraries(imp_physics_worker PUBLIC imp::physics imp::policy)
+imp_set_warnings(imp_physics_worker)
+
+# imp-physics: the episode worker service (DDS glue only).
+add_executable(imp-physics src/main.cpp)
+target_link_libraries(imp-physics PRIVATE imp::physics_worker imp::dds imp::idl)
+imp_set_warnings(imp-physics)

@@ -4,6 +4,33 @@ namespace imp::dds {
 
 using namespace eprosima::fastdds::dds;
 
+namespace {
+
+// Fast DDS's default of 10 instances per endpoint is too few for keyed topics that gain a key
+// per service or learner over a long session (imp ps, the logger): allow many, bounded.
+template <class Qos>
+void set_limits(Qos& q, TopicKind kind) {
+  auto& r = q.resource_limits();
+  switch (kind) {
+    case TopicKind::state:  // a sample per service, scene, trajectory, learner
+      r.max_instances = 4096;
+      r.max_samples_per_instance = 1;
+      break;
+    case TopicKind::stream:  // keyed by worker or learner
+      r.max_instances = 256;
+      r.max_samples_per_instance = 5000;
+      break;
+    case TopicKind::log:
+      r.max_instances = 256;
+      r.max_samples_per_instance = 1000;
+      break;
+  }
+  r.max_samples = r.max_instances * r.max_samples_per_instance;  // Fast DDS checks this
+  r.allocated_samples = 64;
+}
+
+}  // namespace
+
 DataWriterQos writer_qos(TopicKind kind) {
   DataWriterQos q = DATAWRITER_QOS_DEFAULT;
   q.reliability().kind = RELIABLE_RELIABILITY_QOS;
@@ -23,6 +50,7 @@ DataWriterQos writer_qos(TopicKind kind) {
       q.history().depth = 1000;
       break;
   }
+  set_limits(q, kind);
   return q;
 }
 
@@ -45,6 +73,7 @@ DataReaderQos reader_qos(TopicKind kind) {
       q.history().depth = 1000;
       break;
   }
+  set_limits(q, kind);
   return q;
 }
 

@@ -65,6 +65,7 @@ ServiceRuntime::~ServiceRuntime() {
 }
 
 bool ServiceRuntime::stopping() const { return g_stop.load(); }
+const std::atomic<bool>* ServiceRuntime::stop_flag() const { return &g_stop; }
 
 void ServiceRuntime::publish_status(const std::string& state, std::uint32_t slots,
                                     std::uint32_t in_flight, std::uint64_t completed) {

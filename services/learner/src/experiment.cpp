@@ -114,18 +114,7 @@ OptimizerSettings ExperimentSetup::optimizer_settings() const {
 }
 
 PolicyEvaluation ExperimentSetup::evaluate(const std::vector<double>& weights, bool record) {
-  physics::EpisodeOptions options;
-  options.record = record;
-  if (policy_->state_dependent()) {
-    options.on_step = [this, &weights](const physics::StepObservation& obs,
-                                       physics::Impedance& imp) {
-      imp = policy_->impedance(weights, policy_->features(obs), base_);
-    };
-  }
-  PolicyEvaluation out;
-  out.episode = runner_->run(trajectory_, policy_->impedance(weights, base_), options);
-  out.value = objective_value(spec_.objective, out.episode.summary);
-  return out;
+  return evaluate_policy(*runner_, trajectory_, *policy_, base_, spec_.objective, weights, record);
 }
 
 }  // namespace imp::learn

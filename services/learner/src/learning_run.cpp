@@ -180,10 +180,13 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
     if (best.known) write_json_atomically(dir + "/best.json", best.to_json(setup));
     last_checkpoint = Clock::now();
   };
+  std::size_t in_flight = 0;
   auto report = [&] {
-    if (!options.progress) return;
     const OptimizerProgress p = optimizer->progress();
     const double rate = static_cast<double>(done_here) / std::max(seconds_since(start), 1e-9);
+    if (options.on_progress) options.on_progress(p, rate, in_flight);
+    last_progress = Clock::now();
+    if (!options.progress) return;
     const double eta = rate > 0 ? static_cast<double>(budget - std::min(budget, p.evaluations)) / rate : 0.0;
     char line[256];
     std::snprintf(line, sizeof line,
@@ -192,23 +195,27 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
                   p.evaluations, budget, rate, p.evaluations ? p.best_value : 0.0,
                   p.current_value, p.step_size, p.restarts, eta);
     options.progress(line);
-    last_progress = Clock::now();
   };
 
-  std::size_t in_flight = 0;
   bool interrupted = false;
   while (!optimizer->done()) {
     if (options.stop && options.stop->load()) {
       interrupted = true;
       break;
     }
+    bool nothing_to_ask = false;
     while (evaluator.free_slots() > 0) {
       auto candidate = optimizer->ask();
-      if (!candidate) break;
+      if (!candidate) {
+        nothing_to_ask = true;
+        break;
+      }
       evaluator.submit(candidate->id, candidate->x);
       ++in_flight;
     }
-    if (in_flight == 0) break;  // nothing to wait for and nothing to ask: the run is over
+    // Nothing to wait for and nothing to ask: the run is over. (With no free slot, e.g. no
+    // worker yet, keep waiting: next_result lets a distributed evaluator find workers.)
+    if (in_flight == 0 && nothing_to_ask) break;
     auto result = evaluator.next_result(std::chrono::milliseconds(100));
     if (result) {
       --in_flight;

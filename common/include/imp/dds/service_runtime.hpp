@@ -45,6 +45,8 @@ class ServiceRuntime {
   spdlog::logger& log() { return *logger_; }
   /// True once SIGINT or SIGTERM arrived.
   bool stopping() const;
+  /// The flag behind stopping(), for loops that take an atomic (learn::LearnOptions::stop).
+  const std::atomic<bool>* stop_flag() const;
 
   void publish_status(const std::string& state, std::uint32_t slots = 0,
                       std::uint32_t in_flight = 0, std::uint64_t completed = 0);

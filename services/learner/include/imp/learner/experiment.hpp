@@ -10,6 +10,7 @@
 #include "imp/generator/sampled_trajectory.hpp"
 #include "imp/learner/optimizer.hpp"
 #include "imp/learner/policy.hpp"
+#include "imp/learner/policy_episode.hpp"
 #include "imp/learner/policy_file.hpp"
 #include "imp/physics/episode.hpp"
 #include "imp/physics/scene.hpp"
@@ -44,16 +45,12 @@ ExperimentSpec load_experiment(const std::string& path);
 ExperimentSpec parse_experiment(const config::Node& node, const std::string& base_dir);
 nlohmann::json experiment_to_json(const ExperimentSpec& spec);
 
-struct PolicyEvaluation {
-  double value = 0.0;  ///< the objective (NaN if the episode failed)
-  physics::EpisodeResult episode;
-};
-
 /// An experiment ready to evaluate policies: scene, sampled trajectory, policy, objective.
 /// Holds one episode runner: not thread-safe, one per thread.
 class ExperimentSetup {
  public:
   explicit ExperimentSetup(const ExperimentSpec& spec);  ///< throws config::ConfigError
+  const gen::SampledTrajectory& trajectory() const { return trajectory_; }
   const ExperimentSpec& spec() const { return spec_; }
   const physics::Scene& scene() const { return scene_; }
   const Policy& policy() const { return *policy_; }

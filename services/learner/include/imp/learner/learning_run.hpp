@@ -26,6 +26,9 @@ struct LearnOptions {
   double progress_interval_s = 2.0;   ///< progress lines
   double checkpoint_interval_s = 1.0; ///< checkpoints (also at the end and on stop)
   std::function<void(const std::string&)> progress;  ///< receives progress lines
+  /// Called with the same period as `progress`, with the numbers behind the line
+  /// (evaluations/s of this process, evaluations in flight).
+  std::function<void(const OptimizerProgress&, double rate, std::size_t in_flight)> on_progress;
   const std::atomic<bool>* stop = nullptr;           ///< set by a signal handler
 };
 

@@ -20,6 +20,9 @@ gen::SamplingContext sampling_context(const Scene& scene,
                                       std::optional<std::uint64_t> seed = std::nullopt);
 
 nlohmann::json summary_to_json(const EpisodeSummary& summary);
+/// The inverse of summary_to_json (summaries that travel in results). Throws
+/// nlohmann::json::exception on a malformed summary.
+EpisodeSummary summary_from_json(const nlohmann::json& j);
 
 /// Header row then one row per control step; columns named after the record's fields and
 /// joints ("q.arm.J0"), SI units, full double precision (round-trips exactly).

@@ -1,0 +1,133 @@
+// imp-learner: the learner as a service. Same experiment file and learning loop as
+// `imp learn`, with the episodes run by imp-physics workers found over DDS. Publishes
+// LearnerProgress; SIGINT/SIGTERM write a checkpoint and stop cleanly.
+#include "dds_evaluator.hpp"
+#include "imp/dds/endpoints.hpp"
+#include "imp/dds/service_runtime.hpp"
+#include "imp/dds/topics.hpp"
+#include "imp/learner/learning_run.hpp"
+#include "imp/learner/run_files.hpp"
+
+#include <CLI/CLI.hpp>
+#include <imp/msg/impPubSubTypes.h>
+
+#include <fstream>
+#include <iostream>
+
+using namespace imp;
+
+int main(int argc, char** argv) {
+  CLI::App app{"imp-learner: learns an impedance policy with episodes on imp-physics workers"};
+  imp::dds::ServiceOptions options;
+  imp::dds::add_service_options(app, options);
+  std::string experiment_file, resume_dir, out_dir;
+  std::optional<std::size_t> budget;
+  std::optional<std::uint64_t> seed;
+  learn::DdsEvaluatorOptions eval_options;
+  double checkpoint_interval = 1.0;
+  app.add_option("experiment", experiment_file, "Experiment file (JSON)")->check(CLI::ExistingFile);
+  app.add_option("--resume", resume_dir, "Continue the run in this directory")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--out", out_dir, "Parent directory of the run (default: the experiment's)");
+  app.add_option("--budget", budget, "Episodes (overrides the experiment)");
+  app.add_option("--seed", seed, "Optimizer seed (overrides the experiment)");
+  app.add_option("--deadline", eval_options.deadline_s,
+                 "Seconds before a request is sent to another worker")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--lost-after", eval_options.lost_after_s,
+                 "Seconds without status before a worker counts as lost")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--checkpoint-interval", checkpoint_interval, "Seconds between checkpoints")
+      ->check(CLI::PositiveNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (experiment_file.empty() == resume_dir.empty()) {
+    std::cerr << "imp-learner: give either an experiment file or --resume RUN_DIR\n";
+    return 2;
+  }
+
+  learn::ExperimentSpec spec;
+  try {
+    spec = learn::load_experiment(resume_dir.empty() ? experiment_file
+                                                     : resume_dir + "/experiment.json");
+    if (budget) spec.budget = *budget;
+    if (seed) spec.seed = *seed;
+  } catch (const config::ConfigError& e) {
+    std::cerr << "imp-learner: " << e.what() << "\n";
+    return 2;
+  }
+
+  try {
+    learn::ExperimentSetup setup(spec);
+    imp::dds::ServiceRuntime rt("learner", options);
+    std::string run_dir = resume_dir;
+    if (run_dir.empty()) {
+      run_dir = learn::new_run_directory(out_dir.empty() ? spec.output_dir : out_dir, spec.name);
+      learn::write_json_atomically(run_dir + "/experiment.json", learn::experiment_to_json(spec));
+    }
+    rt.log().info("experiment {} ({}, budget {}) in {}", spec.name, spec.algorithm, spec.budget,
+                  run_dir);
+
+    imp::dds::Writer<msg::LearnerProgressPubSubType, msg::LearnerProgress> progress(
+        rt.node(), imp::dds::topic::learner_progress, imp::dds::TopicKind::state);
+    auto publish = [&](const std::string& state, const learn::OptimizerProgress& p, double rate,
+                       std::size_t in_flight, std::size_t workers) {
+      msg::LearnerProgress m;
+      m.learner_id(rt.id());
+      m.experiment(spec.name);
+      m.algorithm(spec.algorithm);
+      m.state(state);
+      m.evaluations(p.evaluations);
+      m.budget(spec.budget);
+      m.best_value(p.best_value);
+      m.evaluations_per_s(rate);
+      m.workers(static_cast<std::uint32_t>(workers));
+      m.in_flight(static_cast<std::uint32_t>(in_flight));
+      m.run_dir(run_dir);
+      progress.write(m);
+      rt.publish_status(state, 0, static_cast<std::uint32_t>(in_flight), p.evaluations);
+    };
+
+    learn::DdsEvaluator evaluator(rt, setup, eval_options);
+    publish("waiting", {}, 0.0, 0, 0);
+    evaluator.start();
+
+    learn::LearnOptions lo;
+    lo.run_dir = run_dir;
+    lo.resume = !resume_dir.empty();
+    lo.checkpoint_interval_s = checkpoint_interval;
+    lo.progress_interval_s = 0.5;
+    lo.stop = rt.stop_flag();
+    int ticks = 0;
+    lo.on_progress = [&](const learn::OptimizerProgress& p, double rate, std::size_t in_flight) {
+      publish("learning", p, rate, in_flight, evaluator.live_workers());
+      if (++ticks % 4 == 0) {
+        rt.log().info("{}/{} evaluations, {:.1f}/s, best {:.6g}, {} workers, {} in flight",
+                      p.evaluations, spec.budget, rate, p.best_value, evaluator.live_workers(),
+                      in_flight);
+      }
+    };
+    const learn::LearnResult result = learn::learn(setup, evaluator, lo);
+    learn::OptimizerProgress final_p;
+    final_p.evaluations = result.evaluations;
+    final_p.best_value = result.best_value;
+    publish(result.interrupted ? "interrupted" : "completed", final_p, result.evaluations_per_s,
+            0, evaluator.live_workers());
+    rt.log().info("{}: {} evaluations, best {:.9g}, {} sent again; results in {}",
+                  result.interrupted ? "interrupted" : "completed", result.evaluations,
+                  result.best_value, evaluator.resent(), run_dir);
+    std::ifstream in(run_dir + "/summary.json");
+    std::cout << nlohmann::json::parse(in).dump(2) << "\n";
+    return 0;
+  } catch (const config::ConfigError& e) {
+    std::cerr << "imp-learner: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "imp-learner: " << e.what() << "\n";
+    return 1;
+  }
+}

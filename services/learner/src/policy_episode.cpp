@@ -1,0 +1,22 @@
+#include "imp/learner/policy_episode.hpp"
+
+namespace imp::learn {
+
+PolicyEvaluation evaluate_policy(physics::EpisodeRunner& runner,
+                                 const gen::SampledTrajectory& trajectory, const Policy& policy,
+                                 const physics::Impedance& base, const ObjectiveSpec& objective,
+                                 const std::vector<double>& weights, bool record) {
+  physics::EpisodeOptions options;
+  options.record = record;
+  if (policy.state_dependent()) {
+    options.on_step = [&](const physics::StepObservation& obs, physics::Impedance& imp) {
+      imp = policy.impedance(weights, policy.features(obs), base);
+    };
+  }
+  PolicyEvaluation out;
+  out.episode = runner.run(trajectory, policy.impedance(weights, base), options);
+  out.value = objective_value(objective, out.episode.summary);
+  return out;
+}
+
+}  // namespace imp::learn

@@ -1,0 +1,116 @@
+#include "imp/logger/msg_json.hpp"
+
+#include <stdexcept>
+
+namespace imp::logger {
+
+using nlohmann::json;
+
+json to_json(const imp::msg::ServiceStatus& s) {
+  return json{{"service_id", s.service_id()},
+              {"kind", s.kind()},
+              {"host", s.host()},
+              {"pid", s.pid()},
+              {"state", s.state()},
+              {"slots", s.slots()},
+              {"in_flight", s.in_flight()},
+              {"completed", s.completed()},
+              {"build_id", s.build_id()},
+              {"time_ns", s.time_ns()}};
+}
+
+json to_json(const imp::msg::Scene& s) {
+  return json{{"scene_hash", s.scene_hash()}, {"json", s.json()}};
+}
+
+json to_json(const imp::msg::TrajectoryRequest& s) {
+  return json{{"trajectory_id", s.trajectory_id()},
+              {"scene_hash", s.scene_hash()},
+              {"spec_json", s.spec_json()}};
+}
+
+json to_json(const imp::msg::Trajectory& s) {
+  return json{{"trajectory_id", s.trajectory_id()},
+              {"error", s.error()},
+              {"control_period", s.control_period()},
+              {"steps", s.steps()},
+              {"joints", s.joints()},
+              {"q_target", s.q_target()},
+              {"qd_target", s.qd_target()},
+              {"partner", s.partner()},
+              {"partner_position", s.partner_position()},
+              {"partner_velocity", s.partner_velocity()},
+              {"partner_force", s.partner_force()}};
+}
+
+json to_json(const imp::msg::EpisodeRequest& s) {
+  return json{{"request_id", s.request_id()},
+              {"learner_id", s.learner_id()},
+              {"worker_id", s.worker_id()},
+              {"scene_hash", s.scene_hash()},
+              {"trajectory_id", s.trajectory_id()},
+              {"policy_json", s.policy_json()},
+              {"weights", s.weights()},
+              {"steps", s.steps()},
+              {"candidate", s.candidate()}};
+}
+
+json to_json(const imp::msg::EpisodeResult& s) {
+  return json{{"request_id", s.request_id()}, {"learner_id", s.learner_id()},
+              {"worker_id", s.worker_id()},   {"candidate", s.candidate()},
+              {"status", s.status()},         {"message", s.message()},
+              {"value", s.value()},           {"summary_json", s.summary_json()},
+              {"run_time_s", s.run_time_s()}};
+}
+
+json to_json(const imp::msg::LearnerProgress& s) {
+  return json{{"learner_id", s.learner_id()},   {"experiment", s.experiment()},
+              {"algorithm", s.algorithm()},     {"state", s.state()},
+              {"evaluations", s.evaluations()}, {"budget", s.budget()},
+              {"best_value", s.best_value()},   {"evaluations_per_s", s.evaluations_per_s()},
+              {"workers", s.workers()},         {"in_flight", s.in_flight()},
+              {"run_dir", s.run_dir()}};
+}
+
+json to_json(const imp::msg::LogRecord& s) {
+  return json{{"service", s.service()}, {"service_id", s.service_id()}, {"host", s.host()},
+              {"pid", s.pid()},         {"level", s.level()},           {"time_ns", s.time_ns()},
+              {"message", s.message()}};
+}
+
+LogEntry to_log_entry(const imp::msg::LogRecord& r) {
+  return LogEntry{r.service(), r.service_id(), r.host(),   r.pid(),
+                  r.level(),   r.time_ns(),    r.message()};
+}
+
+namespace {
+
+template <class T>
+T field(const json& j, const char* name) {
+  const auto it = j.find(name);
+  if (it == j.end())
+    throw std::invalid_argument(std::string("log record: missing \"") + name + "\"");
+  try {
+    return it->get<T>();
+  } catch (const json::exception&) {
+    throw std::invalid_argument(std::string("log record: \"") + name + "\" has the wrong type (" +
+                                it->type_name() + ")");
+  }
+}
+
+}  // namespace
+
+LogEntry log_entry_from_json(const json& j) {
+  if (!j.is_object()) throw std::invalid_argument("log record: expected an object");
+  LogEntry e;
+  e.service = field<std::string>(j, "service");
+  e.service_id = field<std::string>(j, "service_id");
+  e.host = field<std::string>(j, "host");
+  e.pid = field<std::uint32_t>(j, "pid");
+  e.level = field<std::string>(j, "level");
+  e.time_ns = field<std::int64_t>(j, "time_ns");
+  e.message = field<std::string>(j, "message");
+  return e;
+}
+
+}  // namespace imp::logger

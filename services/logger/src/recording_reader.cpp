@@ -1,0 +1,131 @@
+#include "imp/logger/recording.hpp"
+
+#include "recording_names.hpp"
+
+#include <cctype>
+#include <filesystem>
+#include <system_error>
+
+namespace imp::logger {
+
+namespace fs = std::filesystem;
+
+namespace detail {
+
+std::string part_name(const std::string& stem, unsigned index) {
+  return index == 0 ? stem + ".jsonl" : stem + "." + std::to_string(index) + ".jsonl";
+}
+
+bool parse_part_name(const std::string& name, std::string& stem, unsigned& index) {
+  const std::string ext = ".jsonl";
+  if (name.size() <= ext.size() || name.compare(name.size() - ext.size(), ext.size(), ext) != 0) {
+    return false;
+  }
+  std::string base = name.substr(0, name.size() - ext.size());
+  const auto dot = base.rfind('.');
+  if (dot != std::string::npos && dot + 1 < base.size() && dot > 0) {
+    const std::string digits = base.substr(dot + 1);
+    bool all_digits = digits.size() <= 9;
+    for (char c : digits) all_digits = all_digits && std::isdigit(static_cast<unsigned char>(c));
+    if (all_digits) {
+      stem = base.substr(0, dot);
+      index = static_cast<unsigned>(std::stoul(digits));
+      return index > 0;
+    }
+  }
+  stem = base;
+  index = 0;
+  return true;
+}
+
+std::map<unsigned, std::string> list_parts(const std::string& dir, const std::string& stem) {
+  std::map<unsigned, std::string> parts;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::string s;
+    unsigned i = 0;
+    if (parse_part_name(it->path().filename().string(), s, i) && s == stem) {
+      parts[i] = it->path().string();
+    }
+  }
+  return parts;
+}
+
+}  // namespace detail
+
+std::vector<std::string> recording_set(const std::string& path) {
+  const fs::path p(path);
+  std::string stem;
+  unsigned index = 0;
+  if (!detail::parse_part_name(p.filename().string(), stem, index)) return {path};
+  const std::string dir = p.has_parent_path() ? p.parent_path().string() : ".";
+  const auto parts = detail::list_parts(dir, stem);
+  std::vector<std::string> files;
+  for (auto it = parts.rbegin(); it != parts.rend(); ++it) files.push_back(it->second);
+  if (files.empty()) files.push_back(path);  // let the reader report it missing
+  return files;
+}
+
+RecordingReader::RecordingReader(std::vector<std::string> files) : files_(std::move(files)) {}
+
+bool RecordingReader::open_next_file() {
+  while (index_ < files_.size()) {
+    current_ = files_[index_++];
+    in_.close();
+    in_.clear();
+    in_.open(current_, std::ios::in | std::ios::binary);
+    line_ = 0;
+    if (in_) return true;
+    warnings_.push_back(current_ + ": cannot open it, skipped");
+  }
+  return false;
+}
+
+bool RecordingReader::next(Record& out) {
+  for (;;) {
+    if (!in_.is_open() || !in_) {
+      if (!open_next_file()) return false;
+    }
+    std::string line;
+    if (!std::getline(in_, line)) {
+      in_.close();
+      continue;
+    }
+    ++line_;
+    const bool complete = !in_.eof();  // getline stopped at a newline, not at the end of file
+    if (line.empty()) continue;
+    const std::string where = current_ + ":" + std::to_string(line_) + ": ";
+    nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded()) {
+      warnings_.push_back(
+          where + (complete ? "not JSON, skipped" : "truncated last line (no newline), skipped"));
+      continue;
+    }
+    const auto t = j.find("t");
+    const auto topic = j.find("topic");
+    const auto sample = j.find("sample");
+    if (!j.is_object() || t == j.end() || !t->is_number_integer() || topic == j.end() ||
+        !topic->is_string() || sample == j.end() || !sample->is_object()) {
+      warnings_.push_back(
+          where + "expected {\"t\": integer, \"topic\": string, \"sample\": object}, skipped");
+      continue;
+    }
+    out.t = t->get<std::int64_t>();
+    out.topic = topic->get<std::string>();
+    out.sample = std::move(*sample);
+    return true;
+  }
+}
+
+std::vector<Record> read_recording(const std::vector<std::string>& files,
+                                   std::vector<std::string>* warnings) {
+  RecordingReader reader(files);
+  std::vector<Record> out;
+  Record r;
+  while (reader.next(r)) out.push_back(r);
+  if (warnings)
+    warnings->insert(warnings->end(), reader.warnings().begin(), reader.warnings().end());
+  return out;
+}
+
+}  // namespace imp::logger
