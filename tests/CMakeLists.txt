@@ -49,6 +49,8 @@ imp_add_test(cli_test
 target_compile_definitions(cli_test PRIVATE IMP_CLI_PATH="$<TARGET_FILE:imp>")
 add_dependencies(cli_test imp)
 
+add_subdirectory(integration)
+
 if(IMP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -24,3 +24,11 @@ imp_add_integration_test(logger_integration_test
 target_compile_definitions(logger_integration_test PRIVATE
   IMP_LOGGER_PATH="$<TARGET_FILE:imp-logger>" IMP_CLI_PATH="$<TARGET_FILE:imp>")
 add_dependencies(logger_integration_test imp-logger imp)
+
+imp_add_integration_test(worker_integration_test
+  SOURCES worker_test.cpp
+  LIBS imp::dds imp::learner imp::generator
+  TIMEOUT 90)
+target_compile_definitions(worker_integration_test PRIVATE
+  IMP_PHYSICS_PATH="$<TARGET_FILE:imp-physics>")
+add_dependencies(worker_integration_test imp-physics)
