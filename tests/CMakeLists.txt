@@ -42,6 +42,11 @@ imp_add_test(learner_test
           unit/learner/function_fit_test.cpp
   LIBS imp::learner)
 
+imp_add_test(logger_test
+  SOURCES unit/logger/recording_test.cpp
+          unit/logger/status_table_test.cpp
+  LIBS imp::logger)
+
 imp_add_test(cli_test
   SOURCES unit/cli/episode_command_test.cpp
           unit/cli/learn_command_test.cpp
@@ -50,6 +55,7 @@ target_compile_definitions(cli_test PRIVATE IMP_CLI_PATH="$<TARGET_FILE:imp>")
 add_dependencies(cli_test imp)
 
 add_subdirectory(integration)
+add_subdirectory(integration/scripts)
 
 if(IMP_BUILD_BENCHMARKS)
   add_subdirectory(bench)

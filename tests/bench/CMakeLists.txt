@@ -45,3 +45,11 @@ imp_set_warnings(learner_overhead_bench)
 
 # Optimizer benchmarks: function approximation, De Jong, DHC vs NLopt (docs/optimizer-benchmarks.md).
 add_subdirectory(learner)
+
+# DDS round trip: a zero-step episode through imp-physics vs a bare ping-pong.
+add_executable(dds_round_trip_bench dds_round_trip_bench.cpp)
+target_link_libraries(dds_round_trip_bench PRIVATE imp::learner imp::dds imp::idl imp::generator)
+target_compile_definitions(dds_round_trip_bench PRIVATE IMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                        IMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(dds_round_trip_bench imp-physics)
+imp_set_warnings(dds_round_trip_bench)

@@ -172,7 +172,7 @@ TEST(LoggerIntegration, RecordsLogsAndStatusAndTheCliReadsThem) {
   EXPECT_NE(all.find("\"service_id\":\"test-worker\""), std::string::npos) << all;
 
   worker->publish_status("idle", 2, 0, 5);  // fresh (< 2 s) while ps looks
-  const std::string ps = run(cli + " ps --wait 1.5 --domain " + std::to_string(domain), rc);
+  const std::string ps = run(cli + " ps --wait 3 --domain " + std::to_string(domain), rc);
   EXPECT_EQ(rc, 0);
   EXPECT_NE(ps.find("KIND"), std::string::npos) << ps;
   EXPECT_NE(ps.find("test-worker"), std::string::npos) << ps;

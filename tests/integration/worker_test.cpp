@@ -28,11 +28,14 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kDomain = 17;
 
+// This process has DDS threads: between fork and exec only async-signal-safe calls, so the
+// arguments are built before the fork.
 pid_t start_worker(const std::string& id) {
+  const std::string domain = std::to_string(kDomain);
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(IMP_PHYSICS_PATH, IMP_PHYSICS_PATH, "--domain", std::to_string(kDomain).c_str(), "--id",
-          id.c_str(), "--log-level", "warn", static_cast<char*>(nullptr));
+    execl(IMP_PHYSICS_PATH, IMP_PHYSICS_PATH, "--domain", domain.c_str(), "--id", id.c_str(),
+          "--log-level", "warn", static_cast<char*>(nullptr));
     _exit(127);
   }
   return pid;

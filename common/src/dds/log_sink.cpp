@@ -22,8 +22,10 @@ void DdsLogSink::sink_it_(const spdlog::details::log_msg& msg) {
   r.service_id(service_id_);
   r.host(host_);
   r.pid(pid_);
+  // spdlog says "warning"; the IDL's level names are short: "warn".
   const auto level = spdlog::level::to_string_view(msg.level);
-  r.level(std::string(level.data(), level.size()));
+  const std::string name(level.data(), level.size());
+  r.level(name == "warning" ? "warn" : name);
   r.time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(msg.time.time_since_epoch()).count());
   r.message(std::string(msg.payload.data(), msg.payload.size()));
   writer_.write(r);

@@ -46,8 +46,8 @@ ServiceRuntime::ServiceRuntime(std::string kind, const ServiceOptions& options)
   dds.name = id_;
   node_ = std::make_unique<Node>(dds);
   auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-  auto network = std::make_shared<DdsLogSink>(*node_, kind_, id_);
-  logger_ = std::make_shared<spdlog::logger>(id_, spdlog::sinks_init_list{console, network});
+  network_sink_ = std::make_shared<DdsLogSink>(*node_, kind_, id_);
+  logger_ = std::make_shared<spdlog::logger>(id_, spdlog::sinks_init_list{console, network_sink_});
   logger_->set_level(spdlog::level::from_str(options.log_level));
   logger_->flush_on(spdlog::level::warn);
   status_ = std::make_unique<Writer<imp::msg::ServiceStatusPubSubType, imp::msg::ServiceStatus>>(
@@ -61,6 +61,9 @@ ServiceRuntime::ServiceRuntime(std::string kind, const ServiceOptions& options)
 ServiceRuntime::~ServiceRuntime() {
   publish_status("stopping");
   logger_->info("{} stopped", id_);
+  // Let the last status and log records reach their readers before the node goes.
+  status_->wait_acknowledged(std::chrono::milliseconds(500));
+  network_sink_->wait_acknowledged(std::chrono::milliseconds(500));
   logger_.reset();
 }
 

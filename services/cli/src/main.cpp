@@ -1,6 +1,7 @@
-// imp: the user's command. Subcommands: episode, learn, plot.
+// imp: the user's command. Subcommands: episode, learn, plot, ps, tail, log-read.
 #include "imp/cli/episode_command.hpp"
 #include "imp/cli/learn_command.hpp"
+#include "imp/cli/observe_commands.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -15,6 +16,12 @@ int main(int argc, char** argv) {
   CLI::App* learn_cmd = imp::cli::add_learn_command(app, learn);
   imp::cli::PlotArgs plot;
   CLI::App* plot_cmd = imp::cli::add_plot_command(app, plot);
+  imp::cli::TailArgs tail;
+  CLI::App* tail_cmd = imp::cli::add_tail_command(app, tail);
+  imp::cli::PsArgs ps;
+  CLI::App* ps_cmd = imp::cli::add_ps_command(app, ps);
+  imp::cli::LogReadArgs log_read;
+  CLI::App* log_read_cmd = imp::cli::add_log_read_command(app, log_read);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -25,5 +32,8 @@ int main(int argc, char** argv) {
   if (episode_cmd->parsed()) return imp::cli::run_episode_command(episode);
   if (learn_cmd->parsed()) return imp::cli::run_learn_command(learn);
   if (plot_cmd->parsed()) return imp::cli::run_plot_command(plot);
+  if (tail_cmd->parsed()) return imp::cli::run_tail_command(tail);
+  if (ps_cmd->parsed()) return imp::cli::run_ps_command(ps);
+  if (log_read_cmd->parsed()) return imp::cli::run_log_read_command(log_read);
   return 2;
 }

@@ -153,6 +153,7 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     }
     auto [it, added] = workers_.try_emplace(s.service_id());
     it->second.slots = s.slots();
+    it->second.hardware = s.kind() == "hardware";
     it->second.last_seen = now;
     if (added) rt_.log().info("worker {} on {} ({} slots)", s.service_id(), s.host(), s.slots());
   }
@@ -169,11 +170,14 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
       ++it;
     }
   }
+  const double episode_s =
+      setup_.scene().timing.control_period * static_cast<double>(setup_.scene().timing.steps);
   for (auto& [id, p] : pending_) {
-    if (!p.worker.empty() &&
-        now - p.sent > std::chrono::duration<double>(options_.deadline_s)) {
-      requeue(id, p, "deadline passed");
-    }
+    if (p.worker.empty()) continue;
+    auto w = workers_.find(p.worker);
+    const double deadline =
+        options_.deadline_s + (w != workers_.end() && w->second.hardware ? 2.0 * episode_s : 0.0);
+    if (now - p.sent > std::chrono::duration<double>(deadline)) requeue(id, p, "deadline passed");
   }
   dispatch();
 

@@ -28,7 +28,10 @@ namespace imp::learn {
 
 struct DdsEvaluatorOptions {
   double lost_after_s = 2.0;   ///< a worker without status for this long is lost
-  double deadline_s = 30.0;    ///< a request older than this is sent again elsewhere
+  /// A request unanswered this long is sent again (to the least loaded worker). Hardware
+  /// workers get twice the episode's real-time duration on top. Short, because a request
+  /// written before a new worker's reader matched is lost (the request topic is volatile).
+  double deadline_s = 3.0;
   double trajectory_wait_s = 30.0;  ///< how long start() waits for imp-generator
 };
 
@@ -54,6 +57,7 @@ class DdsEvaluator final : public Evaluator {
   using Clock = std::chrono::steady_clock;
   struct Worker {
     std::uint32_t slots = 0;
+    bool hardware = false;                // runs episodes in real time
     std::set<std::uint64_t> outstanding;  // my candidates it holds
     Clock::time_point last_seen;
   };

@@ -43,6 +43,12 @@ class Writer {
   bool write(const Data& sample) {
     return writer_->write(const_cast<Data*>(&sample));
   }
+  /// Blocks until every matched reader acknowledged what was written, or `timeout`.
+  void wait_acknowledged(std::chrono::milliseconds timeout) {
+    const auto ms = timeout.count();
+    writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+        static_cast<int32_t>(ms / 1000), static_cast<uint32_t>((ms % 1000) * 1000000)));
+  }
   /// Readers currently matched.
   int matched() const {
     eprosima::fastdds::dds::PublicationMatchedStatus s;

@@ -16,6 +16,8 @@ namespace imp::dds {
 class DdsLogSink final : public spdlog::sinks::base_sink<std::mutex> {
  public:
   DdsLogSink(Node& node, std::string service, std::string service_id);
+  /// Waits (bounded) until the readers have the records written so far.
+  void wait_acknowledged(std::chrono::milliseconds timeout) { writer_.wait_acknowledged(timeout); }
 
  protected:
   void sink_it_(const spdlog::details::log_msg& msg) override;

@@ -17,6 +17,8 @@
 
 namespace imp::dds {
 
+class DdsLogSink;
+
 struct ServiceOptions {
   DdsConfig dds;
   std::string id;  ///< empty: "<kind>-<host>-<pid>"
@@ -56,6 +58,7 @@ class ServiceRuntime {
   std::string id_;
   std::unique_ptr<Node> node_;
   std::shared_ptr<spdlog::logger> logger_;
+  std::shared_ptr<DdsLogSink> network_sink_;
   std::unique_ptr<Writer<imp::msg::ServiceStatusPubSubType, imp::msg::ServiceStatus>> status_;
 };
 

@@ -1,0 +1,181 @@
+// Benchmark (not a test): request-to-result round trip of a zero-step episode through
+// imp-physics, side by side with a bare Fast DDS ping-pong of the same payload (same types,
+// same loopback participants, an echo process that answers at once). Target: ours <= 1.3x.
+//   dds_round_trip_bench [--pings N] [--domain D] [--physics PATH]
+#include "imp/common/hash.hpp"
+#include "imp/dds/endpoints.hpp"
+#include "imp/dds/participant.hpp"
+#include "imp/dds/topics.hpp"
+#include "imp/generator/trajectory_message.hpp"
+#include "imp/learner/experiment.hpp"
+
+#include <imp/msg/impPubSubTypes.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using namespace imp;
+using Clock = std::chrono::steady_clock;
+using RequestWriter = imp::dds::Writer<msg::EpisodeRequestPubSubType, msg::EpisodeRequest>;
+using RequestReader = imp::dds::Reader<msg::EpisodeRequestPubSubType, msg::EpisodeRequest>;
+using ResultWriter = imp::dds::Writer<msg::EpisodeResultPubSubType, msg::EpisodeResult>;
+using ResultReader = imp::dds::Reader<msg::EpisodeResultPubSubType, msg::EpisodeResult>;
+
+// The bare peer: answers every request with a result carrying the same ids, nothing else.
+[[noreturn]] void echo_main(int domain, const std::string& worker_id) {
+  imp::dds::DdsConfig c;
+  c.domain = domain;
+  c.name = "echo";
+  imp::dds::Node node(c);
+  RequestReader requests(node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream);
+  ResultWriter results(node, imp::dds::topic::episode_result, imp::dds::TopicKind::stream);
+  for (;;) {
+    for (const auto& r : requests.wait_take(std::chrono::milliseconds(100))) {
+      msg::EpisodeResult out;
+      out.request_id(r.request_id());
+      out.learner_id(r.learner_id());
+      out.worker_id(worker_id);
+      out.candidate(r.candidate());
+      out.summary_json("{}");
+      results.write(out);
+    }
+  }
+}
+
+struct Stats {
+  double median_us, p90_us;
+};
+
+Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest request, int n) {
+  std::vector<double> rtt;
+  for (int i = 0; i < n + 20; ++i) {  // 20 warm-up pings
+    request.request_id("bench/" + std::to_string(i));
+    request.candidate(static_cast<std::uint64_t>(i));
+    const auto t0 = Clock::now();
+    writer.write(request);
+    bool got = false;
+    while (!got) {
+      for (const auto& r : reader.wait_take(std::chrono::milliseconds(1000))) {
+        got = got || r.request_id() == request.request_id();
+      }
+      if (Clock::now() - t0 > std::chrono::seconds(10)) {
+        std::fprintf(stderr, "dds_round_trip_bench: no answer within 10 s\n");
+        std::exit(1);
+      }
+    }
+    if (i >= 20) rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+  }
+  std::sort(rtt.begin(), rtt.end());
+  return {rtt[rtt.size() / 2], rtt[rtt.size() * 9 / 10]};
+}
+
+void wait_matched(RequestWriter& w, ResultReader& r) {
+  const auto until = Clock::now() + std::chrono::seconds(15);
+  while ((w.matched() == 0 || r.matched() == 0) && Clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int pings = 500;
+  int domain = 41;
+  std::string physics = std::string(IMP_BINARY_DIR) + "/services/physics/imp-physics";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::printf("dds_round_trip_bench [--pings N] [--domain D] [--physics PATH]\n"
+                  "Round trip of a zero-step episode through imp-physics vs a bare Fast DDS\n"
+                  "ping-pong of the same messages, loopback, sequential pings.\n");
+      return 0;
+    } else if (a == "--pings" && i + 1 < argc) {
+      pings = std::atoi(argv[++i]);
+    } else if (a == "--domain" && i + 1 < argc) {
+      domain = std::atoi(argv[++i]);
+    } else if (a == "--physics" && i + 1 < argc) {
+      physics = argv[++i];
+    } else {
+      std::fprintf(stderr, "dds_round_trip_bench: unknown argument '%s'\n", argv[i]);
+      return 2;
+    }
+  }
+
+  learn::ExperimentSpec spec = learn::load_experiment(
+      std::string(IMP_SOURCE_DIR) + "/deploy/experiments/config1-kp.json");
+  learn::ExperimentSetup setup(spec);
+  const std::string scene_json = spec.scene.dump();
+  msg::EpisodeRequest request;
+  request.learner_id("bench");
+  request.scene_hash(content_hash(scene_json));
+  request.trajectory_id("bench-trajectory");
+  request.policy_json(nlohmann::json{{"policy", learn::policy_to_json(spec.policy)},
+                                     {"objective", learn::objective_to_json(spec.objective)}}
+                          .dump());
+  request.weights(std::vector<double>(setup.policy().weight_count(), 0.1));
+  request.steps(0);
+
+  // Fork the echo peer before this process creates any DDS entity: a fork copies no
+  // middleware threads, and a participant factory copied mid-use could deadlock the child.
+  const pid_t echo = fork();
+  if (echo == 0) echo_main(domain, "echo");
+  const std::string domain_text = std::to_string(domain);  // no allocation between fork and exec
+
+  imp::dds::DdsConfig c;
+  c.domain = domain;
+  c.name = "bench-learner";
+  imp::dds::Node node(c);
+  RequestWriter writer(node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream);
+  ResultReader reader(node, imp::dds::topic::episode_result, imp::dds::TopicKind::stream);
+  imp::dds::Writer<msg::ScenePubSubType, msg::Scene> scenes(node, imp::dds::topic::scene,
+                                                            imp::dds::TopicKind::state);
+  imp::dds::Writer<msg::TrajectoryPubSubType, msg::Trajectory> trajectories(
+      node, imp::dds::topic::trajectory, imp::dds::TopicKind::state);
+
+  // Bare ping-pong.
+  request.worker_id("echo");
+  wait_matched(writer, reader);
+  const Stats bare = ping(writer, reader, request, pings);
+  kill(echo, SIGKILL);
+  waitpid(echo, nullptr, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+
+  // Ours: the real worker service.
+  msg::Scene scene;
+  scene.scene_hash(request.scene_hash());
+  scene.json(scene_json);
+  scenes.write(scene);
+  trajectories.write(gen::to_message("bench-trajectory", setup.trajectory()));
+  pid_t worker = fork();
+  if (worker == 0) {
+    execl(physics.c_str(), physics.c_str(), "--domain", domain_text.c_str(), "--id",
+          "bench-worker", "--log-level", "warn", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  request.worker_id("bench-worker");
+  wait_matched(writer, reader);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // scene and trajectory arrive
+  const Stats ours = ping(writer, reader, request, pings);
+  kill(worker, SIGTERM);
+  waitpid(worker, nullptr, 0);
+
+  std::printf("round trip of a zero-step episode, %d sequential pings, loopback (SHM + UDP)\n\n",
+              pings);
+  std::printf("| path | median (us) | p90 (us) |\n|---|---|---|\n");
+  std::printf("| bare Fast DDS ping-pong | %.1f | %.1f |\n", bare.median_us, bare.p90_us);
+  std::printf("| imp-physics | %.1f | %.1f |\n", ours.median_us, ours.p90_us);
+  std::printf("\nratio ours/bare (median) = %.2f (target <= 1.3)\n", ours.median_us / bare.median_us);
+  return 0;
+}

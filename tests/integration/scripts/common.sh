@@ -1,0 +1,218 @@
+# shellcheck shell=bash disable=SC2046
+# common.sh: helpers sourced by the integration scripts in this directory (not a test itself).
+#
+# Each script sets DOMAIN (a DDS domain of its own) and TEST_NAME, then sources this file.
+# Provides: a temp dir ($TMP), a trap that stops every process started with start_bg (TERM,
+# then KILL, children included) and removes $TMP, also on failure, printing the services' logs
+# when the script fails; bounded waits; the embedded reference run; best.json comparison.
+# Binaries: $IMP_BIN/services/... (ctest sets IMP_BIN=<build dir>); default: <repo>/build.
+# IMP_TEST_KEEP=1 keeps the temp dir (logs, run directories) for inspection.
+set -euo pipefail
+
+SCRIPT_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+REPO_ROOT=$(cd "$SCRIPT_DIR/../../.." && pwd)
+IMP_BIN=${IMP_BIN:-$SCRIPT_DIR/../../../build}
+EXPERIMENT=${IMP_EXPERIMENT:-$REPO_ROOT/tests/assets/experiments/tiny-config1.json}
+EXPERIMENT_NAME=tiny-config1
+
+GEN_BIN=$IMP_BIN/services/generator/imp-generator
+PHYS_BIN=$IMP_BIN/services/physics/imp-physics
+LEARNER_BIN=$IMP_BIN/services/learner/imp-learner
+CLI_BIN=$IMP_BIN/services/cli/imp
+
+# Upper bounds (seconds) on every service; the ctest TIMEOUT is 180.
+SERVICE_LIMIT=${SERVICE_LIMIT:-150}
+LEARNER_LIMIT=${LEARNER_LIMIT:-120}
+EMBEDDED_LIMIT=${EMBEDDED_LIMIT:-60}
+
+PIDS=()
+declare -A PID_OF=()
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/imp-${TEST_NAME:-it}.XXXXXX")
+FAILED_MSG=""
+
+say() { echo "[$TEST_NAME] $*"; }
+check() { echo "[$TEST_NAME] CHECK: $*"; }
+fail() {
+  FAILED_MSG="$*"
+  echo "[$TEST_NAME] FAIL: $*" >&2
+  exit 1
+}
+now() { date +%s.%N; }
+elapsed() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.2f", b - a }'; }
+
+# Children of a pid (the service under its `timeout` wrapper).
+children_of() { pgrep -P "$1" 2>/dev/null || true; }
+
+cleanup() {
+  local rc=$?
+  set +e
+  trap - EXIT INT TERM
+  local pid
+  for pid in "${PIDS[@]}"; do kill -TERM "$pid" 2>/dev/null; done
+  # Bounded: up to 10 s for a graceful stop, then KILL (the wrapper and its child).
+  local deadline=$((SECONDS + 10)) alive
+  while :; do
+    alive=0
+    for pid in "${PIDS[@]}"; do
+      if kill -0 "$pid" 2>/dev/null && [ "$(ps -o stat= -p "$pid" 2>/dev/null | cut -c1)" != Z ]; then
+        alive=1
+      fi
+    done
+    [ "$alive" = 0 ] && break
+    if [ $SECONDS -ge $deadline ]; then
+      for pid in "${PIDS[@]}"; do
+        kill -KILL $(children_of "$pid") "$pid" 2>/dev/null
+      done
+      break
+    fi
+    sleep 0.1
+  done
+  wait 2>/dev/null
+  if [ "$rc" != 0 ] && [ "$rc" != 77 ]; then
+    echo "[$TEST_NAME] ---- failed (exit $rc): logs from $TMP ----" >&2
+    local f
+    for f in "$TMP"/*.log "$TMP"/*.out; do
+      [ -s "$f" ] || continue
+      local n=60
+      case $f in *.out) n=20 ;; esac
+      echo "==== $(basename "$f") (last $n lines) ====" >&2
+      tail -n "$n" "$f" >&2
+    done
+    [ -n "$FAILED_MSG" ] && echo "[$TEST_NAME] FAIL: $FAILED_MSG" >&2
+  fi
+  if [ -n "${IMP_TEST_KEEP:-}" ]; then
+    echo "[$TEST_NAME] kept $TMP (IMP_TEST_KEEP set)" >&2
+  else
+    rm -rf "$TMP"
+  fi
+  exit "$rc"
+}
+trap cleanup EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
+
+for b in "$GEN_BIN" "$PHYS_BIN" "$LEARNER_BIN" "$CLI_BIN"; do
+  [ -x "$b" ] || fail "missing binary $b (set IMP_BIN to the build directory; build targets imp imp-physics imp-generator imp-learner)"
+done
+[ -f "$EXPERIMENT" ] || fail "missing experiment file $EXPERIMENT"
+
+# start_bg NAME LIMIT CMD...: runs CMD under `timeout LIMIT` in the background; stderr goes to
+# $TMP/NAME.log, stdout to $TMP/NAME.out; the wrapper's pid is in PID_OF[NAME].
+start_bg() {
+  local name=$1 limit=$2
+  shift 2
+  timeout -k 5 "$limit" "$@" >"$TMP/$name.out" 2>"$TMP/$name.log" &
+  local pid=$!
+  PIDS+=("$pid")
+  PID_OF[$name]=$pid
+}
+start_generator() { # NAME
+  start_bg "$1" "$SERVICE_LIMIT" "$GEN_BIN" --id "$1" --domain "$DOMAIN" --log-level info
+}
+start_worker() { # NAME SLOTS
+  start_bg "$1" "$SERVICE_LIMIT" "$PHYS_BIN" --id "$1" --domain "$DOMAIN" --slots "$2" --log-level info
+}
+start_learner() { # NAME OUTDIR ARGS...
+  local name=$1 out=$2
+  shift 2
+  mkdir -p "$out"
+  start_bg "$name" "$LEARNER_LIMIT" "$LEARNER_BIN" "$EXPERIMENT" --id "$name" --domain "$DOMAIN" \
+    --out "$out" --log-level info "$@"
+}
+
+# service_pid NAME: the pid of the service itself (the child of its timeout wrapper).
+service_pid() {
+  local wrapper=${PID_OF[$1]} deadline=$((SECONDS + 5)) kid
+  while [ $SECONDS -lt $deadline ]; do
+    kid=$(children_of "$wrapper" | head -n1)
+    [ -n "$kid" ] && { echo "$kid"; return 0; }
+    sleep 0.05
+  done
+  return 1
+}
+is_running() { # NAME
+  local pid=${PID_OF[$1]}
+  kill -0 "$pid" 2>/dev/null && [ "$(ps -o stat= -p "$pid" 2>/dev/null | cut -c1)" != Z ]
+}
+
+# wait_exit NAME: waits for the service (bounded by its timeout wrapper); fails unless it exits 0.
+wait_exit() {
+  local name=$1 rc=0
+  wait "${PID_OF[$name]}" || rc=$?
+  case $rc in
+    0) ;;
+    124 | 137) fail "$name did not finish within its time limit (timeout, exit $rc): hang?" ;;
+    *) fail "$name exited with status $rc" ;;
+  esac
+}
+
+# run_dir OUTDIR: the single run directory the learner created under OUTDIR (empty if none yet).
+run_dir() {
+  local d
+  for d in "$1/$EXPERIMENT_NAME"-*; do
+    [ -d "$d" ] && { echo "$d"; return 0; }
+  done
+  return 0
+}
+# data_rows CSV: data rows written so far (0 if the file does not exist yet).
+data_rows() {
+  if [ -f "$1" ]; then
+    local n
+    n=$(wc -l <"$1")
+    [ "$n" -gt 0 ] && echo $((n - 1)) || echo 0
+  else
+    echo 0
+  fi
+}
+
+# run_embedded OUTDIR ARGS...: the reference (`imp learn`, one process, no DDS); prints its run dir.
+run_embedded() {
+  local out=$1 rc=0
+  shift
+  mkdir -p "$out"
+  timeout -k 5 "$EMBEDDED_LIMIT" "$CLI_BIN" learn "$EXPERIMENT" --out "$out" --quiet "$@" \
+    >"$TMP/embedded-$(basename "$out").out" 2>"$TMP/embedded-$(basename "$out").log" || rc=$?
+  [ "$rc" = 0 ] || fail "embedded run (imp learn $* ) exited with status $rc"
+  local d
+  d=$(run_dir "$out")
+  [ -n "$d" ] && [ -f "$d/best.json" ] || fail "embedded run wrote no best.json under $out"
+  echo "$d"
+}
+
+# best_signature BEST_JSON: the "weights" array and the "value" line, as text (nlohmann writes
+# doubles with round-trip precision, so equal text means bit-identical doubles).
+best_signature() {
+  local f=$1
+  [ -f "$f" ] || { echo "MISSING $f"; return 0; }
+  [ "$(grep -c '"value":' "$f")" = 1 ] || echo "EXPECTED ONE \"value\" LINE IN $f"
+  grep -A200 '"weights"' "$f" | sed '/]/q'
+  grep '"value":' "$f"
+}
+# expect_same_best DIST_RUN_DIR EMB_RUN_DIR LABEL
+expect_same_best() {
+  local a=$1/best.json b=$2/best.json label=$3
+  [ -f "$a" ] || fail "$label: distributed run wrote no best.json ($a)"
+  best_signature "$a" >"$TMP/sig-dist"
+  best_signature "$b" >"$TMP/sig-emb"
+  local n
+  n=$(grep -c '^ *-\{0,1\}[0-9]' "$TMP/sig-emb" || true)
+  check "$label: best weights ($n numbers) and value bit-identical to embedded: $(grep '"value":' "$b" | tr -d ' ,')"
+  if ! diff "$TMP/sig-emb" "$TMP/sig-dist" >"$TMP/sig-diff"; then
+    echo "--- embedded $b / +++ distributed $a" >&2
+    cat "$TMP/sig-diff" >&2
+    fail "$label: distributed best differs from embedded"
+  fi
+  say "  ok (best evaluation: distributed $(grep -m1 '"evaluation":' "$a" | tr -dc 0-9), embedded $(grep -m1 '"evaluation":' "$b" | tr -dc 0-9))"
+}
+# expect_completed RUN_DIR BUDGET LABEL: summary.json says completed with BUDGET evaluations.
+expect_completed() {
+  local s=$1/summary.json budget=$2 label=$3
+  check "$label: summary.json status completed, evaluations $budget"
+  [ -f "$s" ] || fail "$label: no summary.json in $1"
+  grep -q '"status": "completed"' "$s" || fail "$label: summary status is not completed: $(grep '"status"' "$s" | tail -n1)"
+  grep -q "^  \"evaluations\": $budget,\?\$" "$s" || fail "$label: summary evaluations is not $budget: $(grep '^  "evaluations"' "$s")"
+}
+# resent_count NAME: "N sent again" from the learner's final log line.
+resent_count() {
+  sed -n 's/.* \([0-9][0-9]*\) sent again.*/\1/p' "$TMP/$1.log" | tail -n1
+}

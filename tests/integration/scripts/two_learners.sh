@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Generator + 2 workers (1 slot each) shared by two learners at once (seeds 1 and 2, budget 300
+# each, own --id and --out): both complete and each matches the embedded run with its seed.
+set -euo pipefail
+# shellcheck disable=SC2034,SC2046,SC1091  # TEST_NAME/DOMAIN are read by common.sh
+TEST_NAME=two_learners
+DOMAIN=${IMP_TEST_DOMAIN:-14}
+BUDGET=300
+source "$(dirname "$0")/common.sh"
+
+declare -A EMB=()
+for seed in 1 2; do
+  say "embedded reference: imp learn --budget $BUDGET --seed $seed"
+  t0=$(now)
+  EMB[$seed]=$(run_embedded "$TMP/embedded-$seed" --budget "$BUDGET" --seed "$seed")
+  say "  embedded took $(elapsed "$t0") s"
+done
+[ "$(best_signature "${EMB[1]}/best.json")" != "$(best_signature "${EMB[2]}/best.json")" ] ||
+  say "note: seeds 1 and 2 give the same best in the embedded runs (the test then shows less)"
+
+say "distributed on DDS domain $DOMAIN: generator + 2 workers (--slots 1) + learners L1 (--seed 1) and L2 (--seed 2)"
+t0=$(now)
+start_generator gen
+start_worker w1 1
+start_worker w2 1
+start_learner L1 "$TMP/dist-1" --budget "$BUDGET" --seed 1
+start_learner L2 "$TMP/dist-2" --budget "$BUDGET" --seed 2
+check "both learners exit 0"
+wait_exit L1
+T1=$(elapsed "$t0")
+wait_exit L2
+T2=$(elapsed "$t0")
+for seed in 1 2; do
+  DIST=$(run_dir "$TMP/dist-$seed")
+  [ -n "$DIST" ] || fail "learner L$seed created no run directory"
+  expect_completed "$DIST" "$BUDGET" "L$seed (seed $seed)"
+  expect_same_best "$DIST" "${EMB[$seed]}" "L$seed (seed $seed)"
+done
+say "PASS (L1 ${T1} s, L2 ${T2} s wall time; sent again: L1 $(resent_count L1), L2 $(resent_count L2))"
