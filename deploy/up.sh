@@ -7,7 +7,7 @@
 #   defaults: 2 sims of 1 slot, no learner, stack runs/stack, runs runs/, domain 0
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-bin="$here/build"
+bin="${IMP_BUILD_DIR:-$here/build}"  # the build tree (deploy/setup.sh builds into build/)
 sims=2 slots=1 experiment="" budget="" stack="$here/runs/stack" runs="$here/runs"
 domain=0 profile="" logger=1 wait_s=30
 while [ $# -gt 0 ]; do

@@ -63,12 +63,18 @@ class Writer {
 template <class PubSub, class Data>
 class Reader {
  public:
-  Reader(Node& node, const std::string& topic_name, TopicKind kind) : listener_(this) {
+  Reader(Node& node, const std::string& topic_name, TopicKind kind)
+      : listener_(this), subscriber_(node.subscriber()) {
     auto* topic = node.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
-    reader_ = node.subscriber()->create_datareader(topic, reader_qos(kind), &listener_);
+    reader_ = subscriber_->create_datareader(topic, reader_qos(kind), &listener_);
     if (!reader_) throw std::runtime_error("cannot create DDS reader on " + topic_name);
   }
-  ~Reader() { reader_->set_listener(nullptr); }
+  /// Deletes the DataReader before the queue its listener fills goes away, so that no
+  /// middleware thread can deliver into freed memory.
+  ~Reader() {
+    reader_->set_listener(nullptr);
+    subscriber_->delete_datareader(reader_);
+  }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
@@ -122,6 +128,7 @@ class Reader {
   };
 
   Listener listener_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::mutex mutex_;
   std::condition_variable cv_;
