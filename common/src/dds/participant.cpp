@@ -61,8 +61,10 @@ Node::Node(const DdsConfig& config) {
     if (factory->load_XML_profiles_file(profile) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("DDS profile " + profile + ": cannot load (not a Fast DDS XML file?)");
     }
+    // No silent fallback: the library's defaults would multicast on every interface.
     if (factory->get_participant_qos_from_profile("imp", qos) != ReturnCode_t::RETCODE_OK) {
-      qos = factory->get_default_participant_qos();
+      throw std::runtime_error("DDS profile " + profile +
+                               ": expected a participant profile named \"imp\", found none");
     }
     qos.name(config.name);
   }

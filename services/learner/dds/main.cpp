@@ -11,6 +11,8 @@
 #include <CLI/CLI.hpp>
 #include <imp/msg/impPubSubTypes.h>
 
+#include <sys/resource.h>
+
 #include <fstream>
 #include <iostream>
 
@@ -120,8 +122,19 @@ int main(int argc, char** argv) {
     rt.log().info("{}: {} evaluations, best {:.9g}, {} sent again; results in {}",
                   result.interrupted ? "interrupted" : "completed", result.evaluations,
                   result.best_value, evaluator.resent(), run_dir);
+    // The learner's own CPU time per evaluation: its dispatch cost, i.e. how many workers one
+    // learner could keep busy (episode time / this).
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const double cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
     std::ifstream in(run_dir + "/summary.json");
-    std::cout << nlohmann::json::parse(in).dump(2) << "\n";
+    nlohmann::json summary = nlohmann::json::parse(in);
+    summary["learner_cpu_s"] = cpu_s;
+    summary["learner_cpu_us_per_evaluation"] =
+        result.evaluations ? 1e6 * cpu_s / static_cast<double>(result.evaluations) : 0.0;
+    summary["sent_again"] = evaluator.resent();
+    std::cout << summary.dump(2) << "\n";
     return 0;
   } catch (const config::ConfigError& e) {
     std::cerr << "imp-learner: " << e.what() << "\n";

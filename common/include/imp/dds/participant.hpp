@@ -6,8 +6,9 @@
 // discovery to 127.0.0.1 only (no multicast locators).
 //
 // Opt-in network modes: `--dds-profile FILE` or the environment variable IMP_DDS_PROFILE
-// name a Fast DDS XML file; its participant profile "imp" (or its default participant
-// profile) is used instead. Profiles ship in deploy/profiles/.
+// name a Fast DDS XML file; its participant profile named "imp" is used instead (a file
+// without one is an error, never a silent fall-back to Fast DDS's multicast defaults).
+// Profiles ship in deploy/profiles/.
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
