@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -171,8 +172,17 @@ TEST(LoggerIntegration, RecordsLogsAndStatusAndTheCliReadsThem) {
   EXPECT_NE(all.find(" imp/service/status {"), std::string::npos) << all;
   EXPECT_NE(all.find("\"service_id\":\"test-worker\""), std::string::npos) << all;
 
-  worker->publish_status("idle", 2, 0, 5);  // fresh (< 2 s) while ps looks
+  // Like a real service, keep the status fresh (< 2 s old) while ps looks.
+  std::atomic<bool> looking{true};
+  std::thread heartbeat([&] {
+    while (looking) {
+      worker->publish_status("idle", 2, 0, 5);
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+  });
   const std::string ps = run(cli + " ps --wait 3 --domain " + std::to_string(domain), rc);
+  looking = false;
+  heartbeat.join();
   EXPECT_EQ(rc, 0);
   EXPECT_NE(ps.find("KIND"), std::string::npos) << ps;
   EXPECT_NE(ps.find("test-worker"), std::string::npos) << ps;

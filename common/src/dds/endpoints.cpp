@@ -39,6 +39,11 @@ DataWriterQos writer_qos(TopicKind kind) {
       q.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
       q.history().kind = KEEP_LAST_HISTORY_QOS;
       q.history().depth = 1;
+      // Liveliness lease 2 s: readers see a writer's instances lose their writer when its
+      // process dies (the learner's own check is the status heartbeat's age).
+      q.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
+      q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(2, 0);
+      q.liveliness().announcement_period = eprosima::fastrtps::Duration_t(0, 500000000);
       break;
     case TopicKind::stream:
       q.durability().kind = VOLATILE_DURABILITY_QOS;
