@@ -90,12 +90,7 @@ int main(int argc, char** argv) {
   app.add_option("--keep", rec.keep, "Files of one recording to keep, the active one included")
       ->capture_default_str()
       ->check(CLI::Range(1u, 100000u));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
 
   std::unique_ptr<imp::logger::RecordingWriter> writer;
   try {

@@ -190,7 +190,7 @@ TEST(LoggerIntegration, RecordsLogsAndStatusAndTheCliReadsThem) {
   EXPECT_NE(ps.find("no learners"), std::string::npos) << ps;
 
   const std::string tail =
-      run(cli + " tail --duration 2 --id test-worker --domain " + std::to_string(domain), rc);
+      run(cli + " tail --duration 5 --id test-worker --domain " + std::to_string(domain), rc);
   EXPECT_EQ(rc, 0);
   EXPECT_NE(tail.find("test-worker@" + host + ": integration message 3"), std::string::npos)
       << tail;

@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <map>
 #include <cmath>
 #include <thread>
 
@@ -78,16 +79,20 @@ class WorkerService : public ::testing::Test {
     r.worker_id(worker_);
     return r;
   }
-  // The result of `request_id`, waiting up to `seconds`.
+  // The result of `request_id`, waiting up to `seconds`; results for other requests that
+  // arrive meanwhile are kept for later calls.
   std::optional<msg::EpisodeResult> result_of(const std::string& request_id, double seconds) {
     const auto until = Clock::now() + std::chrono::duration<double>(seconds);
-    while (Clock::now() < until) {
+    for (;;) {
+      auto it = received_.find(request_id);
+      if (it != received_.end()) return it->second;
+      if (Clock::now() >= until) return std::nullopt;
       for (auto& r : results_->wait_take(std::chrono::milliseconds(50))) {
-        if (r.request_id() == request_id) return r;
+        received_[r.request_id()] = r;
       }
     }
-    return std::nullopt;
   }
+  std::map<std::string, msg::EpisodeResult> received_;
 
   using SceneWriter = imp::dds::Writer<msg::ScenePubSubType, msg::Scene>;
   using TrajectoryWriter = imp::dds::Writer<msg::TrajectoryPubSubType, msg::Trajectory>;

@@ -29,57 +29,45 @@ void set_limits(Qos& q, TopicKind kind) {
   r.allocated_samples = 64;
 }
 
+
+// What writers and readers of a topic kind share.
+template <class Qos>
+Qos common_qos(Qos q, TopicKind kind) {
+  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
+  switch (kind) {
+    case TopicKind::state:
+      q.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+      q.history().kind = KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1;
+      break;
+    case TopicKind::stream:
+      q.durability().kind = VOLATILE_DURABILITY_QOS;
+      q.history().kind = KEEP_ALL_HISTORY_QOS;
+      break;
+    case TopicKind::log:
+      q.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+      q.history().kind = KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1000;
+      break;
+  }
+  set_limits(q, kind);
+  return q;
+}
+
 }  // namespace
 
 DataWriterQos writer_qos(TopicKind kind) {
-  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
-  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  switch (kind) {
-    case TopicKind::state:
-      q.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
-      q.history().kind = KEEP_LAST_HISTORY_QOS;
-      q.history().depth = 1;
-      // Liveliness lease 2 s: readers see a writer's instances lose their writer when its
-      // process dies (the learner's own check is the status heartbeat's age).
-      q.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
-      q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(2, 0);
-      q.liveliness().announcement_period = eprosima::fastrtps::Duration_t(0, 500000000);
-      break;
-    case TopicKind::stream:
-      q.durability().kind = VOLATILE_DURABILITY_QOS;
-      q.history().kind = KEEP_ALL_HISTORY_QOS;
-      break;
-    case TopicKind::log:
-      q.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
-      q.history().kind = KEEP_LAST_HISTORY_QOS;
-      q.history().depth = 1000;
-      break;
+  DataWriterQos q = common_qos(DATAWRITER_QOS_DEFAULT, kind);
+  if (kind == TopicKind::state) {
+    // Liveliness lease 2 s: readers see a writer's instances lose their writer when its
+    // process dies (the learner's own check is the status heartbeat's age).
+    q.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(2, 0);
+    q.liveliness().announcement_period = eprosima::fastrtps::Duration_t(0, 500000000);
   }
-  set_limits(q, kind);
   return q;
 }
 
-DataReaderQos reader_qos(TopicKind kind) {
-  DataReaderQos q = DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = RELIABLE_RELIABILITY_QOS;
-  switch (kind) {
-    case TopicKind::state:
-      q.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
-      q.history().kind = KEEP_LAST_HISTORY_QOS;
-      q.history().depth = 1;
-      break;
-    case TopicKind::stream:
-      q.durability().kind = VOLATILE_DURABILITY_QOS;
-      q.history().kind = KEEP_ALL_HISTORY_QOS;
-      break;
-    case TopicKind::log:
-      q.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
-      q.history().kind = KEEP_LAST_HISTORY_QOS;
-      q.history().depth = 1000;
-      break;
-  }
-  set_limits(q, kind);
-  return q;
-}
+DataReaderQos reader_qos(TopicKind kind) { return common_qos(DATAREADER_QOS_DEFAULT, kind); }
 
 }  // namespace imp::dds

@@ -30,6 +30,15 @@ void add_service_options(CLI::App& app, ServiceOptions& o) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical"}));
 }
 
+std::optional<int> parse_service_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  return std::nullopt;
+}
+
 std::string host_name() {
   char buf[256] = {0};
   if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";

@@ -50,12 +50,7 @@ int main(int argc, char** argv) {
   CLI::App app{"imp-generator: samples trajectories for learners and publishes them"};
   imp::dds::ServiceOptions options;
   imp::dds::add_service_options(app, options);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
   try {
     imp::dds::ServiceRuntime rt("generator", options);
     imp::dds::Reader<msg::ScenePubSubType, msg::Scene> scenes(rt.node(), imp::dds::topic::scene,

@@ -41,12 +41,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--checkpoint-interval", checkpoint_interval, "Seconds between checkpoints")
       ->check(CLI::PositiveNumber);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
   if (experiment_file.empty() == resume_dir.empty()) {
     std::cerr << "imp-learner: give either an experiment file or --resume RUN_DIR\n";
     return 2;

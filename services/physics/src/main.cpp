@@ -105,12 +105,7 @@ int main(int argc, char** argv) {
   imp::dds::add_service_options(app, options);
   unsigned slots = 1;
   app.add_option("--slots", slots, "Episodes run at once (threads)")->check(CLI::Range(1, 256));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
 
   try {
     imp::dds::ServiceRuntime rt("physics", options);

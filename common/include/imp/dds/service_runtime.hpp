@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace imp::dds {
@@ -28,6 +29,10 @@ struct ServiceOptions {
 /// Adds --dds-profile, --domain, --id, --log-level and --config (an INI/TOML file whose keys
 /// are the long option names) to `app`.
 void add_service_options(CLI::App& app, ServiceOptions& options);
+
+/// Parses the command line; on --help or bad usage returns the exit code to leave with
+/// (0 or 2, CLI11 having printed the help or the error), otherwise nothing.
+std::optional<int> parse_service_command_line(CLI::App& app, int argc, char** argv);
 
 std::string host_name();
 
