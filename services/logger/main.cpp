@@ -1,6 +1,7 @@
 // imp-logger: records every imp/ topic to JSON lines (docs/logger.md) and announces itself on
 // imp/service/status. Thin glue: options, the DDS readers, and imp::logger::RecordingWriter.
 #include "imp/dds/endpoints.hpp"
+#include "imp/common/json_config.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
 #include "imp/logger/msg_json.hpp"
@@ -103,6 +104,9 @@ int main(int argc, char** argv) {
   std::unique_ptr<idds::ServiceRuntime> runtime;
   try {
     runtime = std::make_unique<idds::ServiceRuntime>("logger", service);
+  } catch (const imp::config::ConfigError& e) {  // a bad --dds-profile
+    std::cerr << "imp-logger: " << e.what() << '\n';
+    return 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << "imp-logger: " << e.what() << '\n';
     return 2;

@@ -20,6 +20,7 @@
 #include <chrono>
 #include <map>
 #include <cmath>
+#include <fstream>
 #include <thread>
 
 namespace {
@@ -199,6 +200,29 @@ TEST(DdsDefaults, ParticipantsAreLoopbackOnlyInCode) {
   ASSERT_FALSE(builtin.initialPeersList.empty());
   for (const auto& loc : builtin.initialPeersList) {
     EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(loc), "127.0.0.1");
+  }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(DdsDefaults, AProfileFileWithoutAnImpProfileIsAnErrorNotAFallBack) {
+  const std::string path = ::testing::TempDir() + "imp_profile_without_imp.xml";
+  {
+    std::ofstream f(path);
+    f << "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>"
+         "<participant profile_name=\"other\"><rtps/></participant></profiles></dds>";
+  }
+  imp::dds::DdsConfig config;
+  config.domain = kDomain + 2;
+  config.profile_file = path;
+  try {
+    imp::dds::Node node(config);
+    FAIL() << "a participant was created from a profile file without an 'imp' profile";
+  } catch (const imp::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("participant profile named \"imp\""), std::string::npos)
+        << e.what();
   }
 }
 

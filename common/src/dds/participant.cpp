@@ -5,6 +5,8 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include "imp/common/json_config.hpp"
+
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
@@ -59,12 +61,12 @@ Node::Node(const DdsConfig& config) {
   } else {
     loopback_only_ = false;
     if (factory->load_XML_profiles_file(profile) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("DDS profile " + profile + ": cannot load (not a Fast DDS XML file?)");
+      throw config::ConfigError(profile + ": cannot load as a Fast DDS XML profile file");
     }
     // No silent fallback: the library's defaults would multicast on every interface.
     if (factory->get_participant_qos_from_profile("imp", qos) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("DDS profile " + profile +
-                               ": expected a participant profile named \"imp\", found none");
+      throw config::ConfigError(profile +
+                                ": expected a participant profile named \"imp\", found none");
     }
     qos.name(config.name);
   }

@@ -2,6 +2,7 @@
 // scene on imp/scene) and publishes them on imp/trajectory (transient-local), so every worker
 // runs the very same samples. DDS glue only; the sampling is the generator library's.
 #include "imp/common/hash.hpp"
+#include "imp/common/json_config.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
@@ -94,6 +95,9 @@ int main(int argc, char** argv) {
       }
     }
     return 0;
+  } catch (const imp::config::ConfigError& e) {
+    std::cerr << "imp-generator: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "imp-generator: " << e.what() << "\n";
     return 1;

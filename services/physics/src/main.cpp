@@ -2,6 +2,7 @@
 // scenes and trajectories arrive by reference (transient-local topics), requests addressed to
 // this worker are queued fairly across learners (round-robin) and run on --slots threads,
 // results go back on imp/episode/result. Status on imp/service/status every 0.5 s.
+#include "imp/common/json_config.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
@@ -211,6 +212,9 @@ int main(int argc, char** argv) {
     stop.store(true);
     for (auto& t : threads) t.join();
     return 0;
+  } catch (const imp::config::ConfigError& e) {
+    std::cerr << "imp-physics: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "imp-physics: " << e.what() << "\n";
     return 1;

@@ -32,7 +32,8 @@ struct DdsConfig {
 std::string effective_profile(const DdsConfig& config);
 
 /// One participant with one publisher and one subscriber; creates topics on demand (one per
-/// name). Every creation is checked; failures throw std::runtime_error naming the entity.
+/// name). Every creation is checked; failures throw std::runtime_error naming the entity, and a
+/// bad profile file throws config::ConfigError naming the file.
 /// The destructor deletes everything (delete_contained_entities).
 class Node {
  public:
