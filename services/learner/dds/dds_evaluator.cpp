@@ -6,6 +6,7 @@
 #include "imp/generator/trajectory_message.hpp"
 #include "imp/physics/episode_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -175,8 +176,11 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
   for (auto& [id, p] : pending_) {
     if (p.worker.empty()) continue;
     auto w = workers_.find(p.worker);
-    const double deadline =
-        options_.deadline_s + (w != workers_.end() && w->second.hardware ? 2.0 * episode_s : 0.0);
+    const bool known = w != workers_.end();
+    const double base = known && !w->second.answered
+                            ? std::min(options_.deadline_s, options_.first_answer_deadline_s)
+                            : options_.deadline_s;
+    const double deadline = base + (known && w->second.hardware ? 2.0 * episode_s : 0.0);
     if (now - p.sent > std::chrono::duration<double>(deadline)) requeue(id, p, "deadline passed");
   }
   dispatch();
@@ -185,7 +189,10 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     if (r.learner_id() != rt_.id()) continue;
     const std::uint64_t id = r.candidate();
     auto w = workers_.find(r.worker_id());
-    if (w != workers_.end()) w->second.outstanding.erase(id);
+    if (w != workers_.end()) {
+      w->second.outstanding.erase(id);
+      w->second.answered = true;
+    }
     auto p = pending_.find(id);
     if (p == pending_.end() || delivered_.count(id)) continue;  // a late duplicate
     if (r.status() == 3 && p->second.attempt < 5 &&

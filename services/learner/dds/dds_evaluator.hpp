@@ -32,6 +32,10 @@ struct DdsEvaluatorOptions {
   /// workers get twice the episode's real-time duration on top. Short, because a request
   /// written before a new worker's reader matched is lost (the request topic is volatile).
   double deadline_s = 3.0;
+  /// The deadline for a worker that has not answered this learner yet: the request most
+  /// likely to be lost is the first one after discovery (Fast DDS 2.9 cannot tell which
+  /// readers a writer matched, so the learner cannot wait for exactly that).
+  double first_answer_deadline_s = 0.5;
   double trajectory_wait_s = 30.0;  ///< how long start() waits for imp-generator
 };
 
@@ -58,6 +62,7 @@ class DdsEvaluator final : public Evaluator {
   struct Worker {
     std::uint32_t slots = 0;
     bool hardware = false;                // runs episodes in real time
+    bool answered = false;                // has returned a result to this learner
     std::set<std::uint64_t> outstanding;  // my candidates it holds
     Clock::time_point last_seen;
   };
