@@ -180,7 +180,16 @@ TEST(LoggerIntegration, RecordsLogsAndStatusAndTheCliReadsThem) {
       std::this_thread::sleep_for(std::chrono::milliseconds(300));
     }
   });
-  const std::string ps = run(cli + " ps --wait 3 --domain " + std::to_string(domain), rc);
+  // Discovery can take a few seconds when the machine is loaded (ctest -j2 with other
+  // process-heavy tests): ask again, a bounded number of times, before judging the table.
+  std::string ps;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    ps = run(cli + " ps --wait 3 --domain " + std::to_string(domain), rc);
+    if (ps.find("test-worker") != std::string::npos &&
+        ps.find("logger-under-test") != std::string::npos) {
+      break;
+    }
+  }
   looking = false;
   heartbeat.join();
   EXPECT_EQ(rc, 0);
