@@ -84,7 +84,8 @@ void DdsEvaluator::start() {
 std::size_t DdsEvaluator::free_slots() const {
   std::size_t free = 0;
   for (const auto& [id, w] : workers_) {
-    free += w.slots > w.outstanding.size() ? w.slots - w.outstanding.size() : 0;
+    const std::size_t capacity = w.slots + options_.queue_ahead;
+    free += capacity > w.outstanding.size() ? capacity - w.outstanding.size() : 0;
   }
   return free > unassigned_.size() ? free - unassigned_.size() : 0;
 }
@@ -129,7 +130,7 @@ void DdsEvaluator::dispatch() {
     std::string best;
     double best_load = 2.0;
     for (const auto& [id, w] : workers_) {
-      if (w.outstanding.size() >= w.slots) continue;
+      if (w.outstanding.size() >= w.slots + options_.queue_ahead) continue;
       const double load = static_cast<double>(w.outstanding.size()) / w.slots;
       if (load < best_load) {
         best_load = load;

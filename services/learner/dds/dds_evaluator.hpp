@@ -37,6 +37,9 @@ struct DdsEvaluatorOptions {
   /// readers a writer matched, so the learner cannot wait for exactly that).
   double first_answer_deadline_s = 0.5;
   double trajectory_wait_s = 30.0;  ///< how long start() waits for imp-generator
+  /// Requests queued at a worker beyond its slots, so that it starts the next episode as soon
+  /// as one ends instead of waiting a round trip (pipelining).
+  std::uint32_t queue_ahead = 1;
 };
 
 class DdsEvaluator final : public Evaluator {

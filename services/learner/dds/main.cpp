@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
   app.add_option("--lost-after", eval_options.lost_after_s,
                  "Seconds without status before a worker counts as lost")
       ->check(CLI::PositiveNumber);
+  app.add_option("--queue-ahead", eval_options.queue_ahead,
+                 "Requests queued at each worker beyond its slots (pipelining)")
+      ->check(CLI::Range(0, 64));
   app.add_option("--checkpoint-interval", checkpoint_interval, "Seconds between checkpoints")
       ->check(CLI::PositiveNumber);
   if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;

@@ -9,6 +9,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLink.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -31,6 +32,7 @@ btVector3 box_inertia(const LinkSpec& link) {
 struct Arm {
   ArmSpec spec;
   btMultiBody* body = nullptr;
+  bool has_motors = false;  // velocity motors are constraints: they need the world's solver
   std::vector<btMultiBodyJointLimitConstraint*> limits;
   std::vector<btMultiBodyJointMotor*> motors;  // nullptr for joints without a motor
   std::vector<double> joint_damping;           // N m s/rad
@@ -51,9 +53,13 @@ struct PhysicsWorld::Impl {
   btSphereShape marker_shape{0.01};
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
   double last_dt = 0.0;
-  // Scratch for forwardKinematics (kept to avoid allocations in the loop).
+  bool last_step_direct = true;  // the solver did not run in the last step (or none yet)
+  // Scratch for forwardKinematics and the articulated-body algorithm (no allocations per step).
   btAlignedObjectArray<btQuaternion> scratch_rot;
   btAlignedObjectArray<btVector3> scratch_pos;
+  btAlignedObjectArray<btScalar> scratch_r;
+  btAlignedObjectArray<btVector3> scratch_v;
+  btAlignedObjectArray<btMatrix3x3> scratch_m;
 
   explicit Impl(const Scene& scene) {
     world.setGravity(to_bt(scene.gravity));
@@ -121,6 +127,9 @@ struct PhysicsWorld::Impl {
     add_collider(arm.body, -1);
     for (int i = 0; i < n; ++i) add_collider(arm.body, i);
 
+    scratch_r.resize(n + 1);
+    scratch_v.resize(n + 1);
+    scratch_m.resize(n + 1);
     for (int i = 0; i < n; ++i) {
       const JointSpec& joint = spec.joints[i];
       auto* limit = new btMultiBodyJointLimitConstraint(arm.body, i, joint.lower, joint.upper);
@@ -132,6 +141,7 @@ struct PhysicsWorld::Impl {
         motor = new btMultiBodyJointMotor(arm.body, i, 0, 0.0, 0.0);
         motor->finalizeMultiDof();
         world.addMultiBodyConstraint(motor);
+        arm.has_motors = true;
       }
       arm.motors.push_back(motor);
       arm.joint_damping.push_back(joint.damping);
@@ -159,6 +169,24 @@ struct PhysicsWorld::Impl {
     mb->updateCollisionObjectWorldTransforms(scratch_rot, scratch_pos);
   }
 
+  // True when no constraint could act during a step of dt: no velocity motors, and every
+  // joint, now and after the step at its current speed, stays `margin` inside its limits.
+  bool can_step_directly(double dt) const {
+    constexpr double margin = 0.05;  // rad
+    for (const Arm& arm : arms) {
+      if (arm.has_motors) return false;
+      for (int j = 0; j < arm.body->getNumLinks(); ++j) {
+        const double q = arm.body->getJointPos(j);
+        const double next = q + arm.body->getJointVel(j) * dt;
+        const JointSpec& js = arm.spec.joints[j];
+        if (std::min(q, next) < js.lower + margin || std::max(q, next) > js.upper - margin) {
+          return false;
+        }
+      }
+    }
+    return true;
+  }
+
   Arm& arm_at(std::size_t a) {
     if (a >= arms.size()) throw std::out_of_range("arm index " + std::to_string(a));
     return arms[a];
@@ -175,6 +203,7 @@ PhysicsWorld::~PhysicsWorld() = default;
 void PhysicsWorld::reset() {
   for (Arm& arm : impl_->arms) impl_->reset_arm(arm);
   impl_->last_dt = 0.0;
+  impl_->last_step_direct = true;  // no solver impulses belong to the new episode yet
 }
 
 std::size_t PhysicsWorld::arm_count() const { return impl_->arms.size(); }
@@ -266,13 +295,34 @@ void PhysicsWorld::step(double dt) {
       if (c > 0.0) arm.body->addJointTorque(j, -c * arm.body->getJointVel(j));
     }
   }
-  // Exactly one internal step of dt (maxSubSteps 1, fixedTimeStep dt): Bullet's defaults
-  // would interpolate and drop the applied forces (PHYSICS-PITFALLS.md).
-  impl_->world.stepSimulation(dt, 1, dt);
-  impl_->last_dt = dt;
-  for (Arm& arm : impl_->arms) {
-    arm.body->forwardKinematics(impl_->scratch_rot, impl_->scratch_pos);
+  Impl& w = *impl_;
+  if (w.can_step_directly(dt)) {
+    // No constraint can act in this step (no motors, every joint clear of its limits), so
+    // do only what the world's step does for a free multibody: gravity as link forces, the
+    // articulated-body algorithm (qdd, qd += qdd dt), positions. Bit-identical to
+    // stepSimulation here (physics_bench compares the two), and about half the
+    // instructions: the collision pipeline, islands and constraint set-up are skipped.
+    const btVector3 g = w.world.getGravity();
+    for (Arm& arm : w.arms) {
+      btMultiBody* mb = arm.body;
+      for (int j = 0; j < mb->getNumLinks(); ++j) mb->addLinkForce(j, g * mb->getLinkMass(j));
+      mb->computeAccelerationsArticulatedBodyAlgorithmMultiDof(dt, w.scratch_r, w.scratch_v,
+                                                               w.scratch_m, false, false, false);
+      mb->clearForcesAndTorques();
+      mb->stepPositionsMultiDof(dt);
+    }
+    w.last_step_direct = true;
+  } else {
+    for (Arm& arm : w.arms) {
+      arm.body->updateCollisionObjectWorldTransforms(w.scratch_rot, w.scratch_pos);
+    }
+    // Exactly one internal step of dt (maxSubSteps 1, fixedTimeStep dt): Bullet's defaults
+    // would interpolate and drop the applied forces (PHYSICS-PITFALLS.md).
+    w.world.stepSimulation(dt, 1, dt);
+    w.last_step_direct = false;
   }
+  w.last_dt = dt;
+  for (Arm& arm : w.arms) arm.body->forwardKinematics(w.scratch_rot, w.scratch_pos);
 }
 
 double PhysicsWorld::motor_torque(std::size_t a, std::size_t joint) const {
@@ -283,6 +333,7 @@ double PhysicsWorld::motor_torque(std::size_t a, std::size_t joint) const {
 
 bool PhysicsWorld::limit_active(std::size_t a, std::size_t joint) const {
   auto* limit = impl_->arm_at(a).limits.at(joint);
+  if (impl_->last_step_direct) return false;  // the solver did not run: its impulses are stale
   return limit->getAppliedImpulse(0) != 0.0 || limit->getAppliedImpulse(1) != 0.0;
 }
 

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Generator + 2 workers (1 slot each) + learner (budget 600, --lost-after 1.5). When
+# Generator + 2 workers (1 slot each) + learner (budget 1200, --lost-after 1.5). When
 # evaluations.csv has >= 150 rows, one worker is killed with SIGKILL. The learner must notice
-# ("lost"), send that worker's episodes again, finish (exit 0, completed, 600 evaluations) and
+# ("lost"), send that worker's episodes again, finish (exit 0, completed, 1200 evaluations) and
 # end with the embedded run's best.
 set -euo pipefail
 # shellcheck disable=SC2034,SC2046,SC1091  # TEST_NAME/DOMAIN are read by common.sh
 TEST_NAME=kill_worker
 DOMAIN=${IMP_TEST_DOMAIN:-12}
-BUDGET=600
+BUDGET=1200  # long enough that the run outlasts --lost-after after the kill
 KILL_AT_ROWS=150
 source "$(dirname "$0")/common.sh"
 
