@@ -1,6 +1,7 @@
 // Dynamic Hill Climbing: optimum, bounds, budget, parallel asks, out-of-order tells,
 // save/restore.
 #include "imp/learner/dhc.hpp"
+#include "optimizer_fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,15 +22,7 @@ double rosenbrock(const std::vector<double>& x) {
   return 100.0 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1.0 - x[0], 2);
 }
 
-OptimizerSettings box(std::size_t n, double lo, double hi, std::size_t budget,
-                      std::uint64_t seed = 1) {
-  OptimizerSettings s;
-  s.lower.assign(n, lo);
-  s.upper.assign(n, hi);
-  s.budget = budget;
-  s.seed = seed;
-  return s;
-}
+using test::box;
 
 TEST(Dhc, ReachesTheSphereOptimumInTenDimensions) {
   auto dhc = make_dhc(box(10, -5.12, 5.12, 20000));

@@ -1,6 +1,7 @@
 // NLopt behind ask/tell: convergence, maximisation, bounds, budget, target, determinism,
 // save/restore replay (bit for bit), errors, shutdown while the worker is blocked.
 #include "imp/learner/nlopt_optimizer.hpp"
+#include "optimizer_fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -24,15 +25,7 @@ double quadratic(const std::vector<double>& x) {
   return s;
 }
 
-OptimizerSettings box(std::size_t n, double lo, double hi, std::size_t budget,
-                      std::uint64_t seed = 1) {
-  OptimizerSettings s;
-  s.lower.assign(n, lo);
-  s.upper.assign(n, hi);
-  s.budget = budget;
-  s.seed = seed;
-  return s;
-}
+using test::box;
 
 struct Trace {
   std::vector<std::vector<double>> x;
