@@ -2,17 +2,25 @@
 # The generated sources live in the build tree only; -typeobject is needed for content filters.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(IMP_IDL_FILES ${CMAKE_CURRENT_SOURCE_DIR}/imp.idl)
+# Every *.idl here is one part of the contract: imp.idl (episodes, services, logs) and, when
+# present, live.idl (the arm's live topics). Each file is compiled on its own.
 set(gen ${CMAKE_CURRENT_BINARY_DIR}/generated/imp/msg)
-set(IMP_IDL_SOURCES ${gen}/imp.cxx ${gen}/impPubSubTypes.cxx ${gen}/impTypeObject.cxx)
-
-add_custom_command(
-  OUTPUT ${IMP_IDL_SOURCES} ${gen}/imp.h ${gen}/impPubSubTypes.h ${gen}/impTypeObject.h
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}
-  COMMAND ${FASTDDSGEN} -typeobject -replace -d ${gen} ${IMP_IDL_FILES}
-  DEPENDS ${IMP_IDL_FILES}
-  COMMENT "fastddsgen: generating the imp::msg types from imp.idl"
-  VERBATIM)
+set(IMP_IDL_SOURCES)
+foreach(name imp live)
+  set(idl ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
+  if(NOT EXISTS ${idl})
+    continue()
+  endif()
+  set(out ${gen}/${name}.cxx ${gen}/${name}PubSubTypes.cxx ${gen}/${name}TypeObject.cxx)
+  add_custom_command(
+    OUTPUT ${out} ${gen}/${name}.h ${gen}/${name}PubSubTypes.h ${gen}/${name}TypeObject.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}
+    COMMAND ${FASTDDSGEN} -typeobject -replace -d ${gen} ${idl}
+    DEPENDS ${idl}
+    COMMENT "fastddsgen: generating the imp::msg types from ${name}.idl"
+    VERBATIM)
+  list(APPEND IMP_IDL_SOURCES ${out})
+endforeach()
 
 add_library(imp_idl ${IMP_IDL_SOURCES})
 add_library(imp::idl ALIAS imp_idl)

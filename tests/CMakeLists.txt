@@ -54,6 +54,13 @@ imp_add_test(cli_test
 target_compile_definitions(cli_test PRIVATE IMP_CLI_PATH="$<TARGET_FILE:imp>")
 add_dependencies(cli_test imp)
 
+# Suites owned by their own folders (each has a CMakeLists.txt of its own).
+foreach(suite unit/arm_bridge/dynamixel unit/arm_bridge/bridge unit/science)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()
+
 add_subdirectory(integration)
 add_subdirectory(integration/scripts)
 
