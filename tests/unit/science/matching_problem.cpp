@@ -1,0 +1,60 @@
+#include "matching_problem.hpp"
+
+#include "imp/generator/trajectory_spec.hpp"
+#include "imp/physics/episode_io.hpp"
+#include "imp/physics/impedance.hpp"
+#include "imp/physics/scene_file.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <variant>
+
+namespace imp::test {
+namespace {
+
+const std::string kDeploy = std::string(IMP_SOURCE_DIR) + "/deploy/";
+
+physics::Scene scene_file(const std::string& name) {
+  return physics::load_scene(kDeploy + "scenes/" + name + ".json");
+}
+
+}  // namespace
+
+MatchingProblem::MatchingProblem(const std::string& scene, const std::string& trajectory)
+    : scene_(scene_file(scene)), runner_(scene_) {
+  const gen::TrajectorySpec spec =
+      gen::load_trajectory_spec(kDeploy + "trajectories/" + trajectory + ".json");
+  const auto* path = std::get_if<gen::LemniscateSpec>(&spec.partner.kind);
+  if (path == nullptr) throw std::invalid_argument(trajectory + ": expected a lemniscate partner");
+  omega_ = 2.0 * M_PI / path->period;
+  trajectory_ = gen::sample_trajectory(spec, physics::sampling_context(scene_));
+}
+
+double MatchingProblem::energy(const Gains& g) {
+  physics::Impedance imp = physics::scene_impedance(scene_);
+  imp.joints.at(0).kp = g.kp;
+  imp.joints.at(0).kd = g.kd;
+  physics::EpisodeOptions options;
+  options.record = false;
+  const physics::EpisodeResult r = runner_.run(trajectory_, imp, options);
+  if (r.summary.status != physics::EpisodeStatus::ok) return std::numeric_limits<double>::quiet_NaN();
+  return r.summary.energy_transferred;
+}
+
+Gains MatchingProblem::analytic() const {
+  const physics::ArmSpec& arm = scene_.learner();
+  const physics::LinkSpec& link = arm.links.at(0);
+  const double L = link.length, m = link.mass, w = link.width;
+  const double inertia = m * (L * L / 3.0 + w * w / 12.0);  // uniform box about its end
+  const double k = scene_.partner.stiffness, c = scene_.partner.damping;
+  // The link points up at q = 0: gravity adds a negative stiffness -m g L/2, which the servo
+  // must make up (scene gravity z is -g).
+  const double gravity_softening = -m * scene_.gravity.z() * 0.5 * L;
+  Gains g;
+  g.kp = inertia * omega_ * omega_ - k * L * L + gravity_softening;
+  g.kd = c * L * L - arm.joints.at(0).damping;
+  return g;
+}
+
+}  // namespace imp::test
