@@ -24,6 +24,11 @@ void set_limits(Qos& q, TopicKind kind) {
       r.max_instances = 256;
       r.max_samples_per_instance = 1000;
       break;
+    case TopicKind::sample:  // keyed by arm
+    case TopicKind::command:
+      r.max_instances = 64;
+      r.max_samples_per_instance = 1;
+      break;
   }
   r.max_samples = r.max_instances * r.max_samples_per_instance;  // Fast DDS checks this
   r.allocated_samples = 64;
@@ -49,6 +54,21 @@ Qos common_qos(Qos q, TopicKind kind) {
       q.history().kind = KEEP_LAST_HISTORY_QOS;
       q.history().depth = 1000;
       break;
+    case TopicKind::sample:
+      q.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
+      q.durability().kind = VOLATILE_DURABILITY_QOS;
+      q.history().kind = KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1;
+      break;
+    case TopicKind::command: {
+      q.durability().kind = VOLATILE_DURABILITY_QOS;
+      q.history().kind = KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 1;
+      const auto ms = command_deadline.count();
+      q.deadline().period = eprosima::fastrtps::Duration_t(
+          static_cast<int32_t>(ms / 1000), static_cast<uint32_t>((ms % 1000) * 1000000));
+      break;
+    }
   }
   set_limits(q, kind);
   return q;
@@ -58,6 +78,15 @@ Qos common_qos(Qos q, TopicKind kind) {
 
 DataWriterQos writer_qos(TopicKind kind) {
   DataWriterQos q = common_qos(DATAWRITER_QOS_DEFAULT, kind);
+  // A reliable writer repairs a lost sample when a reader NACKs it, and a reader NACKs in
+  // answer to a heartbeat: with Fast DDS's default 3 s heartbeat period, a lost last packet
+  // of a burst (a request, a result) waited seconds. A short period makes a loss cost tens
+  // of milliseconds; the heartbeat is a few dozen bytes per matched reader.
+  auto& times = q.reliable_writer_qos().times;
+  times.heartbeatPeriod = kind == TopicKind::stream ? eprosima::fastrtps::Duration_t(0, 25000000)
+                                                    : eprosima::fastrtps::Duration_t(0, 100000000);
+  times.nackResponseDelay = eprosima::fastrtps::Duration_t(0, 1000000);
+  times.nackSupressionDuration = eprosima::fastrtps::Duration_t(0, 0);
   if (kind == TopicKind::state) {
     // Liveliness lease 2 s: readers see a writer's instances lose their writer when its
     // process dies (the learner's own check is the status heartbeat's age).
@@ -68,6 +97,23 @@ DataWriterQos writer_qos(TopicKind kind) {
   return q;
 }
 
-DataReaderQos reader_qos(TopicKind kind) { return common_qos(DATAREADER_QOS_DEFAULT, kind); }
+DataReaderQos reader_qos(TopicKind kind) {
+  DataReaderQos q = common_qos(DATAREADER_QOS_DEFAULT, kind);
+  q.reliable_reader_qos().times.heartbeatResponseDelay = eprosima::fastrtps::Duration_t(0, 1000000);
+  q.reliable_reader_qos().times.initialAcknackDelay = eprosima::fastrtps::Duration_t(0, 1000000);
+  return q;
+}
+
+std::string handle_hex(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) {
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  out.reserve(32);
+  for (std::size_t i = 0; i < 16; ++i) {
+    const unsigned byte = handle.value[i];
+    out += digits[(byte >> 4) & 0xF];
+    out += digits[byte & 0xF];
+  }
+  return out;
+}
 
 }  // namespace imp::dds

@@ -15,6 +15,7 @@
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,11 +25,19 @@ namespace imp::dds {
 enum class TopicKind {
   state,   ///< reliable, transient-local, keep-last 1 per key (status, scenes, trajectories)
   stream,  ///< reliable, volatile, keep-all (requests and results)
-  log      ///< reliable, transient-local, keep-last 1000 (log records, progress history)
+  log,     ///< reliable, transient-local, keep-last 1000 (log records, progress history)
+  sample,  ///< best-effort, volatile, keep-last 1 per key (arm state at the control rate)
+  command  ///< reliable, volatile, keep-last 1 per key, deadline 100 ms (arm commands, setpoints)
 };
+
+/// The deadline of TopicKind::command: writers offer it, readers request it (live.idl).
+inline constexpr std::chrono::milliseconds command_deadline{100};
 
 eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind);
 eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind);
+
+/// An endpoint's GUID as 32 hex digits (what the request handshake exchanges).
+std::string handle_hex(const eprosima::fastrtps::rtps::InstanceHandle_t& handle);
 
 /// `PubSub` is a fastddsgen PubSubType; its data type is `Data`.
 template <class PubSub, class Data>
@@ -55,6 +64,8 @@ class Writer {
     writer_->get_publication_matched_status(s);
     return s.current_count;
   }
+  /// This writer's GUID as 32 hex digits: what a reader lists once it has matched it.
+  std::string guid_hex() const { return handle_hex(writer_->get_instance_handle()); }
 
  private:
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
@@ -101,6 +112,11 @@ class Reader {
     reader_->get_subscription_matched_status(s);
     return s.current_count;
   }
+  /// The GUIDs (32 hex digits) of the writers matched now, sorted.
+  std::vector<std::string> matched_writers() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return {matched_writers_.begin(), matched_writers_.end()};
+  }
 
  private:
   class Listener : public eprosima::fastdds::dds::DataReaderListener {
@@ -122,6 +138,19 @@ class Reader {
         // Never let an exception into the middleware's thread; the sample is dropped.
       }
     }
+    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override {
+      try {
+        const std::string writer = handle_hex(info.last_publication_handle);
+        std::lock_guard<std::mutex> lock(owner_->mutex_);
+        if (info.current_count_change > 0) {
+          owner_->matched_writers_.insert(writer);
+        } else if (info.current_count_change < 0) {
+          owner_->matched_writers_.erase(writer);
+        }
+      } catch (...) {
+      }
+    }
 
    private:
     Reader* owner_;
@@ -130,9 +159,10 @@ class Reader {
   Listener listener_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<Data> queue_;
+  std::set<std::string> matched_writers_;
 };
 
 }  // namespace imp::dds
