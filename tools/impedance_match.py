@@ -262,13 +262,18 @@ class Problem:
         return 0.5 * sum((F[r].conjugate() * V[r]).real for r in range(2))
 
     def closed_form(self):
-        """One-link arm, no partner body: complex-conjugate matching."""
-        if self.arm.n != 1 or self.body is not None:
+        """Complex-conjugate matching of the arm as one rigid body about the learned joint (exact
+        for a one-link arm; for more links it assumes the other joints locked): inertia M_jj,
+        lever r = dx_ee/dq_j, gravity stiffness G_jj. kp = M_jj w^2 - k r^2 + (-G_jj),
+        kd = c r^2 - joint damping."""
+        if self.body is not None:
             return None
-        L = self.arm.L[0]
-        Jr = self.M[0][0]
-        kp = Jr * self.w ** 2 - self.k * L * L - self.G[0][0]
-        kd = self.c * L * L - self.arm.damping[0]
+        j = self.j
+        r = self.J[0][j]
+        if abs(self.J[1][j]) > 1e-9:
+            return None  # the spring's z part would act too: no scalar port
+        kp = self.M[j][j] * self.w ** 2 - self.k * r * r - self.G[j][j]
+        kd = self.c * r * r - self.arm.damping[j]
         return kp, kd
 
     def closed_form_body(self):
@@ -391,8 +396,10 @@ def main():
         out = {"joint": pb.arm.names[pb.j], "omega": pb.w,
                "inertia": pb.M[pb.j][pb.j], "gravity_stiffness": pb.G[pb.j][pb.j]}
         cf = pb.closed_form() or pb.closed_form_body()
+
         start = cf if cf and cf[0] > 0 and cf[1] > 0 else (pb.arm.kp[pb.j], pb.arm.kd[pb.j])
         kp, kd, p = maximise(pb.power, *start)
+
         out["continuous"] = {"kp": kp, "kd": kd, "mean_power": p}
         if cf:
             out["closed_form"] = {"kp": cf[0], "kd": cf[1], "mean_power": pb.power(*cf)}
@@ -413,7 +420,8 @@ def main():
           f"kg m^2, gravity stiffness {out['gravity_stiffness']:.6g} N m/rad")
     if cf:
         c = out["closed_form"]
-        print(f"closed form (conjugate match): kp {c['kp']:.6g}  kd {c['kd']:.6g}  "
+        label = "closed form, other joints locked:" if pb.arm.n > 1 else "closed form (conjugate match):"
+        print(f"{label} kp {c['kp']:.6g}  kd {c['kd']:.6g}  "
               f"mean power {c['mean_power']:.6g} W")
     c = out["continuous"]
     print(f"linear model, steady state:    kp {c['kp']:.6g}  kd {c['kd']:.6g}  "

@@ -4,3 +4,9 @@ imp_add_test(science_test
   SOURCES matching_problem.cpp
           impedance_matching_test.cpp
   LIBS imp::learner)
+
+# The optimizers added for these problems (their tests live with the learner's; built here so
+# that this suite owns its targets).
+imp_add_test(cmaes_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../learner/cmaes_test.cpp
+  LIBS imp::learner)

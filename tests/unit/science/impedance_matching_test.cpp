@@ -96,6 +96,43 @@ TEST_P(Matching, GridOfTheObjectivePeaksInTheAnalyticCell) {
   EXPECT_EQ(bj, 0);
 }
 
+// The physics is the linear model integrated by semi-implicit Euler: the optimum of the
+// episode matches what tools/impedance_match.py --discrete computes for it, far closer than
+// the 1-2% by which the step and the episode's length move it from the analytic point.
+//   tools/impedance_match.py deploy/scenes/match-1dof.json deploy/trajectories/match-1dof.json --discrete
+//     -> kp 19.7716  kd 2.02231 (4 substeps)
+//   tools/impedance_match.py deploy/scenes/match-3link.json deploy/trajectories/match-3link.json
+//     --joint J0 --discrete  -> kp 1857.38  kd 513.488
+// (the 3-link arm's J1, J2 servos are fixed; its closed form with them locked, kp 1878.87 and
+// kd 450, is what the flexible joints move by 2% and 13%).
+TEST(MatchingDiscrete, EpisodeOptimumIsTheDiscreteLinearModelsOptimum) {
+  struct Expect {
+    const char* scene;
+    double kp, kd, tolerance;
+    std::vector<double> lower, upper;
+  };
+  const Expect cases[] = {
+      {"match-1dof", 19.7716, 2.02231, 0.001, {std::log(2.0), std::log(0.2)}, {std::log(200.0), std::log(20.0)}},
+      {"match-3link", 1857.38, 513.488, 0.005, {std::log(200.0), std::log(20.0)}, {std::log(20000.0), std::log(2000.0)}},
+  };
+  for (const Expect& e : cases) {
+    MatchingProblem problem(e.scene, e.scene);
+    learn::OptimizerSettings s = gain_box(120, 1);
+    s.lower = e.lower;
+    s.upper = e.upper;
+    auto optimizer = learn::make_optimizer("bobyqa", s);
+    learn::run_sequential(*optimizer, [&](const std::vector<double>& u) {
+      return problem.energy(gains_at(u));
+    });
+    const Gains found = gains_at(optimizer->best_x());
+    SCOPED_TRACE(std::string(e.scene) + ": kp " + std::to_string(found.kp) + " kd " +
+                 std::to_string(found.kd));
+    std::printf("%s: kp %.5f kd %.5f\n", e.scene, found.kp, found.kd);
+    EXPECT_LT(relative(found.kp, e.kp), e.tolerance);
+    EXPECT_LT(relative(found.kd, e.kd), e.tolerance);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenes, Matching,
                          ::testing::Values("match-1dof", "match-1dof-gravity"),
                          [](const ::testing::TestParamInfo<const char*>& p) {

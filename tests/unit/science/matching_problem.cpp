@@ -21,8 +21,9 @@ physics::Scene scene_file(const std::string& name) {
 
 }  // namespace
 
-MatchingProblem::MatchingProblem(const std::string& scene, const std::string& trajectory)
-    : scene_(scene_file(scene)), runner_(scene_) {
+MatchingProblem::MatchingProblem(const std::string& scene, const std::string& trajectory,
+                                 std::size_t joint)
+    : scene_(scene_file(scene)), joint_(joint), runner_(scene_) {
   const gen::TrajectorySpec spec =
       gen::load_trajectory_spec(kDeploy + "trajectories/" + trajectory + ".json");
   const auto* path = std::get_if<gen::LemniscateSpec>(&spec.partner.kind);
@@ -33,8 +34,8 @@ MatchingProblem::MatchingProblem(const std::string& scene, const std::string& tr
 
 double MatchingProblem::energy(const Gains& g) {
   physics::Impedance imp = physics::scene_impedance(scene_);
-  imp.joints.at(0).kp = g.kp;
-  imp.joints.at(0).kd = g.kd;
+  imp.joints.at(joint_).kp = g.kp;
+  imp.joints.at(joint_).kd = g.kd;
   physics::EpisodeOptions options;
   options.record = false;
   const physics::EpisodeResult r = runner_.run(trajectory_, imp, options);

@@ -7,6 +7,7 @@
 #include "imp/physics/episode.hpp"
 #include "imp/physics/scene.hpp"
 
+#include <cstddef>
 #include <string>
 
 namespace imp::test {
@@ -19,8 +20,8 @@ struct Gains {
 class MatchingProblem {
  public:
   /// Scene and trajectory file names under deploy/ (e.g. "match-1dof").
-  MatchingProblem(const std::string& scene, const std::string& trajectory);
-  /// Energy transferred (J) with joint 0 at these gains; NaN if the episode failed.
+  MatchingProblem(const std::string& scene, const std::string& trajectory, std::size_t joint = 0);
+  /// Energy transferred (J) with the learned joint at these gains; NaN if the episode failed.
   double energy(const Gains& g);
   /// Complex-conjugate match of a one-link arm: kd = c L^2, kp = J w^2 - k L^2 + m g L / 2.
   Gains analytic() const;
@@ -30,6 +31,7 @@ class MatchingProblem {
   physics::Scene scene_;
   gen::SampledTrajectory trajectory_;
   double omega_ = 0.0;
+  std::size_t joint_ = 0;
   physics::EpisodeRunner runner_;
 };
 
