@@ -8,6 +8,10 @@ add_library(imp_dynamixel
   src/errors.cpp
   src/stream_parser.cpp
   src/control_table.cpp
+  src/serial_port.cpp
+  src/serial_baud.cpp
+  src/bus.cpp
+  src/dynamixel_arm.cpp
 )
 add_library(imp::dynamixel ALIAS imp_dynamixel)
 target_include_directories(imp_dynamixel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

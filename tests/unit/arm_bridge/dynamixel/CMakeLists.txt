@@ -6,4 +6,15 @@ imp_add_test(dynamixel_codec_test
           stream_parser_test.cpp
           parser_fuzz_test.cpp
   LIBS imp::dynamixel)
-set_property(DIRECTORY APPEND PROPERTY LABELS unit)
+
+imp_add_test(arm_emulator_test
+  SOURCES emulated_bus_test.cpp
+  LIBS imp::arm_emulator)
+
+# DynamixelArm against the emulator on a real pseudo-terminal (real time, a few seconds):
+# an integration test, so registered like imp_add_test() does but with the label.
+add_executable(dynamixel_arm_test dynamixel_arm_test.cpp)
+target_link_libraries(dynamixel_arm_test PRIVATE imp::dynamixel imp::arm_emulator imp_test_support GTest::gtest_main)
+imp_set_warnings(dynamixel_arm_test)
+gtest_discover_tests(dynamixel_arm_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                     PROPERTIES ENVIRONMENT "IMP_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS integration TIMEOUT 60)
