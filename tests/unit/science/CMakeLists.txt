@@ -10,3 +10,6 @@ imp_add_test(science_test
 imp_add_test(cmaes_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../learner/cmaes_test.cpp
   LIBS imp::learner)
+imp_add_test(dhc_restart_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../learner/dhc_restart_test.cpp
+  LIBS imp::learner)
