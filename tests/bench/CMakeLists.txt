@@ -45,6 +45,10 @@ imp_set_warnings(learner_overhead_bench)
 
 # Optimizer benchmarks: function approximation, De Jong, DHC vs NLopt (docs/optimizer-benchmarks.md).
 add_subdirectory(learner)
+# Arm bridge: Dynamixel parser throughput and control-loop rate against the emulator.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/arm_bridge/CMakeLists.txt)
+  add_subdirectory(arm_bridge)
+endif()
 
 # DDS round trip: a zero-step episode through imp-physics vs a bare ping-pong.
 add_executable(dds_round_trip_bench dds_round_trip_bench.cpp)
