@@ -13,3 +13,6 @@ imp_add_test(cmaes_test
 imp_add_test(dhc_restart_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../learner/dhc_restart_test.cpp
   LIBS imp::learner)
+imp_add_test(restart_optimizer_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/../learner/restart_optimizer_test.cpp
+  LIBS imp::learner)
