@@ -190,9 +190,9 @@ ArmReading DynamixelArm::read() {
       jr.torque_enabled = a.data[0] == 1;
       torque_on_[j] = jr.torque_enabled;
       jr.hardware_error = a.data[6];
-      if (r.error.empty()) {
-        r.error = sid(id) + ": hardware error: " + hardware_error_to_string(jr.hardware_error);
-      }
+      // Every faulty servo is named, in joint order.
+      r.error += (r.error.empty() ? "" : "; ") + sid(id) + ": hardware error: " +
+                 hardware_error_to_string(jr.hardware_error);
     }
   }
   return r;

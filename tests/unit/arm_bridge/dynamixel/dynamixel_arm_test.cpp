@@ -136,7 +136,8 @@ TEST_F(DynamixelArmOnPty, ModeFiveGoesToTheGoalPositionWithGainsWrittenOnlyWhenC
 }
 
 TEST_F(DynamixelArmOnPty, BusWatchdogTripsWhenTheHostStopsSending) {
-  ASSERT_EQ(arm_->configure(setup(DriveMode::servo_pd, 0.1)), "");
+  // 0.5 s: long enough that a descheduled test thread on a loaded machine does not trip it early.
+  ASSERT_EQ(arm_->configure(setup(DriveMode::servo_pd, 0.5)), "");
   ASSERT_EQ(arm_->set_torque(true), "");
   std::vector<JointGoal> goals(3);
   for (auto& g : goals) {
@@ -146,14 +147,19 @@ TEST_F(DynamixelArmOnPty, BusWatchdogTripsWhenTheHostStopsSending) {
   }
   cycle(goals, 0.2);
   std::string err;
-  EXPECT_EQ(arm_->bus_watchdog(0, err), 5) << err;
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the host "dies"
+  EXPECT_EQ(arm_->bus_watchdog(0, err), 25) << err;
+  std::this_thread::sleep_for(std::chrono::milliseconds(900));  // the host "dies"
   EXPECT_EQ(arm_->bus_watchdog(0, err), -1) << err;
+  server_->with_bus([](EmulatedBus& bus) {
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_TRUE(bus.servo(i).watchdog_tripped()) << i;
+    return 0;
+  });
   // Goals are read-only now: a direct Write is refused with Data Range Error.
   EXPECT_NE(arm_->bus().write_value(1, reg::goal_position, 2100).find("Data Range Error"), std::string::npos);
   // Configure again recovers (it writes 0 to the watchdog first).
-  ASSERT_EQ(arm_->configure(setup(DriveMode::servo_pd, 0.1)), "");
-  EXPECT_EQ(arm_->bus_watchdog(0, err), 5) << err;
+  ASSERT_EQ(arm_->configure(setup(DriveMode::servo_pd, 0.5)), "");
+  EXPECT_EQ(arm_->bus_watchdog(0, err), 25) << err;
+  EXPECT_EQ(arm_->bus().write_value(1, reg::goal_position, 2100), "");
 }
 
 TEST_F(DynamixelArmOnPty, CorruptedReplyFailsTheReadByNameAndTheNextCycleRecovers) {

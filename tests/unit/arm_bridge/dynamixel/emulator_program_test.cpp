@@ -89,8 +89,9 @@ TEST(EmulatorProgram, HelpAndBadConfigurationExitCodes) {
 
 TEST(EmulatorProgram, ServesALinkInjectsFlagFaultsAndStopsCleanlyOnSigterm) {
   const std::string link = "/tmp/imp-dxl-emulator-test-" + std::to_string(getpid());
-  Child c = spawn({kProgram, "--link", link, "--return-delay-us", "0", "--overload", "2:0.8", "--silent", "3:1.6"});
+  Child c = spawn({kProgram, "--link", link, "--return-delay-us", "0", "--overload", "2:1.0", "--silent", "3:3.0"});
   const std::string path = first_line(c.out, 10);
+  const auto t0 = std::chrono::steady_clock::now();  // the emulator's clock starts about now
   ASSERT_EQ(path.rfind("/dev/pts/", 0), 0u) << path;
   char target[256] = {0};
   ASSERT_GT(readlink(link.c_str(), target, sizeof target - 1), 0);
@@ -107,12 +108,12 @@ TEST(EmulatorProgram, ServesALinkInjectsFlagFaultsAndStopsCleanlyOnSigterm) {
     ASSERT_EQ(arm.configure(s), "");
     ASSERT_EQ(arm.set_torque(true), "");
     EXPECT_TRUE(arm.read().ok);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    std::this_thread::sleep_until(t0 + std::chrono::milliseconds(1500));
     auto r = arm.read();
     ASSERT_TRUE(r.ok) << r.error;
     EXPECT_EQ(r.joints[1].hardware_error, 0x20);
     EXPECT_NE(r.error.find("servo 2: hardware error: Overload Error"), std::string::npos) << r.error;
-    std::this_thread::sleep_for(std::chrono::milliseconds(800));
+    std::this_thread::sleep_until(t0 + std::chrono::milliseconds(3500));
     r = arm.read();
     EXPECT_FALSE(r.ok);
     EXPECT_NE(r.error.find("servo 3"), std::string::npos) << r.error;
