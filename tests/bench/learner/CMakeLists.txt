@@ -11,3 +11,12 @@ add_executable(optimizer_bench
 target_include_directories(optimizer_bench SYSTEM PRIVATE ${NLOPT_INCLUDE_DIR})
 target_link_libraries(optimizer_bench PRIVATE imp::learner ${NLOPT_LIBRARY})
 imp_set_warnings(optimizer_bench)
+
+# matching_bench: evaluations to the impedance-matching optimum (docs/optimizer-benchmarks.md).
+add_executable(matching_bench
+  matching_bench.cpp
+  ${PROJECT_SOURCE_DIR}/tests/unit/science/matching_problem.cpp
+)
+target_compile_definitions(matching_bench PRIVATE IMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(matching_bench PRIVATE imp::learner)
+imp_set_warnings(matching_bench)
