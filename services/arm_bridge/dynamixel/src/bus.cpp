@@ -41,12 +41,12 @@ std::string Bus::send(const Bytes& packet) {
   port_.flush_input();
   parser_.finish();
   pending_.clear();
+  tx_stats_ = parser_.stats();
   return port_.write_all(packet.data(), packet.size());
 }
 
 std::string Bus::receive(std::uint8_t id, long long deadline_us, double timeout_ms,
                          const std::string& what, Status& out) {
-  const ParserStats before = parser_.stats();
   std::uint8_t buf[512];
   for (;;) {
     while (!pending_.empty()) {
@@ -65,7 +65,7 @@ std::string Bus::receive(std::uint8_t id, long long deadline_us, double timeout_
     parser_.feed(buf, static_cast<std::size_t>(n), [this](const Packet& p) { pending_.push_back(p); });
   }
   parser_.finish();  // a packet still in progress is counted as truncated
-  const ParserStats bad = parser_.stats() - before;
+  const ParserStats bad = parser_.stats() - tx_stats_;  // everything bad since this transmission
   std::string msg = "servo " + std::to_string(id) + ": no valid status packet for " + what + " within " +
                     format_ms(timeout_ms);
   if (bad.bad_total() > 0) msg += " (received " + bad.describe_bad() + ")";

@@ -182,7 +182,7 @@ void EmulatedBus::apply_byte_faults(Bytes& bytes) {
     bytes.erase(bytes.begin() + static_cast<std::ptrdiff_t>(at), bytes.begin() + static_cast<std::ptrdiff_t>(at + n));
     drop_next_ = 0;
   }
-  if (corrupt_next_ > 0 && bytes.size() > 9) {
+  if (corrupt_next_ > 0 && bytes.size() > 9 && (corrupt_id_ == 0xFF || bytes[4] == corrupt_id_)) {
     bytes[bytes.size() - 3] = static_cast<std::uint8_t>(bytes[bytes.size() - 3] ^ 0x10);
     corrupt_next_ = 0;
   }

@@ -176,6 +176,19 @@ TEST_F(DynamixelArmOnPty, CorruptedReplyFailsTheReadByNameAndTheNextCycleRecover
   EXPECT_TRUE(r.ok) << r.error;
 }
 
+TEST_F(DynamixelArmOnPty, ACorruptedReplyFromTheMiddleServoNamesIt) {
+  ASSERT_EQ(arm_->configure(setup(DriveMode::servo_pd)), "");
+  server_->with_bus([](EmulatedBus& bus) {
+    bus.corrupt_next_reply(2);
+    return 0;
+  });
+  ArmReading r = arm_->read();
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("servo 2: no valid status packet"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("bad CRC 1"), std::string::npos) << r.error;
+  EXPECT_TRUE(arm_->read().ok);
+}
+
 TEST_F(DynamixelArmOnPty, DroppedBytesFailTheReadByNameAndTheNextCycleRecovers) {
   ASSERT_EQ(arm_->configure(setup(DriveMode::servo_pd)), "");
   server_->with_bus([](EmulatedBus& bus) {

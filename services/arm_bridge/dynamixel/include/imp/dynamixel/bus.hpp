@@ -56,6 +56,7 @@ class Bus {
   double latency_timer_ms_;
   StreamParser parser_;
   std::deque<Packet> pending_;
+  ParserStats tx_stats_;  // parser counts at the last transmission
 };
 
 /// "servo 3: Write 11 (1 byte) refused: Access Error".

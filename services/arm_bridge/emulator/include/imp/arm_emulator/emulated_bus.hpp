@@ -69,7 +69,11 @@ class EmulatedBus {
   // Run-time fault injection (tests): the next reply loses n bytes from its middle / gets one
   // bit flipped in its middle (after the header, so the host sees a broken packet, not noise).
   void drop_in_next_reply(std::size_t n) { drop_next_ = n; }
-  void corrupt_next_reply() { corrupt_next_ = 1; }
+  /// Corrupts the next reply from servo `id` (0xFF: from any servo).
+  void corrupt_next_reply(std::uint8_t id = 0xFF) {
+    corrupt_next_ = 1;
+    corrupt_id_ = id;
+  }
   void set_silent(std::uint8_t id, bool silent);
   void raise_hardware_error(std::uint8_t id, std::uint8_t bits);
 
@@ -100,6 +104,7 @@ class EmulatedBus {
   double bus_free_ = 0.0;  // when the wire is next free
   std::mt19937 rng_;
   std::size_t drop_next_ = 0, corrupt_next_ = 0;
+  std::uint8_t corrupt_id_ = 0xFF;
   std::uint64_t instructions_ = 0, replies_ = 0;
 };
 
