@@ -54,6 +54,23 @@ imp_add_test(cli_test
 target_compile_definitions(cli_test PRIVATE IMP_CLI_PATH="$<TARGET_FILE:imp>")
 add_dependencies(cli_test imp)
 
+# The DDS layer's network settings: interfaces, peers, discovery server, partitions per domain.
+imp_add_test(dds_network_test
+  SOURCES unit/common/dds_network_test.cpp
+  LIBS imp::dds)
+
+# imp ps: discovery completeness, printable strings, --json (no DDS).
+imp_add_test(ps_logic_test
+  SOURCES unit/logger/ps_discovery_test.cpp
+  LIBS imp::logger)
+
+# imp plot on paths with quotes and shell syntax (the real binary).
+imp_add_test(plot_command_test
+  SOURCES unit/cli/plot_command_test.cpp
+  LIBS imp::common)
+target_compile_definitions(plot_command_test PRIVATE IMP_CLI_PATH="$<TARGET_FILE:imp>")
+add_dependencies(plot_command_test imp)
+
 # Suites owned by their own folders (each has a CMakeLists.txt of its own).
 foreach(suite unit/arm_bridge/dynamixel unit/arm_bridge/bridge unit/science)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)

@@ -1,11 +1,13 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Opt-in, for imp ps, imp tail and imp-logger with a discovery server (networks
-     without multicast). Start the server first, on the host whose address is below:
+<!-- Opt-in, for imp ps, imp tail and imp-logger (which must see every endpoint; imp ps upgrades CLIENT itself): discovery through a Fast DDS
+     discovery server instead of multicast (networks without multicast). Start the server first
+     (package fastdds-tools; deploy/setup.sh installs it):
          fastdds discovery -i 0 -l 10.77.0.1 -p 11811
-     (package fastdds-tools; deploy/setup.sh installs it). Every service then uses
-         --dds-profile deploy/profiles/discovery-server-client.xml
-     Clients only learn about endpoints they match; `imp ps`, `imp tail` and imp-logger need
-     to see everything: give them discovery-server-superclient.xml. -->
+     The server's address below is an example: IMP_DISCOVERY_SERVER=host:port (or
+     the discovery-server flag) replaces it without editing, and is all it takes without this file.
+     The interface is the host's interface on the server's subnet (or IMP_DDS_INTERFACE).
+     Under a server each domain's endpoints are in the DDS partition "imp.domain.<N>", so one
+     server serves several domains without mixing them (docs/deployment.md). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <participant profile_name="imp">

@@ -2,7 +2,7 @@
 <!-- Loopback only, as the services' built-in default (NETWORK-RULES.md), but as a file:
      a starting point to edit. UDP restricted to 127.0.0.1, shared memory on, unicast
      discovery to 127.0.0.1 with room for 32 participants on the host.
-     Use: imp-physics --dds-profile deploy/profiles/localhost.xml  (or IMP_DDS_PROFILE=...) -->
+     Use: imp-physics with the dds-profile flag naming this file (or IMP_DDS_PROFILE=file) -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>

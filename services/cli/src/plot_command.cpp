@@ -3,10 +3,19 @@
 #include "imp/learner/experiment.hpp"
 #include "imp/physics/episode_io.hpp"
 
-#include <cstdlib>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
+
+extern char** environ;
 
 namespace imp::cli {
 namespace {
@@ -28,10 +37,65 @@ std::string first_line(const std::string& path) {
   return line;
 }
 
-bool run_gnuplot(const std::string& script_path, const std::string& script) {
+// A gnuplot string literal: single-quoted, a quote doubled (gnuplot's own escape), so a path
+// can hold any character. Control characters cannot be written in one: refused.
+std::string gp(const std::string& text) {
+  for (const char c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      throw std::invalid_argument("'" + text + "' holds a control character");
+    }
+  }
+  std::string out = "'";
+  for (const char c : text) {
+    out += c;
+    if (c == '\'') out += '\'';
+  }
+  return out + "'";
+}
+
+// Runs gnuplot without a shell (posix_spawnp, the script on its stdin), so no character of a
+// path reaches a shell. The script is also kept in `script_path` for the user. Returns 0 when
+// gnuplot exited 0, ENOENT when it is not installed, -1 on any other failure.
+int run_gnuplot(const std::string& script_path, const std::string& script) {
   std::ofstream(script_path) << script;
-  const std::string cmd = "gnuplot '" + script_path + "'";
-  return std::system(cmd.c_str()) == 0;
+  int pipe_fd[2];
+  if (::pipe(pipe_fd) != 0) return -1;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fd[0], 0);
+  posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
+  posix_spawn_file_actions_addclose(&actions, pipe_fd[1]);
+  char arg0[] = "gnuplot";
+  char* argv[] = {arg0, nullptr};
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(pipe_fd[0]);
+  if (rc != 0) {
+    ::close(pipe_fd[1]);
+    return rc == ENOENT ? ENOENT : -1;
+  }
+  // gnuplot reads the whole script before it exits; a broken pipe means it died early.
+  auto* old = std::signal(SIGPIPE, SIG_IGN);
+  const char* p = script.data();
+  std::size_t left = script.size();
+  bool written = true;
+  while (left > 0) {
+    const ssize_t n = ::write(pipe_fd[1], p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      written = false;
+      break;
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  ::close(pipe_fd[1]);
+  std::signal(SIGPIPE, old);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return written && WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
 }
 
 }  // namespace
@@ -47,10 +111,6 @@ CLI::App* add_plot_command(CLI::App& app, PlotArgs& a) {
 
 int run_plot_command(const PlotArgs& a) {
   const std::string dir = a.run_dir;
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    std::cerr << "imp plot: gnuplot not found (deploy/setup.sh installs gnuplot-nox)\n";
-    return 1;
-  }
   learn::ExperimentSpec spec;
   nlohmann::json best;
   try {
@@ -74,47 +134,66 @@ int run_plot_command(const PlotArgs& a) {
   const std::string header = first_line(episode_csv);
   const physics::ArmSpec& arm = setup.scene().learner();
   const std::string objective = learn::to_string(spec.objective.kind);
-  bool ok = true;
+  std::string curve_script, tracking_script, energy_script;
+  try {
+    std::ostringstream curve;
+    curve << "set terminal pngcairo size 900,500 noenhanced\n"
+          << "set output " << gp(dir + "/learning_curve.png") << "\n"
+          << "set datafile separator ','\n"
+          << "set title " << gp(spec.name + " (" + spec.algorithm + "): " + objective) << "\n"
+          << "set xlabel 'evaluation'\nset ylabel " << gp(objective) << "\nset grid\n"
+          << "set key outside right top\n"
+          << "plot " << gp(dir + "/evaluations.csv")
+          << " using 1:3 skip 1 with points pt 7 ps 0.4 "
+          << "lc rgb '#9999cc' title 'evaluated', '' using 1:12 skip 1 with lines lw 2 "
+          << "lc rgb '#cc3333' title 'best so far'\n";
+    curve_script = curve.str();
 
-  std::ostringstream curve;
-  curve << "set terminal pngcairo size 900,500 noenhanced\n"
-        << "set output '" << dir << "/learning_curve.png'\n"
-        << "set datafile separator ','\n"
-        << "set title '" << spec.name << " (" << spec.algorithm << "): " << objective << "'\n"
-        << "set xlabel 'evaluation'\nset ylabel '" << objective << "'\nset grid\n"
-        << "set key outside right top\n"
-        << "plot '" << dir << "/evaluations.csv' using 1:3 skip 1 with points pt 7 ps 0.4 "
-        << "lc rgb '#9999cc' title 'evaluated', '' using 1:12 skip 1 with lines lw 2 "
-        << "lc rgb '#cc3333' title 'best so far'\n";
-  ok = run_gnuplot(dir + "/learning_curve.gp", curve.str()) && ok;
+    std::ostringstream tracking;
+    tracking << "set terminal pngcairo noenhanced size 900," << 250 * arm.joints.size() << "\n"
+             << "set output " << gp(dir + "/best_tracking.png") << "\n"
+             << "set datafile separator ','\nset grid\nset xlabel 'time (s)'\n"
+             << "set multiplot layout " << arm.joints.size() << ",1 title 'best policy: "
+             << "joint targets and angles'\n";
+    for (const auto& joint : arm.joints) {
+      const std::string name = arm.name + "." + joint.name;
+      tracking << "set ylabel " << gp(joint.name + " (rad)") << "\n"
+               << "plot " << gp(episode_csv) << " using 1:"
+               << column_of(header, "q_target." + name)
+               << " skip 1 with lines lw 2 title 'target', '' using 1:"
+               << column_of(header, "q." + name) << " skip 1 with lines lw 1 title 'actual'\n";
+    }
+    tracking << "unset multiplot\n";
+    tracking_script = tracking.str();
 
-  std::ostringstream tracking;
-  tracking << "set terminal pngcairo noenhanced size 900," << 250 * arm.joints.size() << "\n"
-           << "set output '" << dir << "/best_tracking.png'\n"
-           << "set datafile separator ','\nset grid\nset xlabel 'time (s)'\n"
-           << "set multiplot layout " << arm.joints.size() << ",1 title 'best policy: "
-           << "joint targets and angles'\n";
-  for (const auto& joint : arm.joints) {
-    const std::string name = arm.name + "." + joint.name;
-    tracking << "set ylabel '" << joint.name << " (rad)'\n"
-             << "plot '" << episode_csv << "' using 1:" << column_of(header, "q_target." + name)
-             << " skip 1 with lines lw 2 title 'target', '' using 1:"
-             << column_of(header, "q." + name) << " skip 1 with lines lw 1 title 'actual'\n";
+    std::ostringstream energy;
+    energy << "set terminal pngcairo size 900,500 noenhanced\n"
+           << "set output " << gp(dir + "/best_energy.png") << "\n"
+           << "set datafile separator ','\nset grid\n"
+           << "set title 'best policy: elastic energy over the episode'\n"
+           << "set xlabel 'time (s)'\nset ylabel 'energy (J)'\n"
+           << "plot " << gp(episode_csv) << " using 1:" << column_of(header, "spring_energy")
+           << " skip 1 with lines title 'interaction spring', '' using 1:"
+           << column_of(header, "joint_spring_energy")
+           << " skip 1 with lines title 'joint virtual springs (0.5 kp e^2)'\n";
+    energy_script = energy.str();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "imp plot: cannot write a gnuplot script: " << e.what() << "\n";
+    return 2;
   }
-  tracking << "unset multiplot\n";
-  ok = run_gnuplot(dir + "/best_tracking.gp", tracking.str()) && ok;
 
-  std::ostringstream energy;
-  energy << "set terminal pngcairo size 900,500 noenhanced\n"
-         << "set output '" << dir << "/best_energy.png'\n"
-         << "set datafile separator ','\nset grid\n"
-         << "set title 'best policy: elastic energy over the episode'\n"
-         << "set xlabel 'time (s)'\nset ylabel 'energy (J)'\n"
-         << "plot '" << episode_csv << "' using 1:" << column_of(header, "spring_energy")
-         << " skip 1 with lines title 'interaction spring', '' using 1:"
-         << column_of(header, "joint_spring_energy")
-         << " skip 1 with lines title 'joint virtual springs (0.5 kp e^2)'\n";
-  ok = run_gnuplot(dir + "/best_energy.gp", energy.str()) && ok;
+  bool ok = true;
+  for (const auto& [gp_file, script] :
+       {std::pair{dir + "/learning_curve.gp", curve_script},
+        std::pair{dir + "/best_tracking.gp", tracking_script},
+        std::pair{dir + "/best_energy.gp", energy_script}}) {
+    const int rc = run_gnuplot(gp_file, script);
+    if (rc == ENOENT) {
+      std::cerr << "imp plot: gnuplot not found (deploy/setup.sh installs gnuplot-nox)\n";
+      return 1;
+    }
+    ok = rc == 0 && ok;
+  }
 
   if (!ok) {
     std::cerr << "imp plot: gnuplot failed (scripts are in " << dir << ")\n";

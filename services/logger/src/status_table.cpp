@@ -1,5 +1,7 @@
 #include "imp/logger/status_table.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -46,7 +48,48 @@ std::string general(double v) {
   return buf;
 }
 
+// Length of the UTF-8 sequence starting at `i` (2-4), 0 when it is not valid UTF-8.
+std::size_t utf8_length(const std::string& t, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(t[k]); };
+  const unsigned char c = byte(i);
+  std::size_t n = 0;
+  if (c >= 0xc2 && c <= 0xdf) n = 2;
+  else if (c >= 0xe0 && c <= 0xef) n = 3;
+  else if (c >= 0xf0 && c <= 0xf4) n = 4;
+  if (n == 0 || i + n > t.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((byte(i + k) & 0xc0) != 0x80) return 0;
+  }
+  // Overlong 3/4-byte forms, surrogates and code points above U+10FFFF.
+  if (n == 3 && ((c == 0xe0 && byte(i + 1) < 0xa0) || (c == 0xed && byte(i + 1) >= 0xa0))) return 0;
+  if (n == 4 && ((c == 0xf0 && byte(i + 1) < 0x90) || (c == 0xf4 && byte(i + 1) >= 0x90))) return 0;
+  return n;
+}
+
 }  // namespace
+
+std::string printable(const std::string& text, std::size_t max_bytes) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    std::size_t n = 1;
+    std::string piece;
+    if (c < 0x20 || c == 0x7f) {
+      piece = "?";
+    } else if (c < 0x80) {
+      piece = std::string(1, static_cast<char>(c));
+    } else if ((n = utf8_length(text, i)) != 0) {
+      piece = text.substr(i, n);
+    } else {
+      n = 1;
+      piece = "?";
+    }
+    if (out.size() + piece.size() > max_bytes) return out + "...";
+    out += piece;
+    i += n;
+  }
+  return out;
+}
 
 void StatusBoard::add(const imp::msg::ServiceStatus& s) {
   auto it = services_.find(s.service_id());
@@ -81,7 +124,8 @@ std::string format_services_table(const std::vector<imp::msg::ServiceStatus>& ro
   std::vector<Row> body;
   for (const auto& s : rows) {
     const double age = static_cast<double>(now_ns - s.time_ns()) * 1e-9;
-    body.push_back({s.kind(), s.service_id(), s.host(), std::to_string(s.pid()), s.state(),
+    body.push_back({printable(s.kind()), printable(s.service_id()), printable(s.host()),
+                    std::to_string(s.pid()), printable(s.state()),
                     std::to_string(s.slots()), std::to_string(s.in_flight()),
                     std::to_string(s.completed()), fixed(std::max(age, 0.0), 1)});
   }
@@ -92,13 +136,94 @@ std::string format_learners_table(const std::vector<imp::msg::LearnerProgress>& 
   if (rows.empty()) return "no learners\n";
   std::vector<Row> body;
   for (const auto& p : rows) {
-    body.push_back({p.learner_id(), p.experiment(), p.state(),
+    body.push_back({printable(p.learner_id()), printable(p.experiment()), printable(p.state()),
                     std::to_string(p.evaluations()) + "/" + std::to_string(p.budget()),
                     general(p.best_value()), fixed(p.evaluations_per_s(), 1),
                     std::to_string(p.workers())});
   }
   return table({"ID", "EXPERIMENT", "STATE", "EVALUATIONS/BUDGET", "BEST", "EVALS/S", "WORKERS"},
                body);
+}
+
+std::string format_ps_json(const std::vector<imp::msg::ServiceStatus>& services,
+                           const std::vector<imp::msg::LearnerProgress>& learners,
+                           std::int64_t now_ns, bool complete) {
+  using nlohmann::json;
+  const auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json out = {{"complete", complete}, {"services", json::array()}, {"learners", json::array()}};
+  for (const auto& s : services) {
+    const double age = std::max(static_cast<double>(now_ns - s.time_ns()) * 1e-9, 0.0);
+    out["services"].push_back({{"kind", printable(s.kind())},
+                               {"id", printable(s.service_id())},
+                               {"host", printable(s.host())},
+                               {"pid", s.pid()},
+                               {"state", printable(s.state())},
+                               {"slots", s.slots()},
+                               {"in_flight", s.in_flight()},
+                               {"completed", s.completed()},
+                               {"age_s", std::round(age * 1000) / 1000},
+                               {"build_id", printable(s.build_id())}});
+  }
+  for (const auto& p : learners) {
+    out["learners"].push_back({{"id", printable(p.learner_id())},
+                               {"experiment", printable(p.experiment())},
+                               {"state", printable(p.state())},
+                               {"evaluations", p.evaluations()},
+                               {"budget", p.budget()},
+                               {"best_value", finite_or_null(p.best_value())},
+                               {"evaluations_per_s", finite_or_null(p.evaluations_per_s())},
+                               {"workers", p.workers()}});
+  }
+  return out.dump() + "\n";
+}
+
+DiscoveryWait::DiscoveryWait(double quiet_s, double max_s) : quiet_s_(quiet_s), max_s_(max_s) {}
+
+void DiscoveryWait::participant_found(const std::string& participant, double t) {
+  if (endpoints_.emplace(participant, std::set<std::string>{}).second) changed(t);
+}
+
+void DiscoveryWait::participant_lost(const std::string& participant, double t) {
+  auto it = endpoints_.find(participant);
+  if (it == endpoints_.end()) return;
+  for (const auto& e : it->second) status_writers_.erase(e);
+  endpoints_.erase(it);
+  changed(t);
+}
+
+void DiscoveryWait::endpoint_found(const std::string& participant, const std::string& endpoint,
+                                   bool status_writer, double t) {
+  if (endpoints_[participant].insert(endpoint).second) changed(t);
+  if (status_writer && status_writers_.insert(endpoint).second) changed(t);
+}
+
+void DiscoveryWait::endpoint_lost(const std::string& participant, const std::string& endpoint,
+                                  double t) {
+  auto it = endpoints_.find(participant);
+  if (it != endpoints_.end() && it->second.erase(endpoint) > 0) changed(t);
+  if (status_writers_.erase(endpoint) > 0) changed(t);
+}
+
+void DiscoveryWait::status_heard(const std::string& sender, double t) {
+  if (senders_.insert(sender).second) changed(t);
+}
+
+DiscoveryWait::State DiscoveryWait::state(double t) const {
+  if (pending().empty() && t - last_change_ >= quiet_s_) return State::complete;
+  return t >= max_s_ ? State::timed_out : State::waiting;
+}
+
+std::string DiscoveryWait::pending() const {
+  std::size_t silent = 0;
+  for (const auto& [participant, endpoints] : endpoints_) silent += endpoints.empty() ? 1 : 0;
+  std::string why;
+  if (silent > 0) why = std::to_string(silent) + " participant(s) whose endpoints are not known yet";
+  if (senders_.size() < status_writers_.size()) {
+    if (!why.empty()) why += ", ";
+    why += std::to_string(status_writers_.size() - senders_.size()) +
+           " status writer(s) not heard from yet";
+  }
+  return why;
 }
 
 }  // namespace imp::logger

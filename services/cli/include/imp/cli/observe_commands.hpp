@@ -15,6 +15,10 @@ namespace imp::cli {
 struct ObserveDdsArgs {
   int domain = 0;
   std::string profile_file;  ///< empty: loopback only, or $IMP_DDS_PROFILE
+  // The DDS layer's network settings (imp/dds/participant.hpp); empty: their variables.
+  std::string interface;
+  std::string peers;
+  std::string discovery_server;
 };
 
 /// Adds --domain and --dds-profile to `cmd`.
@@ -43,12 +47,15 @@ int run_tail_command(const TailArgs& args);
 
 struct PsArgs {
   ObserveDdsArgs dds;
-  double wait_s = 1.5;  ///< how long to collect statuses
+  double wait_s = 10;   ///< upper bound on waiting for discovery to complete
+  double quiet_s = 1;   ///< complete after this long without a discovery event or new sender
   bool all = false;     ///< also services that stopped or went silent (> 2 s)
+  bool json = false;    ///< one JSON object instead of the tables
 };
 
 CLI::App* add_ps_command(CLI::App& app, PsArgs& args);
-/// Exit codes: 0 ok (also when nothing answered), 1 DDS failure, 2 bad input.
+/// Exit codes: 0 ok, 1 no services found (stderr says "no services") or a DDS failure,
+/// 2 bad input.
 int run_ps_command(const PsArgs& args);
 
 struct LogReadArgs {
