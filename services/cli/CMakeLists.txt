@@ -4,6 +4,7 @@ add_library(imp_cli
   src/plot_command.cpp
   src/tail_command.cpp
   src/ps_command.cpp
+  src/live_command.cpp
 )
 add_library(imp::cli ALIAS imp_cli)
 target_include_directories(imp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

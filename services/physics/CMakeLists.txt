@@ -25,3 +25,12 @@ imp_set_warnings(imp_physics_worker)
 add_executable(imp-physics src/main.cpp)
 target_link_libraries(imp-physics PRIVATE imp::physics_worker imp::dds imp::idl)
 imp_set_warnings(imp-physics)
+
+# The live role (imp-physics --role live, src/live_role.cpp; docs/arm-bridge.md): the learner
+# arm as an ArmDriver (live_arm, no DDS) under the arm bridge's logic and its DDS loop.
+add_library(imp_physics_live src/live_arm.cpp)
+add_library(imp::physics_live ALIAS imp_physics_live)
+target_link_libraries(imp_physics_live PUBLIC imp::physics imp::arm_bridge)
+imp_set_warnings(imp_physics_live)
+target_sources(imp-physics PRIVATE src/live_role.cpp)
+target_link_libraries(imp-physics PRIVATE imp::physics_live imp::arm_bridge_live)

@@ -12,3 +12,16 @@ add_library(imp::arm_bridge ALIAS imp_arm_bridge)
 target_include_directories(imp_arm_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imp_arm_bridge PUBLIC imp::arm_driver imp::common)
 imp_set_warnings(imp_arm_bridge)
+
+# The live contract's DDS glue, shared with imp-physics' live role (same topics, types, QoS).
+add_library(imp_arm_bridge_live src/live_node.cpp)
+add_library(imp::arm_bridge_live ALIAS imp_arm_bridge_live)
+target_link_libraries(imp_arm_bridge_live PUBLIC imp::arm_bridge imp::dds imp::idl)
+imp_set_warnings(imp_arm_bridge_live)
+
+# imp-arm-bridge: the servos through imp::dynamixel (present when that layer is built).
+if(TARGET imp_dynamixel)
+  add_executable(imp-arm-bridge src/main.cpp)
+  target_link_libraries(imp-arm-bridge PRIVATE imp::arm_bridge_live imp::dynamixel)
+  imp_set_warnings(imp-arm-bridge)
+endif()

@@ -1,6 +1,7 @@
-// imp: the user's command. Subcommands: episode, learn, plot, ps, tail, log-read.
+// imp: the user's command. Subcommands: episode, learn, plot, ps, tail, log-read, live.
 #include "imp/cli/episode_command.hpp"
 #include "imp/cli/learn_command.hpp"
+#include "imp/cli/live_command.hpp"
 #include "imp/cli/observe_commands.hpp"
 
 #include <CLI/CLI.hpp>
@@ -22,6 +23,8 @@ int main(int argc, char** argv) {
   CLI::App* ps_cmd = imp::cli::add_ps_command(app, ps);
   imp::cli::LogReadArgs log_read;
   CLI::App* log_read_cmd = imp::cli::add_log_read_command(app, log_read);
+  imp::cli::LiveArgs live;
+  CLI::App* live_cmd = imp::cli::add_live_command(app, live);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -35,5 +38,6 @@ int main(int argc, char** argv) {
   if (tail_cmd->parsed()) return imp::cli::run_tail_command(tail);
   if (ps_cmd->parsed()) return imp::cli::run_ps_command(ps);
   if (log_read_cmd->parsed()) return imp::cli::run_log_read_command(log_read);
+  if (live_cmd->parsed()) return imp::cli::run_live_command(live);
   return 2;
 }

@@ -8,6 +8,7 @@
 #include "imp/dds/topics.hpp"
 #include "imp/generator/trajectory_message.hpp"
 #include "imp/physics/episode_worker.hpp"
+#include "imp/physics/live_role.hpp"
 
 #include <CLI/CLI.hpp>
 #include <imp/msg/impPubSubTypes.h>
@@ -101,6 +102,7 @@ msg::EpisodeResult to_message(const physics::WorkResult& r, const std::string& w
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (imp::physics::is_live_role(argc, argv)) return imp::physics::run_live_role(argc, argv);
   CLI::App app{"imp-physics: episode worker (Bullet arm) serving imp/episode/request"};
   imp::dds::ServiceOptions options;
   imp::dds::add_service_options(app, options);

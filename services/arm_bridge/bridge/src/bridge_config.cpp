@@ -51,7 +51,9 @@ BridgeConfig parse_bridge_config(const config::Node& n) {
   if (c.arm_id.empty() || c.arm_id.size() > 63) n.at("arm_id").fail("1 to 63 characters");
 
   const config::Node serial = n.at("serial");
-  serial.expect_keys({"device", "baud"});
+  serial.expect_keys({"device", "baud", "latency_timer_ms", "return_delay_us"});
+  c.latency_timer_ms = serial.number_in_or("latency_timer_ms", 0.0, 100.0, c.latency_timer_ms);
+  c.return_delay_us = static_cast<int>(serial.integer_in_or("return_delay_us", -1, 508, -1));
   c.device = serial.string("device");
   if (c.device.empty()) serial.at("device").fail("a device path, e.g. /dev/ttyUSB0");
   const long long baud = serial.integer_in("baud", 9600, 4500000);

@@ -27,6 +27,8 @@ struct BridgeConfig {
   std::string arm_id = "arm";
   std::string device;                // serial port, e.g. /dev/ttyUSB0
   int baud = 1000000;
+  double latency_timer_ms = 16.0;    // the USB adapter's latency timer the read timeouts allow for
+  int return_delay_us = -1;          // Return Delay Time to write (0..508 us); -1 leaves it
   DriveMode mode = DriveMode::servo_pd;
   double control_rate_hz = 100.0;
   double torque_constant = 1.78;     // N m/A at the output shaft (XM430-W350: 4.1 N m / 2.3 A)

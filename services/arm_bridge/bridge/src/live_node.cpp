@@ -1,0 +1,164 @@
+#include "imp/arm_bridge/live_node.hpp"
+
+#include "imp/arm_bridge/fixed_rate_loop.hpp"
+#include "imp/dds/endpoints.hpp"
+#include "imp/dds/topics.hpp"
+
+#include <imp/msg/livePubSubTypes.h>
+
+#include <chrono>
+
+namespace imp::arm_bridge {
+namespace {
+
+using StateWriter = dds::Writer<msg::ArmStatePubSubType, msg::ArmState>;
+using StatusWriter = dds::Writer<msg::ArmStatusPubSubType, msg::ArmStatus>;
+using CommandReader = dds::Reader<msg::ImpedanceCommandPubSubType, msg::ImpedanceCommand>;
+using SetpointReader = dds::Reader<msg::SetpointPubSubType, msg::Setpoint>;
+using EStopReader = dds::Reader<msg::EStopPubSubType, msg::EStop>;
+
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+const char* mode_name(DriveMode m) { return m == DriveMode::servo_pd ? "servo_pd" : "host_torque"; }
+
+ImpedanceCommand from_message(const msg::ImpedanceCommand& m) {
+  ImpedanceCommand c;
+  c.commander_id = m.commander_id().to_string();
+  c.sequence = m.sequence_number();
+  c.time_ns = m.time_ns();
+  c.request = static_cast<Request>(m.request());  // out-of-range values are rejected as invalid
+  c.kp = m.kp();
+  c.kd = m.kd();
+  c.torque_limit = m.torque_limit();
+  c.q_target = m.q_target();
+  c.qd_target = m.qd_target();
+  c.reference_period = m.reference_period();
+  c.q_reference = m.q_reference();
+  return c;
+}
+
+msg::ArmState to_message(const StateSample& s, const BridgeConfig& cfg) {
+  msg::ArmState m;
+  m.arm_id(cfg.arm_id);
+  m.sequence_number(s.sequence);
+  m.time_ns(wall_ns());
+  m.cycle(s.cycle);
+  m.mode(cfg.mode == DriveMode::servo_pd ? 0 : 1);
+  m.lifecycle(static_cast<std::uint8_t>(s.lifecycle));
+  m.torque_enabled(s.torque_enabled);
+  m.q(s.q);
+  m.qd(s.qd);
+  m.effort(s.effort);
+  m.q_target(s.q_target);
+  m.fault_flags(s.fault_flags);
+  return m;
+}
+
+msg::ArmStatus to_message(const StatusReport& s, const BridgeConfig& cfg, const std::string& id) {
+  msg::ArmStatus m;
+  m.arm_id(cfg.arm_id);
+  m.service_id(id);
+  m.state(to_string(s.lifecycle));
+  m.mode(mode_name(cfg.mode));
+  std::vector<eprosima::fastrtps::fixed_string<64>> faults;
+  for (const auto& f : s.faults) faults.emplace_back(f.substr(0, 64));
+  m.faults(faults);
+  m.last_error(s.last_error.substr(0, 255));
+  m.estop_operator(s.estop_operator.substr(0, 63));
+  m.time_ns(wall_ns());
+  m.control_rate_hz(cfg.control_rate_hz);
+  m.ramp_progress(s.ramp_progress);
+  m.cycles(s.counters.cycles);
+  m.overruns(s.counters.overruns);
+  m.read_failures(s.counters.read_failures);
+  m.commands_accepted(s.counters.commands_accepted);
+  m.commands_unknown(s.counters.commands_unknown);
+  m.commands_stale(s.counters.commands_stale);
+  m.commands_invalid(s.counters.commands_invalid);
+  m.watchdog_holds(s.counters.watchdog_holds);
+  m.clamps(s.counters.clamps);
+  return m;
+}
+
+}  // namespace
+
+LiveRunResult run_live(dds::ServiceRuntime& rt, ArmBridge& bridge, const std::atomic<bool>& stop,
+                       const LiveRunOptions& options) {
+  const BridgeConfig& cfg = bridge.config();
+  StateWriter state(rt.node(), dds::topic::arm_state, dds::TopicKind::sample);
+  StatusWriter status(rt.node(), dds::topic::arm_status, dds::TopicKind::state);
+  CommandReader commands(rt.node(), dds::topic::arm_command, dds::TopicKind::command);
+  SetpointReader setpoints(rt.node(), dds::topic::arm_setpoint, dds::TopicKind::command);
+  EStopReader estops(rt.node(), dds::topic::arm_estop, dds::TopicKind::state);
+
+  FixedRateLoop loop(cfg.control_rate_hz);
+  Lifecycle last_lifecycle = bridge.lifecycle();
+  std::string last_error = bridge.status().last_error;
+  double next_status_s = 0.0, next_service_s = 0.0;
+  LiveRunResult result;
+  auto publish_status = [&] { status.write(to_message(bridge.status(), cfg, rt.id())); };
+  publish_status();
+
+  while (!stop.load() && (options.max_cycles == 0 || result.cycles < options.max_cycles)) {
+    const double now = loop.now_s();
+    // E-stops first: an e-stop and a command in the same cycle leave the arm stopped.
+    for (const msg::EStop& e : estops.take()) {
+      if (e.arm_id().to_string() != cfg.arm_id && e.arm_id().to_string() != "*") continue;
+      if (e.engage()) {
+        rt.log().warn("e-stop engaged by '{}': {}", e.operator_id().to_string(), e.reason().to_string());
+      } else {
+        rt.log().info("e-stop released by '{}'", e.operator_id().to_string());
+      }
+      bridge.estop({e.operator_id().to_string(), e.engage(), e.reason().to_string()});
+    }
+    for (const msg::ImpedanceCommand& c : commands.take()) {
+      if (c.arm_id().to_string() == cfg.arm_id) bridge.command(from_message(c), now);
+    }
+    for (const msg::Setpoint& s : setpoints.take()) {
+      if (s.arm_id().to_string() != cfg.arm_id) continue;
+      bridge.setpoint({s.commander_id().to_string(), s.sequence_number(), s.time_ns(), s.q(), s.qd()},
+                      now);
+    }
+    const StateSample& sample = bridge.cycle(now);
+    state.write(to_message(sample, cfg));
+    if (options.after_cycle) options.after_cycle(sample);
+    ++result.cycles;
+
+    const StatusReport report = bridge.status();
+    if (report.lifecycle != last_lifecycle || report.last_error != last_error) {
+      if (report.lifecycle != last_lifecycle) {
+        rt.log().info("arm {}: {} -> {}{}", cfg.arm_id, to_string(last_lifecycle),
+                      to_string(report.lifecycle),
+                      report.last_error.empty() ? "" : " (" + report.last_error + ")");
+      } else if (!report.last_error.empty()) {
+        rt.log().warn("arm {}: {}", cfg.arm_id, report.last_error);
+      }
+      last_lifecycle = report.lifecycle;
+      last_error = report.last_error;
+      publish_status();
+      next_status_s = now + options.status_period_s;
+    } else if (now >= next_status_s) {
+      publish_status();
+      next_status_s = now + options.status_period_s;
+    }
+    if (now >= next_service_s) {  // imp/service/status: the heartbeat every service keeps
+      rt.publish_status(report.lifecycle == Lifecycle::active ? "busy" : "idle");
+      next_service_s = now + 0.5;
+    }
+    bridge.add_overruns(loop.wait_next());
+  }
+  if (stop.load()) {
+    bridge.stop("stopped by SIGINT/SIGTERM: torque off");
+    rt.log().info("arm {}: stopped, torque off", cfg.arm_id);
+  }
+  publish_status();
+  status.wait_acknowledged(std::chrono::milliseconds(300));
+  result.overruns = loop.overruns();
+  return result;
+}
+
+}  // namespace imp::arm_bridge

@@ -1,0 +1,77 @@
+// imp-arm-bridge: ROBOTIS X-series servos (DYNAMIXEL Protocol 2.0 on a serial port) behind the
+// live contract (idl/live.idl). Thin glue: the configuration file, a DynamixelArm, the
+// ArmBridge logic and the shared DDS loop (live_node). docs/arm-bridge.md has the whole story.
+#include "imp/arm_bridge/arm_bridge.hpp"
+#include "imp/arm_bridge/bridge_config.hpp"
+#include "imp/arm_bridge/live_node.hpp"
+#include "imp/dds/service_runtime.hpp"
+#include "imp/dynamixel/dynamixel_arm.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <memory>
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "imp-arm-bridge: drives DYNAMIXEL X-series servos (servo_pd or host_torque impedance) and "
+      "speaks imp/arm/state, command, setpoint, estop and status. Torque stays off until an "
+      "allowed commander sends an ImpedanceCommand with request = activate."};
+  imp::dds::ServiceOptions options;
+  imp::dds::add_service_options(app, options);
+  std::string arm_config, device;
+  std::uint64_t max_cycles = 0;
+  app.add_option("--arm-config", arm_config, "The bridge's JSON configuration (docs/arm-bridge.md)")
+      ->required();
+  app.add_option("--device", device, "Serial device, overriding serial.device (e.g. the emulator's pty)");
+  app.add_option("--cycles", max_cycles, "Stop after this many control cycles (0: run until stopped)");
+  if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
+
+  imp::arm_bridge::BridgeConfig cfg;
+  try {
+    cfg = imp::arm_bridge::load_bridge_config(arm_config);
+  } catch (const imp::config::ConfigError& e) {
+    std::cerr << "imp-arm-bridge: " << e.what() << "\n";
+    return 2;
+  }
+  if (!device.empty()) cfg.device = device;
+
+  try {
+    imp::dds::ServiceRuntime rt("arm-bridge", options);
+    imp::dynamixel::DynamixelArmConfig dc;
+    dc.device = cfg.device;
+    dc.baud = cfg.baud;
+    dc.latency_timer_ms = cfg.latency_timer_ms;
+    dc.return_delay_us = cfg.return_delay_us;
+    dc.ids.clear();
+    for (const auto& j : cfg.joints) dc.ids.push_back(static_cast<std::uint8_t>(j.servo_id));
+    std::unique_ptr<imp::dynamixel::DynamixelArm> arm;
+    try {
+      arm = std::make_unique<imp::dynamixel::DynamixelArm>(dc);
+    } catch (const std::exception& e) {
+      rt.log().error("cannot open the servos: {}", e.what());
+      return 1;
+    }
+    imp::arm_bridge::ArmBridge bridge(cfg, *arm);
+    const std::string err = bridge.configure();
+    if (!err.empty()) {
+      rt.log().error("configuring the servos on {} failed: {}", cfg.device, err);
+      return 1;
+    }
+    rt.log().info("arm {}: {} servos on {} at {} bit/s, {} at {} Hz; inactive (torque off) until "
+                  "activated", cfg.arm_id, cfg.joints.size(), cfg.device, cfg.baud,
+                  cfg.mode == imp::arm_bridge::DriveMode::servo_pd ? "servo_pd" : "host_torque",
+                  cfg.control_rate_hz);
+    imp::arm_bridge::LiveRunOptions run;
+    run.max_cycles = max_cycles;
+    const auto result = imp::arm_bridge::run_live(rt, bridge, *rt.stop_flag(), run);
+    rt.log().info("arm {}: {} cycles, {} overruns", cfg.arm_id, result.cycles, result.overruns);
+    return 0;
+  } catch (const imp::config::ConfigError& e) {
+    std::cerr << "imp-arm-bridge: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "imp-arm-bridge: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,40 @@
+#pragma once
+// The emulator on a real pseudo-terminal, in this process (its own thread), for the bridge's
+// integration tests: the bridge's side uses the real serial port and codec (DynamixelArm).
+
+#include "imp/arm_bridge/bridge_config.hpp"
+#include "imp/arm_emulator/emulator_server.hpp"
+#include "imp/physics/scene_file.hpp"
+
+#include <memory>
+#include <string>
+
+namespace imp::arm_bridge::testing {
+
+inline std::string source_file(const std::string& relative) {
+  return std::string(IMP_SOURCE_DIR) + "/" + relative;
+}
+
+/// The OpenMANIPULATOR-X configuration of the bridge (ids 1..3, servo_pd unless changed).
+inline BridgeConfig omx_config(DriveMode mode = DriveMode::servo_pd) {
+  BridgeConfig c = load_bridge_config(source_file("services/arm_bridge/bridge/config/openmanipulator-x.json"));
+  c.mode = mode;
+  // This machine is shared and loaded: a longer Bus Watchdog so that a stalled cycle of the test
+  // process cannot trip it (the tests of the watchdog itself set their own).
+  c.bus_watchdog_s = 0.5;
+  return c;
+}
+
+inline std::unique_ptr<arm_emulator::EmulatorServer> start_emulator(arm_emulator::Faults faults = {}) {
+  arm_emulator::EmulatorConfig ec;
+  ec.scene = physics::load_scene(source_file("deploy/scenes/openmanipulator-x.json"));
+  ec.ids = {1, 2, 3};
+  ec.baud = 1000000;
+  ec.return_delay_us = 0;
+  ec.faults = faults;
+  auto server = std::make_unique<arm_emulator::EmulatorServer>(ec);
+  server->start();
+  return server;
+}
+
+}  // namespace imp::arm_bridge::testing
