@@ -294,7 +294,9 @@ class Problem:
         return kp, kd
 
     # Energy transferred over the episode: the linear model, integrated like the runner does.
-    def episode_energy(self, kp, kd, substeps=None):
+    def episode_energy(self, kp, kd, substeps=None, steady=False):
+        """steady: run ten episodes' worth of steps and return the mean power over the last nine
+        (the discrete model's steady state, without the transient)."""
         arm, n = self.arm, self.arm.n
         sub = substeps or self.substeps
         dt = self.T / sub
@@ -308,7 +310,10 @@ class Problem:
         Jx, Jz = self.J
         w, a, ph = self.w, self.a, self.phase
         energy = 0.0
-        for k_ in range(self.steps):
+        total_steps = 10 * self.steps if steady else self.steps
+        for k_ in range(total_steps):
+            if steady and k_ == self.steps:
+                energy = 0.0
             t0, t1 = k_ * self.T, (k_ + 1) * self.T
             p0, p1 = a * math.cos(w * t0 + ph), a * math.cos(w * t1 + ph)
             v0, v1 = -a * w * math.sin(w * t0 + ph), -a * w * math.sin(w * t1 + ph)
@@ -339,6 +344,8 @@ class Problem:
                     fm = kb * (px - xm) + cb * (pv - vm) - Fx
                     vm += dt * fm / mb
                     xm += dt * vm
+        if steady:
+            return energy / (9 * self.steps * self.T)
         return energy
 
 
@@ -389,6 +396,10 @@ def main():
     ap.add_argument("--discrete", action="store_true",
                     help="also optimise the energy transferred of the discrete episode")
     ap.add_argument("--substeps", default="", help="extra substep counts for --discrete, e.g. 16,64")
+    ap.add_argument("--steady", action="store_true",
+                    help="with --discrete: also the discrete model's steady-state optimum (mean "
+                         "power after the transient), which separates the time step's effect "
+                         "from the finite episode's")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     args = ap.parse_args()
     try:
@@ -408,8 +419,11 @@ def main():
             subs = [pb.substeps] + [int(s) for s in args.substeps.split(",") if s]
             for s in subs:
                 dkp, dkd, e = maximise(lambda a, b: pb.episode_energy(a, b, s), kp, kd)
-                out["discrete"].append({"substeps": s, "dt": pb.T / s, "kp": dkp, "kd": dkd,
-                                        "energy": e})
+                row = {"substeps": s, "dt": pb.T / s, "kp": dkp, "kd": dkd, "energy": e}
+                if args.steady:
+                    skp, skd, sp = maximise(lambda a, b: pb.episode_energy(a, b, s, True), kp, kd)
+                    row["steady"] = {"kp": skp, "kd": skd, "mean_power": sp}
+                out["discrete"].append(row)
     except (ModelError, KeyError, TypeError, ValueError) as e:
         print(f"impedance_match: {e}", file=sys.stderr)
         return 2
@@ -429,6 +443,10 @@ def main():
     for d in out.get("discrete", []):
         print(f"discrete episode, {d['substeps']:>3} substeps (dt {d['dt']:.4g} s): kp {d['kp']:.6g}"
               f"  kd {d['kd']:.6g}  energy {d['energy']:.6g} J")
+        if "steady" in d:
+            st = d["steady"]
+            print(f"  steady state of the discrete model, {d['substeps']:>3} substeps: kp {st['kp']:.6g}"
+                  f"  kd {st['kd']:.6g}  mean power {st['mean_power']:.6g} W")
     return 0
 
 
