@@ -45,6 +45,8 @@ ArmBridge::ArmBridge(BridgeConfig config, ArmDriver& driver)
   want_qd_.assign(n_, 0.0);
   applied_kp_.assign(n_, 0.0);
   applied_kd_.assign(n_, 0.0);
+  effective_kp_.assign(n_, 0.0);
+  effective_kd_.assign(n_, 0.0);
   applied_q_.assign(n_, 0.0);
   hold_q_.assign(n_, 0.0);
   sample_.q.assign(n_, 0.0);
@@ -185,8 +187,10 @@ void ArmBridge::activate(double now_s, const ArmReading& r) {
   std::vector<JointGoal> goals(n_);
   for (std::size_t j = 0; j < n_; ++j) {
     applied_q_[j] = r.joints[j].position_rad;
-    applied_kp_[j] = 0.0;
-    applied_kd_[j] = 0.0;
+    // The ramp starts from the safe gains: with the target at the measured angle they exert no
+    // torque at first, yet hold the arm against gravity while the commanded gains ramp in.
+    applied_kp_[j] = std::min(config_.safe_kp, config_.joints[j].kp_max);
+    applied_kd_[j] = std::min(config_.safe_kd, config_.joints[j].kd_max);
     goals[j].position_rad = applied_q_[j];
   }
   if (!have_target_) want_q_ = applied_q_;  // no target yet: hold where it is
@@ -271,11 +275,16 @@ void ArmBridge::control(double now_s, double dt, const ArmReading& r) {
     const double qd_goal = std::clamp(goal_qd[j], -jc.velocity_limit, jc.velocity_limit);
     clamped |= qd_goal != goal_qd[j];
 
+    // Activation ramp: from the safe gains (or the commanded ones, if lower) to the commanded.
+    const double kp_from = std::min(config_.safe_kp, applied_kp_[j]);
+    const double kd_from = std::min(config_.safe_kd, applied_kd_[j]);
+    effective_kp_[j] = kp_from + ramp_ * (applied_kp_[j] - kp_from);
+    effective_kd_[j] = kd_from + ramp_ * (applied_kd_[j] - kd_from);
     JointCommand jcmd;
     jcmd.q = applied_q_[j];
     jcmd.qd = qd_goal;
-    jcmd.kp = ramp_ * applied_kp_[j];
-    jcmd.kd = ramp_ * applied_kd_[j];
+    jcmd.kp = effective_kp_[j];
+    jcmd.kd = effective_kd_[j];
     jcmd.torque_limit = goal_tau[j];
     const JointOutput out =
         config_.mode == DriveMode::host_torque

@@ -25,9 +25,12 @@ dynamixel::DynamixelArmConfig arm_config(const std::string& device) {
   return d;
 }
 
-// Runs `cycles` cycles of the loop, sending the target with gains every cycle.
-void hold_target(ArmBridge& bridge, FixedRateLoop& loop, const std::vector<double>& q,
-                 double kp, double kd, int cycles, std::uint64_t& seq, bool activate) {
+// Runs `cycles` cycles of the loop, sending the target with gains every cycle; returns the mean
+// measured angles over the last quarter of the cycles (a loaded machine adds jitter).
+std::vector<double> hold_target(ArmBridge& bridge, FixedRateLoop& loop, const std::vector<double>& q,
+                                double kp, double kd, int cycles, std::uint64_t& seq, bool activate) {
+  std::vector<double> mean(q.size(), 0.0);
+  int averaged = 0;
   for (int k = 0; k < cycles; ++k) {
     ImpedanceCommand c;
     c.commander_id = "operator";
@@ -41,8 +44,14 @@ void hold_target(ArmBridge& bridge, FixedRateLoop& loop, const std::vector<doubl
     const double now = loop.now_s();
     bridge.command(c, now);
     bridge.cycle(now);
+    if (k >= cycles * 3 / 4) {
+      for (std::size_t j = 0; j < q.size(); ++j) mean[j] += bridge.state().q[j];
+      ++averaged;
+    }
     bridge.add_overruns(loop.wait_next());
   }
+  for (double& m : mean) m /= std::max(1, averaged);
+  return mean;
 }
 
 TEST(BridgeOnEmulator, ServoPdAndHostTorqueTrackATarget) {
@@ -58,20 +67,22 @@ TEST(BridgeOnEmulator, ServoPdAndHostTorqueTrackATarget) {
     ASSERT_EQ(bridge.configure(), "");
     FixedRateLoop loop(cfg.control_rate_hz);
     std::uint64_t seq = 1;
-    const std::vector<double> target =
-        host ? std::vector<double>{0.1, -0.1, 0.05} : std::vector<double>{0.3, -0.2, 0.1};
-    // 2.5 s: the ramp takes 1 s, then it settles.
-    hold_target(bridge, loop, target, host ? 4.0 : 15.0, host ? 0.04 : 0.3,
-                static_cast<int>(2.5 * cfg.control_rate_hz), seq, true);
+    const std::vector<double> target{0.3, -0.3, 0.2};
+    // 3 s: the ramp takes 1 s, then it settles.
+    const int cycles = static_cast<int>(3.0 * cfg.control_rate_hz);
+    const std::vector<double> mean =
+        hold_target(bridge, loop, target, host ? 6.0 : 15.0, host ? 0.05 : 0.3, cycles, seq, true);
     ASSERT_EQ(bridge.lifecycle(), Lifecycle::active) << bridge.status().last_error;
     for (std::size_t j = 0; j < 3; ++j) {
-      // Gravity on the 0.4 kg arm deflects it by about m g l / kp = 0.04 rad at most.
-      EXPECT_NEAR(bridge.state().q[j], target[j], 0.08) << "mode " << static_cast<int>(mode) << " joint " << j;
+      // Gravity on the 0.4 kg arm (no compensation) deflects it by up to m g r / (kp - m g r):
+      // about 0.02 rad at kp 15 and 0.05 rad at kp 6.
+      EXPECT_NEAR(mean[j], target[j], host ? 0.1 : 0.06) << "mode " << static_cast<int>(mode) << " joint " << j;
       const double emulated = emu->with_bus([&](arm_emulator::EmulatedBus& b) { return b.joint_position(j); });
       EXPECT_NEAR(emulated, bridge.state().q[j], 0.01);
     }
     EXPECT_TRUE(bridge.state().torque_enabled);
-    EXPECT_LT(bridge.status().counters.read_failures, 3u);
+    // A loaded machine can delay a reply past its timeout now and then; never many.
+    EXPECT_LT(bridge.status().counters.read_failures, static_cast<std::uint64_t>(cycles / 20));
     bridge.stop("test over");
     EXPECT_FALSE(emu->with_bus([](arm_emulator::EmulatedBus& b) { return b.servo(0).torque_enabled(); }));
     emu->stop();

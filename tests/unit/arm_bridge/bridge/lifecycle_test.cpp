@@ -81,9 +81,10 @@ TEST(BridgeLifecycle, ActivationRampsFromThePresentPostureWithoutAJump) {
 
     // Afterwards (arm still at its posture) targets move by at most v_max dt per cycle and the
     // applied gains grow gradually (rate limit x ramp).
-    // The effective gain is the rate-limited gain times the ramp (0 -> 1 over 0.5 s), so per
-    // cycle it grows by at most rate dt + kp dt / ramp time.
-    double last_q0 = bridge.state().q_target[0], last_kp = 0.0;
+    // The effective gain goes from the safe gain to the rate-limited one as the ramp goes from 0
+    // to 1 over 0.5 s, so per cycle it grows by at most rate dt + kp dt / ramp time.
+    double last_q0 = bridge.state().q_target[0], last_kp = bridge.effective_kp()[0];
+    EXPECT_DOUBLE_EQ(last_kp, 2.0);  // the safe gain: with the target at the posture, no torque
     double last_applied = bridge.applied_kp()[0];
     EXPECT_LE(std::abs(last_q0 - 0.3), 1.0 * kDt + 1e-12);
     for (int k = 2; k < 200; ++k) {
@@ -92,7 +93,7 @@ TEST(BridgeLifecycle, ActivationRampsFromThePresentPostureWithoutAJump) {
       const double q0 = bridge.state().q_target[0];
       EXPECT_LE(std::abs(q0 - last_q0), 1.0 * kDt + 1e-12) << "cycle " << k;
       EXPECT_LE(bridge.applied_kp()[0] - last_applied, 10.0 * kDt + 1e-9) << "cycle " << k;
-      const double kp = bridge.applied_kp()[0] * bridge.ramp_progress();
+      const double kp = bridge.effective_kp()[0];
       EXPECT_LE(kp - last_kp, 10.0 * kDt + 40.0 * kDt / 0.5 + 1e-9) << "cycle " << k;
       EXPECT_GE(kp, last_kp - 1e-12);
       last_q0 = q0;
@@ -101,11 +102,13 @@ TEST(BridgeLifecycle, ActivationRampsFromThePresentPostureWithoutAJump) {
     }
     EXPECT_NEAR(bridge.state().q_target[0], -0.8, 1e-9);
     EXPECT_DOUBLE_EQ(bridge.ramp_progress(), 1.0);
-    // The first torque after activation is small: the effort ramps instead of jumping.
+    // The first torque after activation is small: the effort ramps instead of jumping (safe
+    // gain 2 N m/rad on a 0.01 rad step of the target).
     if (mode == DriveMode::host_torque) {
       EXPECT_LT(std::abs(arm.writes[1][0].current_a), 0.05);
     } else {
-      EXPECT_LT(arm.writes[1][0].position_p_tbl, 10);
+      const ServoGainScale scale = servo_gain_scale(2.0);
+      EXPECT_LE(arm.writes[1][0].position_p_tbl, gain_to_tbl(2.0 + 10.0 * kDt, scale.kp_per_p_tbl));
     }
   }
 }

@@ -84,6 +84,7 @@ TEST(BridgeLimits, ATooFastJointIsBrakedNotDriven) {
   FakeArm arm(2);
   BridgeConfig cfg = two_joint_config();
   cfg.activation_ramp_s = 0;
+  cfg.safe_kd = 0;  // no damping that would brake it anyway: only the velocity rule acts
   ArmBridge bridge(cfg, arm);
   double t = 0;
   std::uint64_t seq = 1;
@@ -139,7 +140,7 @@ TEST(BridgeLimits, KpAndKdChangeNoFasterThanTheirRateLimit) {
     kd = bridge.applied_kd()[0];
     if (up && kp < 40 - 1e-9) ++cycles_to_top;
   }
-  EXPECT_NEAR(cycles_to_top, 400, 2);  // 40 N m/rad at 10 N m/rad/s
+  EXPECT_NEAR(cycles_to_top, 380, 2);  // from the safe 2 to 40 N m/rad at 10 N m/rad/s
   EXPECT_NEAR(kp, 0.0, 1e-9);
 }
 

@@ -116,8 +116,9 @@ TEST_F(BridgeProcess, TorqueIsOffUntilActivatedThenKill9LeavesTheBusWatchdogToSt
   std::this_thread::sleep_for(1500ms);  // configured, reading, no command yet
   EXPECT_TRUE(all_torque(false));
   ASSERT_TRUE(command_until([&] { return all_torque(true); }, 15s)) << "the bridge never activated";
-  // Keep it commanded for a while (ramp), then kill it without any chance to clean up.
-  command_until([] { return false; }, 500ms);
+  // Keep it commanded until the gains have ramped up (1 s) and it holds its target, then kill it
+  // without any chance to clean up.
+  command_until([] { return false; }, 2500ms);
   EXPECT_TRUE(all_torque(true));
   bridge_->signal(SIGKILL);
   const auto killed = Clock::now();
@@ -135,11 +136,18 @@ TEST_F(BridgeProcess, TorqueIsOffUntilActivatedThenKill9LeavesTheBusWatchdogToSt
   std::cout << "[ measured ] kill -9 to Bus Watchdog trip: " << trip_ms
             << " ms (Bus Watchdog 300 ms here)" << std::endl;
   RecordProperty("kill_to_watchdog_ms", std::to_string(trip_ms));
-  // Tripped servos stop: after a moment the joints barely move.
-  std::this_thread::sleep_for(300ms);
+  // Tripped servos stop where they are (Goal Position = Present Position, goals read-only).
+  auto positions = [&] {
+    return emu_->with_bus([](arm_emulator::EmulatedBus& b) {
+      return std::vector<double>{b.joint_position(0), b.joint_position(1), b.joint_position(2)};
+    });
+  };
+  const std::vector<double> at_trip = positions();
+  std::this_thread::sleep_for(500ms);
+  const std::vector<double> later = positions();
   for (std::size_t j = 0; j < 3; ++j) {
-    const double v = emu_->with_bus([&](arm_emulator::EmulatedBus& b) { return b.joint_velocity(j); });
-    EXPECT_LT(std::abs(v), 0.05) << "joint " << j;
+    EXPECT_NEAR(later[j], at_trip[j], 0.05) << "joint " << j;
+    EXPECT_TRUE(emu_->with_bus([&](arm_emulator::EmulatedBus& b) { return b.servo(j).watchdog_tripped(); }));
   }
 }
 

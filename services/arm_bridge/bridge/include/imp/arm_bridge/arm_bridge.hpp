@@ -47,9 +47,12 @@ class ArmBridge {
   const StateSample& state() const { return sample_; }
   StatusReport status() const;
   const BridgeConfig& config() const { return config_; }
-  /// The gains applied in the last cycle (after rate limit and ramp), N m/rad and N m s/rad.
+  /// The gains after clamp and rate limit, N m/rad and N m s/rad ...
   const std::vector<double>& applied_kp() const { return applied_kp_; }
   const std::vector<double>& applied_kd() const { return applied_kd_; }
+  /// ... and what the controller used in the last cycle (after the activation ramp).
+  const std::vector<double>& effective_kp() const { return effective_kp_; }
+  const std::vector<double>& effective_kd() const { return effective_kd_; }
   double ramp_progress() const { return ramp_; }
 
  private:
@@ -83,7 +86,7 @@ class ArmBridge {
   std::map<std::string, std::uint64_t> last_sequence_;
 
   // What the controller applies (rate-limited, ramped, limited).
-  std::vector<double> applied_kp_, applied_kd_, applied_q_;
+  std::vector<double> applied_kp_, applied_kd_, effective_kp_, effective_kd_, applied_q_;
   double activated_s_ = 0.0, ramp_ = 0.0, last_cycle_s_ = -1.0;
   bool holding_ = false;
   std::vector<double> hold_q_;

@@ -39,7 +39,7 @@ struct BridgeConfig {
   double safe_torque_limit = 1.0;    // N m
   double kp_rate = 20.0;             // N m/rad per s: how fast kp may change
   double kd_rate = 1.0;              // N m s/rad per s
-  double activation_ramp_s = 1.0;    // s over which the gains scale from 0 to 1 on activation
+  double activation_ramp_s = 1.0;    // s over which the gains go from the safe to the commanded
   double hold_after_s = 0.1;         // no valid command for this long: hold with safe gains
   double torque_off_after_s = 1.0;   // and for this long: torque off (back to inactive)
   double bus_watchdog_s = 0.1;       // the servos' Bus Watchdog (0.02..2.54 s, 0 = off)
