@@ -36,3 +36,13 @@ if(TARGET imp_arm_emulator AND TARGET imp-arm-bridge)
   gtest_discover_tests(arm_bridge_live_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES TIMEOUT 90 LABELS integration)
 endif()
+
+# imp-physics' live arm under the bridge logic (real Bullet physics, no DDS).
+if(TARGET imp_physics_live)
+  add_executable(arm_bridge_live_arm_test live_arm_test.cpp)
+  target_link_libraries(arm_bridge_live_arm_test PRIVATE imp::physics_live imp::arm_bridge
+                        imp_test_support GTest::gtest_main)
+  target_include_directories(arm_bridge_live_arm_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  imp_set_warnings(arm_bridge_live_arm_test)
+  gtest_discover_tests(arm_bridge_live_arm_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

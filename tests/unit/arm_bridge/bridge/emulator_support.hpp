@@ -2,7 +2,7 @@
 // The emulator on a real pseudo-terminal, in this process (its own thread), for the bridge's
 // integration tests: the bridge's side uses the real serial port and codec (DynamixelArm).
 
-#include "imp/arm_bridge/bridge_config.hpp"
+#include "omx_config.hpp"
 #include "imp/arm_emulator/emulator_server.hpp"
 #include "imp/physics/scene_file.hpp"
 
@@ -10,20 +10,6 @@
 #include <string>
 
 namespace imp::arm_bridge::testing {
-
-inline std::string source_file(const std::string& relative) {
-  return std::string(IMP_SOURCE_DIR) + "/" + relative;
-}
-
-/// The OpenMANIPULATOR-X configuration of the bridge (ids 1..3, servo_pd unless changed).
-inline BridgeConfig omx_config(DriveMode mode = DriveMode::servo_pd) {
-  BridgeConfig c = load_bridge_config(source_file("services/arm_bridge/bridge/config/openmanipulator-x.json"));
-  c.mode = mode;
-  // This machine is shared and loaded: a longer Bus Watchdog so that a stalled cycle of the test
-  // process cannot trip it (the tests of the watchdog itself set their own).
-  c.bus_watchdog_s = 0.5;
-  return c;
-}
 
 inline std::unique_ptr<arm_emulator::EmulatorServer> start_emulator(arm_emulator::Faults faults = {}) {
   arm_emulator::EmulatorConfig ec;
