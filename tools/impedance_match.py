@@ -306,7 +306,8 @@ class Problem:
         kds = [kd if i == self.j else arm.kd[i] for i in range(n)]
         kis = [0.0 if i == self.j else arm.ki[i] for i in range(n)]
         q, qd, integ = [0.0] * n, [0.0] * n, [0.0] * n
-        xm, vm = 0.0, 0.0  # partner body (relative to the centre), if any
+        # partner body (x relative to the centre), if any: starts on the path, moving with it
+        xm, vm = self.a * math.cos(self.phase), -self.a * self.w * math.sin(self.phase)
         Jx, Jz = self.J
         w, a, ph = self.w, self.a, self.phase
         energy = 0.0

@@ -122,6 +122,16 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
   Impedance imp = impedance;
   SpringState spring;
   double energy = 0.0;
+  // The partner's own body (spring_to_path with a body): a point mass between the interaction
+  // spring and the path, integrated like the arm (semi-implicit Euler, forces from the start
+  // of the physics step). It starts on the path, moving with it.
+  const PartnerBody& body = partner.body;
+  const bool has_body = partner.type == PartnerType::spring_to_path && body.mass > 0.0;
+  Eigen::Vector3d body_p = Eigen::Vector3d::Zero(), body_v = Eigen::Vector3d::Zero();
+  if (has_body) {
+    body_p = traj.partner_position[0];
+    body_v = traj.partner_velocity[0];
+  }
   std::vector<double> sq_error(nl, 0.0);
   if (options.record) result.record.steps.reserve(timing.steps);
 
@@ -134,6 +144,11 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
                                   alpha * traj.partner_position[k + 1];
         const Eigen::Vector3d v = (1 - alpha) * traj.partner_velocity[k] +
                                   alpha * traj.partner_velocity[k + 1];
+        if (has_body) {
+          s = spring_between(ee.position, ee.velocity, body_p, body_v, partner.stiffness,
+                             partner.damping, partner.rest_length);
+          break;
+        }
         s = spring_between(ee.position, ee.velocity, p, v, partner.stiffness, partner.damping,
                            partner.rest_length);
         break;
@@ -213,6 +228,16 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
       }
       step_energy += sp.force_on_self.dot(ee.velocity) * dt;
       world_->step(dt);
+      if (has_body) {
+        const Eigen::Vector3d path_p = (1 - alpha) * traj.partner_position[k] +
+                                       alpha * traj.partner_position[k + 1];
+        const Eigen::Vector3d path_v = (1 - alpha) * traj.partner_velocity[k] +
+                                       alpha * traj.partner_velocity[k + 1];
+        const Eigen::Vector3d f = body.stiffness * (path_p - body_p) +
+                                  body.damping * (path_v - body_v) - sp.force_on_self;
+        body_v += (dt / body.mass) * f;
+        body_p += dt * body_v;
+      }
 
       for (std::size_t i = 0; i < nj; ++i) {
         const std::size_t a = arm_of[i], j = joint_of[i];

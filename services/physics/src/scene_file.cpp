@@ -127,7 +127,7 @@ ArmSpec parse_arm(const Node& n) {
 }
 
 PartnerSpec parse_partner(const Node& n) {
-  n.expect_keys({"type", "stiffness", "damping", "rest_length"});
+  n.expect_keys({"type", "stiffness", "damping", "rest_length", "body"});
   PartnerSpec p;
   const std::string type =
       n.choice("type", {"none", "spring_to_path", "force", "arm_coupling"});
@@ -136,7 +136,7 @@ PartnerSpec parse_partner(const Node& n) {
   if (type == "arm_coupling") p.type = PartnerType::arm_coupling;
   const bool spring = p.type == PartnerType::spring_to_path || p.type == PartnerType::arm_coupling;
   if (!spring) {
-    for (const char* key : {"stiffness", "damping", "rest_length"}) {
+    for (const char* key : {"stiffness", "damping", "rest_length", "body"}) {
       if (n.has(key)) n.at(key).fail_message("only a spring partner takes this key");
     }
     return p;
@@ -144,6 +144,15 @@ PartnerSpec parse_partner(const Node& n) {
   p.stiffness = n.number_in("stiffness", 0.0, kMaxGain);
   p.damping = n.number_in_or("damping", 0.0, kMaxGain, 0.0);
   p.rest_length = n.number_in_or("rest_length", 0.0, 1e6, 0.0);
+  if (auto body = n.find("body")) {
+    if (p.type != PartnerType::spring_to_path) {
+      body->fail_message("only a spring_to_path partner takes a body");
+    }
+    body->expect_keys({"mass", "stiffness", "damping"});
+    p.body.mass = body->number_in("mass", 1e-9, 1e9);
+    p.body.stiffness = body->number_in("stiffness", 0.0, kMaxGain);
+    p.body.damping = body->number_in_or("damping", 0.0, kMaxGain, 0.0);
+  }
   return p;
 }
 
@@ -240,6 +249,11 @@ nlohmann::json scene_to_json(const Scene& scene) {
     partner["stiffness"] = scene.partner.stiffness;
     partner["damping"] = scene.partner.damping;
     partner["rest_length"] = scene.partner.rest_length;
+    if (scene.partner.body.mass > 0.0) {
+      partner["body"] = {{"mass", scene.partner.body.mass},
+                         {"stiffness", scene.partner.body.stiffness},
+                         {"damping", scene.partner.body.damping}};
+    }
   }
   return {{"name", scene.name},
           {"gravity", vec(scene.gravity)},

@@ -103,6 +103,8 @@ TEST_P(Matching, GridOfTheObjectivePeaksInTheAnalyticCell) {
 //     -> kp 19.7716  kd 2.02231 (4 substeps)
 //   tools/impedance_match.py deploy/scenes/match-3link.json deploy/trajectories/match-3link.json
 //     --joint J0 --discrete  -> kp 1857.38  kd 513.488
+//   tools/impedance_match.py deploy/scenes/match-1dof-body.json deploy/trajectories/match-1dof.json --discrete
+//     -> kp 26.8312  kd 1.73312
 // (the 3-link arm's J1, J2 servos are fixed; its closed form with them locked, kp 1878.87 and
 // kd 450, is what the flexible joints move by 2% and 13%).
 TEST(MatchingDiscrete, EpisodeOptimumIsTheDiscreteLinearModelsOptimum) {
@@ -114,9 +116,10 @@ TEST(MatchingDiscrete, EpisodeOptimumIsTheDiscreteLinearModelsOptimum) {
   const Expect cases[] = {
       {"match-1dof", 19.7716, 2.02231, 0.001, {std::log(2.0), std::log(0.2)}, {std::log(200.0), std::log(20.0)}},
       {"match-3link", 1857.38, 513.488, 0.005, {std::log(200.0), std::log(20.0)}, {std::log(20000.0), std::log(2000.0)}},
+      {"match-1dof-body", 26.8312, 1.73312, 0.001, {std::log(2.0), std::log(0.2)}, {std::log(200.0), std::log(20.0)}},
   };
   for (const Expect& e : cases) {
-    MatchingProblem problem(e.scene, e.scene);
+    MatchingProblem problem(e.scene, std::string(e.scene) == "match-1dof-body" ? "match-1dof" : e.scene);
     learn::OptimizerSettings s = gain_box(120, 1);
     s.lower = e.lower;
     s.upper = e.upper;
@@ -134,7 +137,7 @@ TEST(MatchingDiscrete, EpisodeOptimumIsTheDiscreteLinearModelsOptimum) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Matching,
-                         ::testing::Values("match-1dof", "match-1dof-gravity"),
+                         ::testing::Values("match-1dof", "match-1dof-gravity", "match-1dof-body"),
                          [](const ::testing::TestParamInfo<const char*>& p) {
                            std::string s = p.param;
                            for (char& ch : s) ch = ch == '-' ? '_' : ch;

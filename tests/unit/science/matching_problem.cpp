@@ -6,6 +6,7 @@
 #include "imp/physics/scene_file.hpp"
 
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <stdexcept>
 #include <variant>
@@ -52,9 +53,22 @@ Gains MatchingProblem::analytic() const {
   // The link points up at q = 0: gravity adds a negative stiffness -m g L/2, which the servo
   // must make up (scene gravity z is -g).
   const double gravity_softening = -m * scene_.gravity.z() * 0.5 * L;
+  // The partner's Thevenin impedance at the end effector (force per velocity): the coupling
+  // Z_c = c + k/jw alone, or with a body (Z_m = jw m_b tied to the path by Z_b = c_b + k_b/jw)
+  // Z_c (Z_m + Z_b) / (Z_m + Z_b + Z_c). The arm matches its conjugate:
+  // kd + j (w J - (kp - softening) / w) = L^2 conj(Z_th).
+  using C = std::complex<double>;
+  const C jw(0.0, omega_);
+  C z = c + k / jw;
+  const physics::PartnerBody& b = scene_.partner.body;
+  if (b.mass > 0.0) {
+    const C zb = b.damping + b.stiffness / jw, zm = jw * b.mass;
+    z = z * (zm + zb) / (zm + zb + z);
+  }
+  const C target = std::conj(z) * (L * L);
   Gains g;
-  g.kp = inertia * omega_ * omega_ - k * L * L + gravity_softening;
-  g.kd = c * L * L - arm.joints.at(0).damping;
+  g.kd = target.real() - arm.joints.at(0).damping;
+  g.kp = (omega_ * inertia - target.imag()) * omega_ + gravity_softening;
   return g;
 }
 

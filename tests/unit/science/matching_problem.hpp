@@ -23,7 +23,8 @@ class MatchingProblem {
   MatchingProblem(const std::string& scene, const std::string& trajectory, std::size_t joint = 0);
   /// Energy transferred (J) with the learned joint at these gains; NaN if the episode failed.
   double energy(const Gains& g);
-  /// Complex-conjugate match of a one-link arm: kd = c L^2, kp = J w^2 - k L^2 + m g L / 2.
+  /// Complex-conjugate match of a one-link arm (without a partner body: kd = c L^2,
+  /// kp = J w^2 - k L^2 + m g L / 2).
   Gains analytic() const;
   const physics::Scene& scene() const { return scene_; }
 

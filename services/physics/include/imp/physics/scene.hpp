@@ -79,11 +79,22 @@ enum class PartnerType {
   arm_coupling     ///< spring between the end effectors of the teacher and the learner
 };
 
+/// spring_to_path only: a partner with its own mass (a human arm is not a kinematic source).
+/// The interaction spring then ends on this point mass, which the path drives through its own
+/// spring and damper (rest length 0); no gravity acts on it. mass 0: no body, the spring ends
+/// on the path itself.
+struct PartnerBody {
+  double mass = 0.0;       ///< kg
+  double stiffness = 0.0;  ///< N/m, body to path
+  double damping = 0.0;    ///< N s/m, body to path
+};
+
 struct PartnerSpec {
   PartnerType type = PartnerType::none;
   double stiffness = 0.0;    ///< N/m, interaction spring
   double damping = 0.0;      ///< N s/m, interaction spring
   double rest_length = 0.0;  ///< m
+  PartnerBody body;          ///< spring_to_path: mass > 0 puts a body between spring and path
 };
 
 struct Timing {
