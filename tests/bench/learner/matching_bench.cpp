@@ -38,6 +38,7 @@ const Problem kProblems[] = {
     {"match-1dof", "match-1dof", 0, {19.7716, 2.02231}, 2, 200, 0.2, 20},
     {"match-1dof-gravity", "match-1dof", 0, {24.6766, 2.02231}, 2, 200, 0.2, 20},
     {"match-3link", "match-3link", 0, {1857.38, 513.488}, 200, 20000, 20, 2000},
+    {"match-1dof-body", "match-1dof", 0, {26.8312, 1.73312}, 2, 200, 0.2, 20},
 };
 
 struct Method {
