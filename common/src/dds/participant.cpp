@@ -402,6 +402,19 @@ Node::Node(const DdsConfig& config) {
                                   : ", multicast discovery") +
                (partition_.empty() ? "" : ", partition " + partition_);
   }
+  // Every participant re-announces itself every 0.5 s (Fast DDS: 3 s): a tool that joins
+  // (imp ps) or a participant whose first announcement was lost finds it within that time,
+  // not seconds later. A few hundred bytes per participant and period.
+  qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(0, 500000000);
+  if (config.observer) {
+    // An observer (imp ps) lives for seconds and must find everyone at once: it announces
+    // itself every 100 ms for 1 s (the default: 5 times), so that one lost or early
+    // announcement does not delay its discovery until the others' next periodic one.
+    auto& announcements = qos.wire_protocol().builtin.discovery_config.initial_announcements;
+    announcements.count = 10;
+    announcements.period = eprosima::fastrtps::Duration_t(0, 100000000);
+  }
   participant_ = factory->create_participant(config.domain, qos, config.listener,
                                              StatusMask::none());
   if (!participant_) {

@@ -18,9 +18,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <mutex>
+#include <set>
 #include <sstream>
 
 namespace imp::cli {
@@ -41,7 +43,10 @@ std::string text_of(const T& value) {
 class DiscoveryFeed : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   DiscoveryFeed(logger::DiscoveryWait& wait, Clock::time_point start)
-      : wait_(wait), start_(start) {}
+      : wait_(wait), start_(start), trace_(std::getenv("IMP_PS_TRACE") != nullptr) {}
+  void trace(const std::string& what) {
+    if (trace_) std::cerr << "imp ps: " << now() << " s: " << what << '\n';
+  }
 
   void set_own_prefix(const rtps::GuidPrefix_t& own) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -51,10 +56,18 @@ class DiscoveryFeed : public eprosima::fastdds::dds::DomainParticipantListener {
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                 rtps::ParticipantDiscoveryInfo&& info) override {
     const std::string key = text_of(info.info.m_guid.guidPrefix);
+    const std::string name = info.info.m_participantName.to_string();
     std::lock_guard<std::mutex> lock(mutex_);
-    if (key == own_) return;
+    if (key == own_ || ignored_.count(key) > 0) return;
+    // Other observing tools (imp ps, imp tail) have no status to list: waiting for their
+    // endpoints would only make several ps started at once wait for each other.
+    if (name.rfind("imp-ps-", 0) == 0 || name.rfind("imp-tail-", 0) == 0) {
+      ignored_.insert(key);
+      return;
+    }
     switch (info.status) {
       case rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT:
+        trace("participant " + key + " (" + logger::printable(name) + ")");
         wait_.participant_found(key, now());
         break;
       case rtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT:
@@ -85,7 +98,9 @@ class DiscoveryFeed : public eprosima::fastdds::dds::DomainParticipantListener {
   void endpoint(const rtps::GUID_t& guid, bool status_writer, bool removed) {
     const std::string participant = text_of(guid.guidPrefix);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (participant == own_) return;
+    if (participant == own_ || ignored_.count(participant) > 0) return;
+    trace(std::string(removed ? "lost " : "") + (status_writer ? "status writer " : "endpoint ") +
+          text_of(guid));
     if (removed) {
       wait_.endpoint_lost(participant, text_of(guid), now());
     } else {
@@ -95,7 +110,9 @@ class DiscoveryFeed : public eprosima::fastdds::dds::DomainParticipantListener {
 
   logger::DiscoveryWait& wait_;
   Clock::time_point start_;
+  bool trace_;
   std::mutex mutex_;
+  std::set<std::string> ignored_;  ///< participants of other observing tools
   std::string own_ = "(not yet known)";
 };
 
@@ -157,6 +174,7 @@ int run_ps_command(const PsArgs& a) {
       for (const auto& p : progress.take()) board.add(p);
       std::lock_guard<std::mutex> lock(feed.mutex());
       for (const auto& s : samples) {
+        feed.trace("status of " + logger::printable(s.service_id()));
         board.add(s);
         wait.status_heard(s.service_id() + "\n" + s.host() + "\n" + std::to_string(s.pid()),
                           feed.now());

@@ -193,7 +193,13 @@ void DiscoveryWait::participant_lost(const std::string& participant, double t) {
 
 void DiscoveryWait::endpoint_found(const std::string& participant, const std::string& endpoint,
                                    bool status_writer, double t) {
-  if (endpoints_[participant].insert(endpoint).second) changed(t);
+  // Only what can change the listing restarts the quiet period: a participant's first endpoint
+  // (its endpoint discovery has begun) and a status writer. A service's other readers and
+  // writers may trickle in for seconds (endpoint data re-sent after a heartbeat) and say
+  // nothing about which services are there.
+  auto& known = endpoints_[participant];
+  const bool first = known.empty();
+  if (known.insert(endpoint).second && first) changed(t);
   if (status_writer && status_writers_.insert(endpoint).second) changed(t);
 }
 

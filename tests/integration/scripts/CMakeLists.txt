@@ -22,3 +22,36 @@ foreach(script IN LISTS IMP_INTEGRATION_SCRIPTS)
     PROCESSORS 2
     ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
 endforeach()
+
+# Across hosts (docs/integration-tests.md): network namespaces on a private bridge, UDP only.
+# Root only (they skip with exit 77 and the reason otherwise). Each makes a cluster of its own
+# (namespace prefix imp<pid>t), so they may run concurrently.
+set(IMP_NETNS_SCRIPTS
+  netns_distributed
+  netns_link_cut
+  netns_lossy_link
+  netns_up_hosts)
+foreach(script IN LISTS IMP_NETNS_SCRIPTS)
+  add_test(NAME integration.${script}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(integration.${script} PROPERTIES
+    TIMEOUT 150
+    LABELS "integration;netns"
+    SKIP_RETURN_CODE 77
+    PROCESSORS 2
+    ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
+endforeach()
+
+# Deployment (docs/deployment.md): imp ps under load, stale shared memory, install to a prefix.
+foreach(script IN ITEMS ps_lists_all stale_shm install_prefix)
+  add_test(NAME integration.${script}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(integration.${script} PROPERTIES
+    TIMEOUT 180
+    LABELS "integration;deploy"
+    SKIP_RETURN_CODE 77
+    PROCESSORS 2
+    ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
+endforeach()

@@ -56,6 +56,16 @@ TEST(DiscoveryWait, ARepeatedEventIsNotAChange) {
   EXPECT_EQ(w.state(1.2), State::complete);
 }
 
+TEST(DiscoveryWait, MoreEndpointsOfAKnownParticipantDoNotHoldItUp) {
+  DiscoveryWait w(1.0, 10.0);
+  w.participant_found("p1", 0.1);
+  w.endpoint_found("p1", "p1.status", true, 0.1);
+  w.status_heard("s1", 0.2);
+  w.endpoint_found("p1", "p1.reader-a", false, 0.9);  // endpoint data arriving late
+  w.endpoint_found("p1", "p1.reader-b", false, 1.1);
+  EXPECT_EQ(w.state(1.2), State::complete);
+}
+
 TEST(DiscoveryWait, AParticipantThatLeavesNoLongerCounts) {
   DiscoveryWait w(1.0, 10.0);
   w.participant_found("p1", 0.1);

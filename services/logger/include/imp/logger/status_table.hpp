@@ -57,8 +57,10 @@ std::string format_ps_json(const std::vector<imp::msg::ServiceStatus>& services,
 /// since ps started); discovery is complete when
 ///   - every participant found has shown at least one endpoint (its endpoint discovery ran),
 ///   - every status writer found has been heard from (distinct senders >= status writers), and
-///   - nothing of the above changed for `quiet_s` (a service still being discovered shows up
-///     within that time: its participant answers our announcements at once);
+///   - nothing of the above changed for `quiet_s`: no new participant, no participant's first
+///     endpoint, no new status writer, no new sender (every participant re-announces itself
+///     every 0.5 s, imp::dds::Node, so one still unseen shows up within that time); other
+///     endpoints of a participant already seen do not count, since they say nothing new;
 /// it gives up at `max_s` (`--wait`). Keys are opaque strings (GUIDs, sender ids).
 class DiscoveryWait {
  public:
