@@ -160,12 +160,14 @@ set title {q(f"{experiment['name']}: energy transferred (J) over kp, kd of {name
 set xlabel 'kp (N m/rad)'
 set ylabel 'kd (N m s/rad)'
 set logscale xy
+set xrange [{rows[0][0]!r}:{rows[-2][0]!r}]
+set yrange [{rows[0][1]!r}:{rows[-2][1]!r}]
 set view map
 set pm3d map interpolate 0,0
 set contour base
 set cntrparam levels 12
 unset clabel
-set key outside bottom center horizontal
+set key top right box opaque
 splot {q(dat)} using 1:2:3 with pm3d notitle, \\
       {q(dat)} using 1:2:3 with lines lc 'white' nosurface notitle, \\
       {q(marks)} every ::0::0 using 1:2:3 with points pt 7 ps 2 lc 'red' title 'learned', \\
