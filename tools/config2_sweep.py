@@ -2,7 +2,7 @@
 """Sweep configuration 2's energy transferred over J0's motor max impulse.
 
 Usage: tools/config2_sweep.py [--imp PATH] [--points N] [--substeps 4,16] [--j12 A,B]
-                              [--no-limits] [--csv FILE]
+                              [--no-limits] [--torque-servo] [--csv FILE]
 
 Runs `imp episode` on deploy/scenes/paper-config2.json with deploy/trajectories/paper-config2.json
 for N max-impulse values of J0, log-spaced over the experiment's range [0.005, 8] N m s, with
@@ -10,7 +10,9 @@ J1 and J2 held at --j12 (default 0.005,0.005: where config2-impulse puts them). 
 substep count it keeps the torque bound fixed (max impulse is per physics step: it is scaled by
 4 / substeps) and prints, per count, how many times the energy curve changes direction, its
 largest step between neighbouring points, and the limit hits; --no-limits widens the joints'
-limits to +-pi (so that the arm never touches them) to separate the limits' effect.
+limits to +-pi to separate the limits' effect; --torque-servo replaces the paper's velocity
+motors by torque PID servos (the default gains kp 28000/7000/3000, kd 2000/400/70, ki 0) whose
+torque limit is the motor's bound, max impulse / dt, to separate the velocity motor's effect.
 Exit 0 ok, 2 bad usage, 1 an episode failed.
 """
 import argparse
@@ -49,6 +51,7 @@ def main():
     ap.add_argument("--substeps", default="4")
     ap.add_argument("--j12", default="0.005,0.005")
     ap.add_argument("--no-limits", action="store_true")
+    ap.add_argument("--torque-servo", action="store_true")
     ap.add_argument("--csv")
     args = ap.parse_args()
     try:
@@ -77,16 +80,26 @@ def main():
             with open(path, "w") as f:
                 json.dump(scene, f)
             scale = 4.0 / s  # the same torque bound: max impulse = tau_max * dt
+            dt = scene["timing"]["control_period"] / s
             energies, hits = [], []
             for j0 in grid:
-                e, h = episode(args.imp, path, traj, [j0 * scale, j12[0] * scale, j12[1] * scale])
+                impulses = [j0 * scale, j12[0] * scale, j12[1] * scale]
+                if args.torque_servo:
+                    for j, (kp, kd), imp_ in zip(scene["arms"][0]["joints"],
+                                                 [(28000, 2000), (7000, 400), (3000, 70)], impulses):
+                        j["actuation"] = {"mode": "torque_pid", "kp": kp, "ki": 0, "kd": kd,
+                                          "torque_limit": imp_ / dt}
+                    with open(path, "w") as f:
+                        json.dump(scene, f)
+                e, h = episode(args.imp, path, traj, impulses)
                 energies.append(e)
                 hits.append(h)
                 rows.append((s, j0, e, h))
             best = max(range(len(grid)), key=lambda i: energies[i])
             steps = [abs(b - a) for a, b in zip(energies, energies[1:])]
             print(f"substeps {s:>3} (dt {scene['timing']['control_period'] / s:.5g} s)"
-                  f"{', limits +-pi' if args.no_limits else ''}: {direction_changes(energies)} "
+                  f"{', limits +-pi' if args.no_limits else ''}"
+                  f"{', torque servos' if args.torque_servo else ''}: {direction_changes(energies)} "
                   f"direction changes over {len(grid)} points, largest step {max(steps):.4g} J, "
                   f"best {energies[best]:.6g} J at J0 {grid[best]:.4g} (torque-equivalent, 4 substeps), "
                   f"limit hits {min(hits)}..{max(hits)} of {scene['timing']['steps']}")
