@@ -101,6 +101,19 @@ LiveRunResult run_live(dds::ServiceRuntime& rt, ArmBridge& bridge, const std::at
   double next_status_s = 0.0, next_service_s = 0.0;
   LiveRunResult result;
   auto publish_status = [&] { status.write(to_message(bridge.status(), cfg, rt.id())); };
+  // Ignored commands are counted on ArmStatus; the log names the sender, at most once a second.
+  double next_ignored_log_s = 0.0;
+  auto note_ignored = [&](const Counters& before, const std::string& who, double now) {
+    const Counters after = bridge.status().counters;
+    const char* why = after.commands_unknown > before.commands_unknown ? "unknown commander"
+                      : after.commands_stale > before.commands_stale   ? "stale sequence number"
+                      : after.commands_invalid > before.commands_invalid ? "invalid content"
+                                                                         : nullptr;
+    if (!why || now < next_ignored_log_s) return;
+    next_ignored_log_s = now + 1.0;
+    rt.log().warn("arm {}: ignored a command from '{}': {} (counted on imp/arm/status)", cfg.arm_id,
+                  who.substr(0, 64), why);
+  };
   publish_status();
 
   while (!stop.load() && (options.max_cycles == 0 || result.cycles < options.max_cycles)) {
@@ -116,12 +129,17 @@ LiveRunResult run_live(dds::ServiceRuntime& rt, ArmBridge& bridge, const std::at
       bridge.estop({e.operator_id().to_string(), e.engage(), e.reason().to_string()});
     }
     for (const msg::ImpedanceCommand& c : commands.take()) {
-      if (c.arm_id().to_string() == cfg.arm_id) bridge.command(from_message(c), now);
+      if (c.arm_id().to_string() != cfg.arm_id) continue;
+      const Counters before = bridge.status().counters;
+      bridge.command(from_message(c), now);
+      note_ignored(before, c.commander_id().to_string(), now);
     }
     for (const msg::Setpoint& s : setpoints.take()) {
       if (s.arm_id().to_string() != cfg.arm_id) continue;
+      const Counters before = bridge.status().counters;
       bridge.setpoint({s.commander_id().to_string(), s.sequence_number(), s.time_ns(), s.q(), s.qd()},
                       now);
+      note_ignored(before, s.commander_id().to_string(), now);
     }
     const StateSample& sample = bridge.cycle(now);
     state.write(to_message(sample, cfg));

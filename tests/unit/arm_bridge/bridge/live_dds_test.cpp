@@ -190,16 +190,17 @@ TEST_F(BridgeProcess, SigtermTurnsTorqueOffBeforeTheBridgeExits) {
 }
 
 TEST(LiveRole, ImpLiveSeesTheStateStreamWithIncreasingSequenceNumbers) {
-  const int domain = test_domain(200);
+  const int domain = test_domain(190);
   Child sim({IMP_PHYSICS_PATH, "--role", "live", "--scene",
              source_file("deploy/scenes/openmanipulator-x.json"), "--arm-config", kConfig,
              "--domain", std::to_string(domain), "--log-level", "warn", "--cycles", "3000"});
   const std::string cmd = std::string(IMP_CLI_PATH) + " live --domain " + std::to_string(domain) +
-                          " --arm omx --count 15 --rate 5 --duration 20 --utc";
+                          " --arm omx --count 15 --rate 5 --duration 20 --utc 2>&1";
   FILE* out = popen(cmd.c_str(), "r");
   ASSERT_NE(out, nullptr);
   std::vector<unsigned long long> seqs;
   bool saw_status = false;
+  std::string other;  // anything else imp live printed (shown on failure)
   char line[4096];
   const std::regex state_re(R"( omx #(\d+) servo_pd inactive torque=off q=\[[-0-9. ]+\])");
   while (std::fgets(line, sizeof line, out)) {
@@ -207,10 +208,11 @@ TEST(LiveRole, ImpLiveSeesTheStateStreamWithIncreasingSequenceNumbers) {
     const std::string s(line);
     if (std::regex_search(s, m, state_re)) seqs.push_back(std::stoull(m[1]));
     if (s.find(" omx status inactive ") != std::string::npos) saw_status = true;
+    else if (!std::regex_search(s, m, state_re) && other.size() < 4000) other += s;
   }
   const int rc = pclose(out);
-  EXPECT_EQ(WEXITSTATUS(rc), 0);
-  ASSERT_EQ(seqs.size(), 15u);
+  EXPECT_EQ(WEXITSTATUS(rc), 0) << other;
+  ASSERT_EQ(seqs.size(), 15u) << other;
   for (std::size_t i = 1; i < seqs.size(); ++i) EXPECT_GT(seqs[i], seqs[i - 1]);
   EXPECT_TRUE(saw_status);
   sim.signal(SIGTERM);

@@ -61,6 +61,6 @@ class Child {
 };
 
 /// A DDS domain of this test process's own, so that concurrent test runs do not meet.
-inline int test_domain(int base) { return base + static_cast<int>(getpid() % 50); }
+inline int test_domain(int base) { return base + static_cast<int>(getpid() % 30); }  // <= 232
 
 }  // namespace imp::arm_bridge::testing
