@@ -33,7 +33,7 @@ struct Options {
 void usage(const char* argv0) {
   std::printf(
       "usage: %s [--out DIR] [--seeds N] [--quick] [--only timing|network|dejong]\n"
-      "  DHC (make_optimizer(\"dhc\")) vs NLopt Nelder-Mead, Subplex, BOBYQA, CRS2_LM on\n"
+      "  DHC (make_optimizer(\"dhc\")) vs NLopt Nelder-Mead, Subplex, BOBYQA, CRS2_LM, CMA-ES on\n"
       "  the paper's 1-5-1 function approximation (plus L-BFGS with exact gradients) and\n"
       "  De Jong's F1-F5: evaluations to target, median over seeds, same start points.\n"
       "  --out DIR   output folder for .md, .dat, .gp, .png (default runs/bench)\n"
@@ -87,10 +87,13 @@ std::vector<bench::Method> methods() {
   return {
       {"DHC", "dhc", nlohmann::json::object()},
       {"DHC uniform", "dhc", {{"restart", "uniform"}}},
-      {"Nelder-Mead", "neldermead", nlohmann::json::object()},
-      {"Subplex", "sbplx", nlohmann::json::object()},
-      {"BOBYQA", "bobyqa", nlohmann::json::object()},
+      // The bench restarts local methods itself (bench_runner.cpp), so make_optimizer's
+      // restart wrapper is off here and the published tables stay reproducible.
+      {"Nelder-Mead", "neldermead", {{"restart", false}}},
+      {"Subplex", "sbplx", {{"restart", false}}},
+      {"BOBYQA", "bobyqa", {{"restart", false}}},
       {"CRS2_LM", "crs2_lm", nlohmann::json::object()},
+      {"CMA-ES", "cmaes", nlohmann::json::object()},
   };
 }
 
