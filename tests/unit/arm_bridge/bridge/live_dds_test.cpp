@@ -102,7 +102,11 @@ class BridgeProcess : public ::testing::Test {
 
   using CommandWriter = dds::Writer<msg::ImpedanceCommandPubSubType, msg::ImpedanceCommand>;
   using EStopWriter = dds::Writer<msg::EStopPubSubType, msg::EStop>;
-  int domain_ = test_domain(150);
+  int domain_ = test_domain(test_index());
+  static int test_index() {
+    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    return name.find("Kill9") != std::string::npos ? 0 : name.find("EStop") != std::string::npos ? 1 : 2;
+  }
   std::string config_ = test_config();
   std::unique_ptr<arm_emulator::EmulatorServer> emu_;
   std::unique_ptr<dds::Node> node_;
@@ -190,7 +194,7 @@ TEST_F(BridgeProcess, SigtermTurnsTorqueOffBeforeTheBridgeExits) {
 }
 
 TEST(LiveRole, ImpLiveSeesTheStateStreamWithIncreasingSequenceNumbers) {
-  const int domain = test_domain(190);
+  const int domain = test_domain(3);
   Child sim({IMP_PHYSICS_PATH, "--role", "live", "--scene",
              source_file("deploy/scenes/openmanipulator-x.json"), "--arm-config", kConfig,
              "--domain", std::to_string(domain), "--log-level", "warn", "--cycles", "3000"});
