@@ -224,5 +224,58 @@ TEST(LiveRole, ImpLiveSeesTheStateStreamWithIncreasingSequenceNumbers) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
 }
 
+TEST(LiveRole, ACommandActivatesItAndSetpointsMoveTheSimulatedArm) {
+  const int d = test_domain(4);
+  Child sim({IMP_PHYSICS_PATH, "--role", "live", "--scene",
+             source_file("deploy/scenes/openmanipulator-x.json"), "--arm-config", kConfig,
+             "--domain", std::to_string(d), "--log-level", "warn", "--cycles", "3000"});
+  dds::DdsConfig dc;
+  dc.domain = d;
+  dc.name = "live-role-test";
+  dds::Node node(dc);
+  dds::Writer<msg::ImpedanceCommandPubSubType, msg::ImpedanceCommand> commands(
+      node, dds::topic::arm_command, dds::TopicKind::command);
+  dds::Writer<msg::SetpointPubSubType, msg::Setpoint> setpoints(node, dds::topic::arm_setpoint,
+                                                                dds::TopicKind::command);
+  dds::Reader<msg::ArmStatePubSubType, msg::ArmState> states(node, dds::topic::arm_state,
+                                                            dds::TopicKind::sample);
+  const std::vector<double> target{0.3, -0.2, 0.1};
+  std::uint64_t seq = 0;
+  msg::ArmState last;
+  bool active = false, reached = false;
+  const auto end = Clock::now() + 20s;
+  while (Clock::now() < end && !reached) {
+    for (const auto& s : states.take()) last = s;
+    active = last.lifecycle() == 2;
+    // The gains by command (activating while inactive), the targets by setpoint.
+    msg::ImpedanceCommand c;
+    c.arm_id("omx");
+    c.commander_id("operator");
+    c.sequence_number(++seq);
+    c.request(active ? 0 : 1);
+    c.kp({15.0, 15.0, 15.0});
+    c.kd({0.3, 0.3, 0.3});
+    c.torque_limit({2.0, 2.0, 2.0});
+    commands.write(c);
+    msg::Setpoint p;
+    p.arm_id("omx");
+    p.commander_id("operator");
+    p.sequence_number(++seq);
+    p.q(target);
+    setpoints.write(p);
+    if (active && last.q().size() == 3) {
+      reached = true;
+      for (std::size_t j = 0; j < 3; ++j) reached = reached && std::abs(last.q()[j] - target[j]) < 0.06;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_TRUE(active);
+  ASSERT_EQ(last.q().size(), 3u);
+  EXPECT_TRUE(reached) << "q = " << last.q()[0] << " " << last.q()[1] << " " << last.q()[2];
+  EXPECT_TRUE(last.torque_enabled());
+  sim.signal(SIGTERM);
+  EXPECT_NE(sim.wait_exit(10s), -1);
+}
+
 }  // namespace
 }  // namespace imp::arm_bridge::testing

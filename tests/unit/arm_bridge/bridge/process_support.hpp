@@ -60,8 +60,8 @@ class Child {
   int status_ = 0;
 };
 
-/// A DDS domain for test number `index` (0..3) of this suite: distinct for the tests of one run
+/// A DDS domain for test number `index` (0..4) of this suite: distinct for the tests of one run
 /// (ctest runs them in parallel), and varied by the pid so that two runs on one host rarely meet.
-inline int test_domain(int index) { return 100 + static_cast<int>(getpid() % 25) * 4 + index; }  // <= 199
+inline int test_domain(int index) { return 100 + static_cast<int>(getpid() % 25) * 5 + index; }  // <= 224
 
 }  // namespace imp::arm_bridge::testing
