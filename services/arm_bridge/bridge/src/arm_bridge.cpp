@@ -329,6 +329,7 @@ const StateSample& ArmBridge::cycle(double now_s) {
     ++counters_.read_failures;
     ++failed_reads_;
     sample_.fault_flags |= fault_bit::read_failure;
+    sample_.torque_enabled = false;  // unknown this cycle: never claim it is on
     last_error_ = "read: " + (r.ok ? std::string("wrong joint count") : r.error);
     if (failed_reads_ >= config_.lost_link_reads) {
       sample_.fault_flags |= fault_bit::link_lost;
