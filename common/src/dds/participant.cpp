@@ -88,7 +88,7 @@ bool is_loopback(const std::string& address) { return address.rfind("127.", 0) =
 
 // UDP only on `address` (shared memory too when it is loopback: then every participant is on
 // this host). A profile's UDPv4 descriptors keep their other settings.
-void restrict_transports(DomainParticipantQos& qos, const std::string& address) {
+void restrict_transports(DomainParticipantQos& qos, const std::string& address, bool shm) {
   using eprosima::fastdds::rtps::SharedMemTransportDescriptor;
   using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
   auto& transports = qos.transport().user_transports;
@@ -109,7 +109,7 @@ void restrict_transports(DomainParticipantQos& qos, const std::string& address) 
     udp->maxInitialPeersRange = 32;
     kept.push_back(udp);
   }
-  if (is_loopback(address)) kept.push_back(std::make_shared<SharedMemTransportDescriptor>());
+  if (shm && is_loopback(address)) kept.push_back(std::make_shared<SharedMemTransportDescriptor>());
   transports = kept;
   qos.transport().use_builtin_transports = false;
 }
@@ -358,7 +358,7 @@ Node::Node(const DdsConfig& config) {
       }
     }
     if (!address.empty()) {
-      restrict_transports(qos, address);
+      restrict_transports(qos, address, servers.empty());
     } else if (!profile.empty()) {
       check_profile_transports(qos, profile, interfaces);
     } else {
@@ -378,6 +378,13 @@ Node::Node(const DdsConfig& config) {
     }
     auto& discovery = builtin.discovery_config;
     if (!servers.empty()) {
+      // Discovery through the servers only: no multicast listener, and exactly `address`
+      // announced (an explicit unicast list also drops Fast DDS's multicast listener).
+      builtin.metatrafficUnicastLocatorList.clear();
+      if (!address.empty()) builtin.metatrafficUnicastLocatorList.push_back(udp_locator(address, 0));
+      builtin.metatrafficMulticastLocatorList.clear();
+      builtin.avoid_builtin_multicast = true;
+      qos.wire_protocol().default_multicast_locator_list.clear();
       discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
       discovery.m_DiscoveryServers.clear();
       for (std::size_t i = 0; i < servers.size(); ++i) {

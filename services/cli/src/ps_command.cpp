@@ -17,6 +17,7 @@
 #include <imp/msg/impTypeObject.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <exception>
@@ -48,9 +49,12 @@ class DiscoveryFeed : public eprosima::fastdds::dds::DomainParticipantListener {
     if (trace_) std::cerr << "imp ps: " << now() << " s: " << what << '\n';
   }
 
-  void set_own_prefix(const rtps::GuidPrefix_t& own) {
+  /// Our own participant (ignored) and partition (status writers of other partitions, i.e.
+  /// other domains under one discovery server, are not ours to list).
+  void set_own(const rtps::GuidPrefix_t& own, const std::string& partition) {
     std::lock_guard<std::mutex> lock(mutex_);
     own_ = text_of(own);
+    partition_ = partition;
   }
 
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
@@ -86,7 +90,15 @@ class DiscoveryFeed : public eprosima::fastdds::dds::DomainParticipantListener {
 
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
                               rtps::WriterDiscoveryInfo&& info) override {
-    const bool status_writer = info.info.topicName().to_string() == dds::topic::service_status;
+    bool status_writer = info.info.topicName().to_string() == dds::topic::service_status;
+    if (status_writer) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto names = info.info.m_qos.m_partition.names();
+      const bool ours = partition_.empty()
+                            ? names.empty()
+                            : std::find(names.begin(), names.end(), partition_) != names.end();
+      status_writer = ours;
+    }
     endpoint(info.info.guid(), status_writer,
              info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER);
   }
@@ -114,6 +126,7 @@ class DiscoveryFeed : public eprosima::fastdds::dds::DomainParticipantListener {
   std::mutex mutex_;
   std::set<std::string> ignored_;  ///< participants of other observing tools
   std::string own_ = "(not yet known)";
+  std::string partition_;
 };
 
 }  // namespace
@@ -164,7 +177,7 @@ int run_ps_command(const PsArgs& a) {
     // registered a type raced it (SIGSEGV in 2 of 60 runs).
     registerimpTypes();
     dds::Node node(config);
-    feed.set_own_prefix(node.participant()->guid().guidPrefix);
+    feed.set_own(node.participant()->guid().guidPrefix, node.partition());
     dds::Reader<imp::msg::ServiceStatusPubSubType, imp::msg::ServiceStatus> status(
         node, dds::topic::service_status, dds::TopicKind::state);
     dds::Reader<imp::msg::LearnerProgressPubSubType, imp::msg::LearnerProgress> progress(
