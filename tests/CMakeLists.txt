@@ -32,15 +32,20 @@ imp_add_test(physics_test
           unit/physics/pendulum_test.cpp
           unit/physics/controller_test.cpp
           unit/physics/episode_test.cpp
-  LIBS imp::physics)
+          unit/physics/work_queue_test.cpp
+  LIBS imp::physics imp::physics_worker)
 
 imp_add_test(learner_test
-  SOURCES unit/learner/network_test.cpp
-          unit/learner/nlopt_optimizer_test.cpp
+  SOURCES unit/learner/nlopt_optimizer_test.cpp
           unit/learner/dhc_test.cpp
           unit/learner/experiment_test.cpp
           unit/learner/function_fit_test.cpp
+          unit/learner/dispatcher_test.cpp
   LIBS imp::learner)
+
+imp_add_test(policy_test
+  SOURCES unit/policy/network_test.cpp
+  LIBS imp::policy)
 
 imp_add_test(logger_test
   SOURCES unit/logger/recording_test.cpp

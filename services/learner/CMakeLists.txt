@@ -1,25 +1,16 @@
 find_library(NLOPT_LIBRARY nlopt REQUIRED)
 find_path(NLOPT_INCLUDE_DIR nlopt.h REQUIRED)
 
-# What a worker needs to turn weights into an impedance and an episode into a value.
-add_library(imp_policy
-  src/network.cpp
-  src/policy.cpp
-  src/policy_file.cpp
-  src/policy_episode.cpp
-)
-add_library(imp::policy ALIAS imp_policy)
-target_include_directories(imp_policy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(imp_policy PUBLIC imp::common imp::physics nlohmann_json::nlohmann_json)
-imp_set_warnings(imp_policy)
-
 # Optimizers, experiments and the learning loop.
 add_library(imp_learner
   src/optimizer.cpp
   src/dhc.cpp
+  src/cmaes.cpp
+  src/restart_optimizer.cpp
   src/nlopt_optimizer.cpp
   src/experiment.cpp
   src/evaluator.cpp
+  src/dispatcher.cpp
   src/run_files.cpp
   src/learning_run.cpp
 )

@@ -51,6 +51,7 @@ struct Channels {
       : log(n, idds::topic::log, idds::TopicKind::log),
         status(n, idds::topic::service_status, idds::TopicKind::state),
         scene(n, idds::topic::scene, idds::TopicKind::state),
+        policy(n, idds::topic::policy, idds::TopicKind::state),
         trajectory_request(n, idds::topic::trajectory_request, idds::TopicKind::state),
         trajectory(n, idds::topic::trajectory, idds::TopicKind::state),
         episode_request(n, idds::topic::episode_request, idds::TopicKind::stream),
@@ -62,7 +63,7 @@ struct Channels {
     const auto first = log.reader.wait_take(timeout);
     const std::int64_t t = now_ns();
     for (const auto& s : first) out.write({t, log.name, imp::logger::to_json(s)});
-    return first.size() + log.drain(out) + status.drain(out) + scene.drain(out) +
+    return first.size() + log.drain(out) + status.drain(out) + scene.drain(out) + policy.drain(out) +
            trajectory_request.drain(out) + trajectory.drain(out) + episode_request.drain(out) +
            episode_result.drain(out) + progress.drain(out);
   }
@@ -70,6 +71,7 @@ struct Channels {
   Channel<msg::LogRecordPubSubType, msg::LogRecord> log;
   Channel<msg::ServiceStatusPubSubType, msg::ServiceStatus> status;
   Channel<msg::ScenePubSubType, msg::Scene> scene;
+  Channel<msg::PolicyPubSubType, msg::Policy> policy;
   Channel<msg::TrajectoryRequestPubSubType, msg::TrajectoryRequest> trajectory_request;
   Channel<msg::TrajectoryPubSubType, msg::Trajectory> trajectory;
   Channel<msg::EpisodeRequestPubSubType, msg::EpisodeRequest> episode_request;
@@ -122,6 +124,7 @@ int main(int argc, char** argv) {
              rec.max_bytes, rec.keep);
     runtime->publish_status("idle", 0, 0, 0);
     auto next_status = std::chrono::steady_clock::now() + 500ms;
+    std::vector<std::string> announced;
     std::uint64_t rotations = 0;
     while (!runtime->stopping()) {
       channels.drain(*writer, 50ms);
@@ -130,8 +133,13 @@ int main(int argc, char** argv) {
         rotations = writer->rotations();
         log.info("rotated the recording ({} rotations, {} records)", rotations, writer->records());
       }
-      if (std::chrono::steady_clock::now() >= next_status) {
-        runtime->publish_status("idle", 0, 0, writer->records());
+      // The request writers it has matched: learners wait for this (bounded) before their
+      // first request, so that a recording holds a run from its start. Sent at once when
+      // it changes.
+      auto matched = channels.episode_request.reader.matched_writers();
+      if (std::chrono::steady_clock::now() >= next_status || matched != announced) {
+        runtime->publish_status("idle", 0, 0, writer->records(), matched);
+        announced = std::move(matched);
         next_status += 500ms;
         if (next_status < std::chrono::steady_clock::now())
           next_status = std::chrono::steady_clock::now() + 500ms;

@@ -57,3 +57,8 @@ target_compile_definitions(dds_round_trip_bench PRIVATE IMP_SOURCE_DIR="${PROJEC
                                                         IMP_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(dds_round_trip_bench imp-physics)
 imp_set_warnings(dds_round_trip_bench)
+
+# A worker that answers at once: the learner's dispatch rate alone (dds_throughput.sh).
+add_executable(stub_worker stub_worker.cpp)
+target_link_libraries(stub_worker PRIVATE imp::dds imp::idl)
+imp_set_warnings(stub_worker)

@@ -1,6 +1,6 @@
 // Benchmark (not a test): request-to-result round trip of a zero-step episode through
 // imp-physics, side by side with a bare Fast DDS ping-pong of the same payload (same types,
-// same loopback participants, an echo process that answers at once). Target: ours <= 1.3x.
+// same loopback participants, an echo process that answers at once). Target: ours <= 1.1x.
 //   dds_round_trip_bench [--pings N] [--domain D] [--physics PATH]
 #include "imp/common/hash.hpp"
 #include "imp/dds/endpoints.hpp"
@@ -42,13 +42,16 @@ using ResultReader = imp::dds::Reader<msg::EpisodeResultPubSubType, msg::Episode
   ResultWriter results(node, imp::dds::topic::episode_result, imp::dds::TopicKind::stream);
   for (;;) {
     for (const auto& r : requests.wait_take(std::chrono::milliseconds(100))) {
-      msg::EpisodeResult out;
-      out.request_id(r.request_id());
-      out.learner_id(r.learner_id());
-      out.worker_id(worker_id);
-      out.candidate(r.candidate());
-      out.summary_json("{}");
-      results.write(out);
+      for (const auto& c : r.candidates()) {
+        msg::EpisodeResult out;
+        out.learner_id(r.learner_id());
+        out.incarnation(r.incarnation());
+        out.batch(r.batch());
+        out.worker_id(worker_id);
+        out.candidate(c.candidate());
+        out.attempt(c.attempt());
+        results.write(out);
+      }
     }
   }
 }
@@ -60,14 +63,14 @@ struct Stats {
 Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest request, int n) {
   std::vector<double> rtt;
   for (int i = 0; i < n + 20; ++i) {  // 20 warm-up pings
-    request.request_id("bench/" + std::to_string(i));
-    request.candidate(static_cast<std::uint64_t>(i));
+    request.batch(static_cast<std::uint64_t>(i));
+    request.candidates()[0].candidate(static_cast<std::uint64_t>(i));
     const auto t0 = Clock::now();
     writer.write(request);
     bool got = false;
     while (!got) {
       for (const auto& r : reader.wait_take(std::chrono::milliseconds(1000))) {
-        got = got || r.request_id() == request.request_id();
+        got = got || r.batch() == request.batch();
       }
       if (Clock::now() - t0 > std::chrono::seconds(10)) {
         std::fprintf(stderr, "dds_round_trip_bench: no answer within 10 s\n");
@@ -121,10 +124,16 @@ int main(int argc, char** argv) {
   request.learner_id("bench");
   request.scene_hash(content_hash(scene_json));
   request.trajectory_id("bench-trajectory");
-  request.policy_json(nlohmann::json{{"policy", learn::policy_to_json(spec.policy)},
-                                     {"objective", learn::objective_to_json(spec.objective)}}
-                          .dump());
-  request.weights(std::vector<double>(setup.policy().weight_count(), 0.1));
+  const std::string policy_json =
+      nlohmann::json{{"policy", learn::policy_to_json(spec.policy)},
+                     {"objective", learn::objective_to_json(spec.objective)}}
+          .dump();
+  request.policy_hash(content_hash(policy_json));
+  request.incarnation(1);
+  msg::CandidateRequest candidate;
+  candidate.attempt(1);
+  candidate.weights(std::vector<double>(setup.policy().weight_count(), 0.1));
+  request.candidates().push_back(candidate);
   request.steps(0);
 
   // Fork the echo peer before this process creates any DDS entity: a fork copies no
@@ -143,6 +152,8 @@ int main(int argc, char** argv) {
                                                             imp::dds::TopicKind::state);
   imp::dds::Writer<msg::TrajectoryPubSubType, msg::Trajectory> trajectories(
       node, imp::dds::topic::trajectory, imp::dds::TopicKind::state);
+  imp::dds::Writer<msg::PolicyPubSubType, msg::Policy> policies(node, imp::dds::topic::policy,
+                                                                imp::dds::TopicKind::state);
 
   // Bare ping-pong.
   request.worker_id("echo");
@@ -158,6 +169,10 @@ int main(int argc, char** argv) {
   scene.json(scene_json);
   scenes.write(scene);
   trajectories.write(gen::to_message("bench-trajectory", setup.trajectory()));
+  msg::Policy policy;
+  policy.policy_hash(request.policy_hash());
+  policy.json(policy_json);
+  policies.write(policy);
   pid_t worker = fork();
   if (worker == 0) {
     execl(physics.c_str(), physics.c_str(), "--domain", domain_text.c_str(), "--id",
@@ -176,6 +191,6 @@ int main(int argc, char** argv) {
   std::printf("| path | median (us) | p90 (us) |\n|---|---|---|\n");
   std::printf("| bare Fast DDS ping-pong | %.1f | %.1f |\n", bare.median_us, bare.p90_us);
   std::printf("| imp-physics | %.1f | %.1f |\n", ours.median_us, ours.p90_us);
-  std::printf("\nratio ours/bare (median) = %.2f (target <= 1.3)\n", ours.median_us / bare.median_us);
+  std::printf("\nratio ours/bare (median) = %.2f (target <= 1.1)\n", ours.median_us / bare.median_us);
   return 0;
 }

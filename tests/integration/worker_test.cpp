@@ -1,6 +1,8 @@
-// imp-physics, the real service on loopback DDS: a malformed or out-of-range request gets an
-// error result and the worker keeps serving; a valid request's value equals the in-process
-// evaluation bit for bit. Also: the project's participants are loopback-only by default.
+// imp-physics, the real service on loopback DDS: the handshake (its status lists our request
+// writer once matched); a malformed or out-of-range candidate gets an error result, one
+// naming an unknown scene gets "not ready", and the worker keeps serving; a batch of
+// candidates gets one result each, whose values equal the in-process evaluation bit for bit.
+// Also: the project's participants are loopback-only by default.
 #include "imp/common/hash.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
@@ -52,6 +54,10 @@ class WorkerService : public ::testing::Test {
     o.log_level = "warn";
     rt_ = std::make_unique<imp::dds::ServiceRuntime>("learner", o);
     scenes_ = std::make_unique<SceneWriter>(rt_->node(), imp::dds::topic::scene, imp::dds::TopicKind::state);
+    policies_ = std::make_unique<PolicyWriter>(rt_->node(), imp::dds::topic::policy,
+                                               imp::dds::TopicKind::state);
+    status_ = std::make_unique<StatusReader>(rt_->node(), imp::dds::topic::service_status,
+                                             imp::dds::TopicKind::state);
     trajectories_ = std::make_unique<TrajectoryWriter>(rt_->node(), imp::dds::topic::trajectory,
                                                        imp::dds::TopicKind::state);
     requests_ = std::make_unique<RequestWriter>(rt_->node(), imp::dds::topic::episode_request,
@@ -59,12 +65,16 @@ class WorkerService : public ::testing::Test {
     results_ = std::make_unique<ResultReader>(rt_->node(), imp::dds::topic::episode_result,
                                               imp::dds::TopicKind::stream);
     worker_pid_ = start_worker(worker_);
-    // Wait until the worker's reader matched our request writer.
+    // The handshake: wait until the worker's status lists our request writer.
+    const std::string mine = requests_->guid_hex();
     const auto until = Clock::now() + std::chrono::seconds(15);
-    while (requests_->matched() == 0 && Clock::now() < until) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    while (!confirmed_ && Clock::now() < until) {
+      for (const auto& st : status_->wait_take(std::chrono::milliseconds(50))) {
+        if (st.service_id() != worker_) continue;
+        for (const auto& w : st.request_writers()) confirmed_ = confirmed_ || w == mine;
+      }
     }
-    ASSERT_GT(requests_->matched(), 0) << "imp-physics did not show up";
+    ASSERT_TRUE(confirmed_) << "imp-physics did not confirm our request writer";
   }
   void TearDown() override {
     kill(worker_pid_, SIGTERM);
@@ -73,34 +83,32 @@ class WorkerService : public ::testing::Test {
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "worker did not stop cleanly";
   }
 
-  msg::EpisodeRequest request(const std::string& id) {
-    msg::EpisodeRequest r;
-    r.request_id(id);
-    r.learner_id(rt_->id());
-    r.worker_id(worker_);
-    return r;
-  }
-  // The result of `request_id`, waiting up to `seconds`; results for other requests that
+  // The result of `candidate`, waiting up to `seconds`; results for other candidates that
   // arrive meanwhile are kept for later calls.
-  std::optional<msg::EpisodeResult> result_of(const std::string& request_id, double seconds) {
+  std::optional<msg::EpisodeResult> result_of(std::uint64_t candidate, double seconds) {
     const auto until = Clock::now() + std::chrono::duration<double>(seconds);
     for (;;) {
-      auto it = received_.find(request_id);
+      auto it = received_.find(candidate);
       if (it != received_.end()) return it->second;
       if (Clock::now() >= until) return std::nullopt;
       for (auto& r : results_->wait_take(std::chrono::milliseconds(50))) {
-        received_[r.request_id()] = r;
+        received_[r.candidate()] = r;
       }
     }
   }
-  std::map<std::string, msg::EpisodeResult> received_;
+  std::map<std::uint64_t, msg::EpisodeResult> received_;
+  bool confirmed_ = false;
 
   using SceneWriter = imp::dds::Writer<msg::ScenePubSubType, msg::Scene>;
+  using PolicyWriter = imp::dds::Writer<msg::PolicyPubSubType, msg::Policy>;
+  using StatusReader = imp::dds::Reader<msg::ServiceStatusPubSubType, msg::ServiceStatus>;
   using TrajectoryWriter = imp::dds::Writer<msg::TrajectoryPubSubType, msg::Trajectory>;
   using RequestWriter = imp::dds::Writer<msg::EpisodeRequestPubSubType, msg::EpisodeRequest>;
   using ResultReader = imp::dds::Reader<msg::EpisodeResultPubSubType, msg::EpisodeResult>;
   std::unique_ptr<imp::dds::ServiceRuntime> rt_;
   std::unique_ptr<SceneWriter> scenes_;
+  std::unique_ptr<PolicyWriter> policies_;
+  std::unique_ptr<StatusReader> status_;
   std::unique_ptr<TrajectoryWriter> trajectories_;
   std::unique_ptr<RequestWriter> requests_;
   std::unique_ptr<ResultReader> results_;
@@ -108,7 +116,7 @@ class WorkerService : public ::testing::Test {
   pid_t worker_pid_ = -1;
 };
 
-TEST_F(WorkerService, BadRequestsGetErrorResultsAndTheWorkerKeepsServing) {
+TEST_F(WorkerService, BadCandidatesGetErrorResultsAndTheWorkerKeepsServing) {
   learn::ExperimentSpec spec =
       learn::load_experiment(test::asset_path("experiments/tiny-config1.json"));
   learn::ExperimentSetup setup(spec);
@@ -123,57 +131,83 @@ TEST_F(WorkerService, BadRequestsGetErrorResultsAndTheWorkerKeepsServing) {
       nlohmann::json{{"policy", learn::policy_to_json(spec.policy)},
                      {"objective", learn::objective_to_json(spec.objective)}}
           .dump();
+  msg::Policy policy;
+  policy.policy_hash(content_hash(policy_json));
+  policy.json(policy_json);
+  policies_->write(policy);
   const std::vector<double> weights(setup.policy().weight_count(), 0.25);
 
-  auto valid = [&](const std::string& id) {
-    msg::EpisodeRequest r = request(id);
+  std::uint64_t batch = 0;
+  auto request = [&](std::vector<std::pair<std::uint64_t, std::vector<double>>> candidates) {
+    msg::EpisodeRequest r;
+    r.worker_id(worker_);
+    r.learner_id(rt_->id());
+    r.incarnation(1);
+    r.batch(++batch);
     r.scene_hash(scene_hash);
     r.trajectory_id("traj-1");
-    r.policy_json(policy_json);
-    r.weights(weights);
+    r.policy_hash(policy.policy_hash());
     r.steps(360);
+    for (auto& [id, w] : candidates) {
+      msg::CandidateRequest c;
+      c.candidate(id);
+      c.attempt(1);
+      c.weights(w);
+      r.candidates().push_back(c);
+    }
     return r;
   };
 
-  msg::EpisodeRequest unknown = valid("bad/unknown-scene");
-  unknown.scene_hash("0000000000000000");
-  msg::EpisodeRequest nan = valid("bad/nan");
   std::vector<double> nan_weights = weights;
   nan_weights[0] = std::nan("");
-  nan.weights(nan_weights);
-  msg::EpisodeRequest size = valid("bad/size");
-  size.weights({1.0, 2.0});
-  msg::EpisodeRequest policy = valid("bad/policy");
-  policy.policy_json("{\"policy\": {\"outputs\": []}, \"objective\": \"mean_elastic_energy\"}");
-  msg::EpisodeRequest steps = valid("bad/steps");
+  std::vector<double> huge_weights = weights;
+  huge_weights[0] = -1e308;  // the policy's weight bound is 5
+  requests_->write(request({{1, nan_weights}, {2, {1.0, 2.0}}, {3, huge_weights}}));
+  msg::EpisodeRequest steps = request({{4, weights}});
   steps.steps(100000);
-  for (auto* r : {&nan, &size, &policy, &steps, &unknown}) requests_->write(*r);
+  requests_->write(steps);
+  msg::EpisodeRequest unknown = request({{5, weights}});
+  unknown.scene_hash("0000000000000000");
+  requests_->write(unknown);
 
   const std::string size_message =
       "expected " + std::to_string(setup.policy().weight_count()) + " weights, got 2";
   const struct {
-    const char* id;
+    std::uint64_t id;
+    int status;
     const char* message;
-  } expected[] = {{"bad/nan", "non-finite"},
-                  {"bad/size", size_message.c_str()},
-                  {"bad/policy", "expected a non-empty array of outputs"},
-                  {"bad/steps", "exceeds the scene's"},
-                  {"bad/unknown-scene", "unknown scene 0000000000000000"}};
+  } expected[] = {{1, 3, "non-finite"},
+                  {2, 3, size_message.c_str()},
+                  {3, 3, "outside the policy's bound"},
+                  {4, 3, "exceeds the scene's"},
+                  {5, 4, "unknown scene 0000000000000000"}};
   for (const auto& e : expected) {
     const auto r = result_of(e.id, 10.0);
-    ASSERT_TRUE(r) << "no result for " << e.id;
-    EXPECT_EQ(r->status(), 3) << e.id;
+    ASSERT_TRUE(r) << "no result for candidate " << e.id;
+    EXPECT_EQ(r->status(), e.status) << e.id;
     EXPECT_NE(r->message().find(e.message), std::string::npos) << e.id << ": " << r->message();
     EXPECT_TRUE(std::isnan(r->value()));
   }
 
-  // Still serving, and bit-identical to the in-process evaluation.
-  requests_->write(valid("good/1"));
-  const auto good = result_of("good/1", 10.0);
-  ASSERT_TRUE(good) << "the worker stopped serving";
-  EXPECT_EQ(good->status(), 0) << good->message();
-  EXPECT_EQ(good->value(), setup.evaluate(weights).value);
-  EXPECT_EQ(good->worker_id(), worker_);
+  // Still serving: one batch of three candidates, one result each, bit-identical to the
+  // in-process evaluation, with the typed summary.
+  std::vector<double> other = weights;
+  other[0] = -0.5;
+  std::vector<double> third = weights;
+  third[1] = 1.5;
+  requests_->write(request({{10, weights}, {11, other}, {12, third}}));
+  for (const auto& [id, w] : std::vector<std::pair<std::uint64_t, std::vector<double>>>{
+           {10, weights}, {11, other}, {12, third}}) {
+    const auto good = result_of(id, 10.0);
+    ASSERT_TRUE(good) << "the worker stopped serving (candidate " << id << ")";
+    EXPECT_EQ(good->status(), 0) << good->message();
+    const auto local = setup.evaluate(w);
+    EXPECT_EQ(good->value(), local.value);
+    EXPECT_EQ(good->summary().energy_transferred(), local.episode.summary.energy_transferred);
+    EXPECT_EQ(good->summary().limit_hits(), local.episode.summary.limit_hits);
+    EXPECT_EQ(good->worker_id(), worker_);
+    EXPECT_EQ(good->batch(), batch);
+  }
 }
 
 TEST(DdsDefaults, ParticipantsAreLoopbackOnlyInCode) {

@@ -3,6 +3,11 @@
 #include "imp/dds/log_sink.hpp"
 #include "imp/dds/topics.hpp"
 
+#include <imp/msg/impTypeObject.h>
+#if __has_include(<imp/msg/liveTypeObject.h>)
+#include <imp/msg/liveTypeObject.h>
+#define IMP_HAVE_LIVE_TYPES 1
+#endif
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <unistd.h>
 
@@ -14,7 +19,7 @@ namespace imp::dds {
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
+extern "C" void imp_service_on_stop_signal(int) { g_stop.store(true); }
 
 }  // namespace
 
@@ -25,6 +30,14 @@ void add_service_options(CLI::App& app, ServiceOptions& o) {
                  "$IMP_DDS_PROFILE")
       ->check(CLI::ExistingFile);
   app.add_option("--domain", o.dds.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  // Network settings of the DDS layer (participant.hpp; each also an environment variable).
+  app.add_option("--dds-interface", o.dds.interface,
+                 "The one interface UDP may use: name, address or subnet (default: "
+                 "$IMP_DDS_INTERFACE; none: loopback only)");
+  app.add_option("--dds-peers", o.dds.peers,
+                 "Unicast discovery peers host[:port],... (default: $IMP_DDS_PEERS)");
+  app.add_option("--discovery-server", o.dds.discovery_server,
+                 "Fast DDS discovery server(s) host:port,... (default: $IMP_DISCOVERY_SERVER)");
   app.add_option("--id", o.id, "Service id (default: <kind>-<host>-<pid>)");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error or critical")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical"}));
@@ -45,6 +58,20 @@ std::string host_name() {
   return buf;
 }
 
+void register_types() {
+  // Fast DDS builds its TypeObjectFactory lazily; a receive thread that discovers an
+  // endpoint while the main thread is still registering a type raced it (SIGSEGV in imp ps).
+  // Registering every type once, before any participant exists, removes the race.
+  static const bool registered = [] {
+    registerimpTypes();
+#ifdef IMP_HAVE_LIVE_TYPES
+    registerliveTypes();
+#endif
+    return true;
+  }();
+  (void)registered;
+}
+
 std::string build_id() { return std::string("imp-") + __DATE__ + "-" + __TIME__; }
 
 ServiceRuntime::ServiceRuntime(std::string kind, const ServiceOptions& options)
@@ -53,6 +80,7 @@ ServiceRuntime::ServiceRuntime(std::string kind, const ServiceOptions& options)
                            : options.id;
   DdsConfig dds = options.dds;
   dds.name = id_;
+  register_types();
   node_ = std::make_unique<Node>(dds);
   auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
   network_sink_ = std::make_shared<DdsLogSink>(*node_, kind_, id_);
@@ -61,10 +89,10 @@ ServiceRuntime::ServiceRuntime(std::string kind, const ServiceOptions& options)
   logger_->flush_on(spdlog::level::warn);
   status_ = std::make_unique<Writer<imp::msg::ServiceStatusPubSubType, imp::msg::ServiceStatus>>(
       *node_, topic::service_status, TopicKind::state);
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
+  std::signal(SIGINT, imp_service_on_stop_signal);
+  std::signal(SIGTERM, imp_service_on_stop_signal);
   logger_->info("{} {} started on domain {} ({})", kind_, id_, dds.domain,
-                node_->loopback_only() ? "loopback only" : "profile " + effective_profile(dds));
+                node_->network());
 }
 
 ServiceRuntime::~ServiceRuntime() {
@@ -80,7 +108,8 @@ bool ServiceRuntime::stopping() const { return g_stop.load(); }
 const std::atomic<bool>* ServiceRuntime::stop_flag() const { return &g_stop; }
 
 void ServiceRuntime::publish_status(const std::string& state, std::uint32_t slots,
-                                    std::uint32_t in_flight, std::uint64_t completed) {
+                                    std::uint32_t in_flight, std::uint64_t completed,
+                                    const std::vector<std::string>& request_writers) {
   imp::msg::ServiceStatus s;
   s.service_id(id_);
   s.kind(kind_);
@@ -94,6 +123,7 @@ void ServiceRuntime::publish_status(const std::string& state, std::uint32_t slot
   s.time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
                 std::chrono::system_clock::now().time_since_epoch())
                 .count());
+  s.request_writers(request_writers);
   status_->write(s);
 }
 

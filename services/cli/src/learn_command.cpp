@@ -36,7 +36,7 @@ CLI::App* add_learn_command(CLI::App& app, LearnArgs& a) {
   cmd->add_option("--seed", a.seed, "Optimizer seed (overrides the experiment)");
   cmd->add_option("--algorithm", a.algorithm,
                   "Optimizer (overrides the experiment's; its parameters are dropped)")
-      ->check(CLI::IsMember({"dhc", "bobyqa", "crs2_lm"}));
+      ->check(CLI::IsMember({"dhc", "bobyqa", "crs2_lm", "cmaes"}));
   cmd->add_option("--progress-interval", a.progress_interval,
                   "Seconds between progress lines on stderr")
       ->check(CLI::PositiveNumber);

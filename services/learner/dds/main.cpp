@@ -33,14 +33,15 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "Parent directory of the run (default: the experiment's)");
   app.add_option("--budget", budget, "Episodes (overrides the experiment)");
   app.add_option("--seed", seed, "Optimizer seed (overrides the experiment)");
-  app.add_option("--deadline", eval_options.deadline_s,
+  app.add_option("--deadline", eval_options.dispatch.deadline_s,
                  "Seconds before a request is sent to another worker")
       ->check(CLI::PositiveNumber);
-  app.add_option("--lost-after", eval_options.lost_after_s,
+  app.add_option("--lost-after", eval_options.dispatch.lost_after_s,
                  "Seconds without status before a worker counts as lost")
       ->check(CLI::PositiveNumber);
-  app.add_option("--queue-ahead", eval_options.queue_ahead,
-                 "Requests queued at each worker beyond its slots (pipelining)")
+  app.add_option("--queue-ahead", eval_options.dispatch.min_ahead,
+                 "Fewest candidates queued at each worker beyond its slots (pipelining; more "
+                 "when the measured round trip needs it)")
       ->check(CLI::Range(0, 64));
   app.add_option("--checkpoint-interval", checkpoint_interval, "Seconds between checkpoints")
       ->check(CLI::PositiveNumber);
@@ -92,6 +93,9 @@ int main(int argc, char** argv) {
       rt.publish_status(state, 0, static_cast<std::uint32_t>(in_flight), p.evaluations);
     };
 
+    const double episode_s =
+        setup.scene().timing.control_period * static_cast<double>(setup.scene().timing.steps);
+    eval_options.dispatch.hardware_extra_s = 2.0 * episode_s;  // real time, on hardware
     learn::DdsEvaluator evaluator(rt, setup, eval_options);
     publish("waiting", {}, 0.0, 0, 0);
     evaluator.start();
@@ -117,9 +121,12 @@ int main(int argc, char** argv) {
     final_p.best_value = result.best_value;
     publish(result.interrupted ? "interrupted" : "completed", final_p, result.evaluations_per_s,
             0, evaluator.live_workers());
-    rt.log().info("{}: {} evaluations, best {:.9g}, {} sent again; results in {}",
+    const learn::DispatcherCounters& c = evaluator.counters();
+    rt.log().info("{}: {} evaluations, best {:.9g}; sent again: {} lost, {} deadline, {} handed "
+                  "over; dropped: {} duplicate, {} unknown, {} unaddressed; results in {}",
                   result.interrupted ? "interrupted" : "completed", result.evaluations,
-                  result.best_value, evaluator.resent(), run_dir);
+                  result.best_value, c.resent_lost, c.resent_deadline, c.handed_over,
+                  c.dropped_duplicate, c.dropped_unknown, c.dropped_unaddressed, run_dir);
     // The learner's own CPU time per evaluation: its dispatch cost, i.e. how many workers one
     // learner could keep busy (episode time / this).
     rusage usage{};
@@ -131,7 +138,11 @@ int main(int argc, char** argv) {
     summary["learner_cpu_s"] = cpu_s;
     summary["learner_cpu_us_per_evaluation"] =
         result.evaluations ? 1e6 * cpu_s / static_cast<double>(result.evaluations) : 0.0;
-    summary["sent_again"] = evaluator.resent();
+    summary["sent_again"] = c.resent_lost + c.resent_deadline;
+    summary["handed_over"] = c.handed_over;
+    summary["results_dropped"] = {{"duplicate", c.dropped_duplicate},
+                                  {"unknown", c.dropped_unknown},
+                                  {"unaddressed", c.dropped_unaddressed}};
     std::cout << summary.dump(2) << "\n";
     return 0;
   } catch (const config::ConfigError& e) {

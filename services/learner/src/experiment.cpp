@@ -1,7 +1,7 @@
 #include "imp/learner/experiment.hpp"
 
 #include "imp/generator/trajectory_spec.hpp"
-#include "imp/learner/policy_file.hpp"
+#include "imp/policy/policy_file.hpp"
 #include "imp/physics/episode_io.hpp"
 #include "imp/physics/scene_file.hpp"
 
@@ -51,7 +51,7 @@ ExperimentSpec parse_experiment(const Node& n, const std::string& base_dir) {
   if (auto o = n.find("objective")) e.objective = parse_objective(*o);
   if (auto opt = n.find("optimizer")) {
     opt->expect_keys({"algorithm", "parameters"});
-    e.algorithm = opt->choice_or("algorithm", {"dhc", "bobyqa", "crs2_lm"}, "dhc");
+    e.algorithm = opt->choice_or("algorithm", {"dhc", "bobyqa", "crs2_lm", "cmaes"}, "dhc");
     if (auto p = opt->find("parameters")) {
       if (!p->is_object()) p->fail("an object");
       e.optimizer_parameters = p->json();

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -168,7 +169,14 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   const auto start = Clock::now();
   auto last_progress = start;
   auto last_checkpoint = start;
-  std::size_t done_here = 0;
+  // Rates count committed evaluations only (a discarded speculation is wasted work, not
+  // progress).
+  const std::size_t committed_before = optimizer->progress().evaluations;
+  auto committed_here = [&] { return optimizer->progress().evaluations - committed_before; };
+  // Results whose commit may still be pending: a speculative optimizer can commit the best
+  // candidate while it handles a later result, so the best is looked up here by its weights.
+  std::deque<EvaluationResult> recent;
+  constexpr std::size_t recent_limit = 4096;
   const std::size_t budget = setup.spec().budget;
 
   auto checkpoint = [&] {
@@ -183,7 +191,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   std::size_t in_flight = 0;
   auto report = [&] {
     const OptimizerProgress p = optimizer->progress();
-    const double rate = static_cast<double>(done_here) / std::max(seconds_since(start), 1e-9);
+    const double rate = static_cast<double>(committed_here()) / std::max(seconds_since(start), 1e-9);
     if (options.on_progress) options.on_progress(p, rate, in_flight);
     last_progress = Clock::now();
     if (!options.progress) return;
@@ -219,20 +227,25 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
     auto result = evaluator.next_result(std::chrono::milliseconds(100));
     if (result) {
       --in_flight;
-      ++done_here;
       optimizer->tell(result->id, result->value);
       const OptimizerProgress p = optimizer->progress();
-      if (p.evaluations > 0 && (!best.known || optimizer->best_value() != best.value) &&
-          optimizer->best_x() == result->weights) {
-        best.known = true;
-        best.value = optimizer->best_value();
-        best.evaluation = p.evaluations;
-        best.weights = result->weights;
-        best.summary = physics::summary_to_json(result->summary);
-      }
       log.append(p.evaluations, *result, p.best_value,
                  setup.policy().impedance(result->weights, setup.base_impedance()),
                  setup.policy());
+      recent.push_back(std::move(*result));
+      if (recent.size() > recent_limit) recent.pop_front();
+      if (p.evaluations > 0 && (!best.known || optimizer->best_value() != best.value)) {
+        const std::vector<double> best_x = optimizer->best_x();
+        for (auto r = recent.rbegin(); r != recent.rend(); ++r) {
+          if (r->weights != best_x) continue;
+          best.known = true;
+          best.value = optimizer->best_value();
+          best.evaluation = p.evaluations;
+          best.weights = r->weights;
+          best.summary = physics::summary_to_json(r->summary);
+          break;
+        }
+      }
     }
     if (seconds_since(last_checkpoint) >= options.checkpoint_interval_s) checkpoint();
     if (seconds_since(last_progress) >= options.progress_interval_s) report();
@@ -246,7 +259,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   out.best_value = optimizer->best_value();
   out.best_weights = optimizer->best_x();
   out.elapsed_s = seconds_since(start);
-  out.evaluations_per_s = static_cast<double>(done_here) / std::max(out.elapsed_s, 1e-9);
+  out.evaluations_per_s = static_cast<double>(committed_here()) / std::max(out.elapsed_s, 1e-9);
   write_json_atomically(dir + "/summary.json",
                         {{"experiment", setup.spec().name},
                          {"algorithm", setup.spec().algorithm},

@@ -16,11 +16,16 @@ json to_json(const imp::msg::ServiceStatus& s) {
               {"in_flight", s.in_flight()},
               {"completed", s.completed()},
               {"build_id", s.build_id()},
-              {"time_ns", s.time_ns()}};
+              {"time_ns", s.time_ns()},
+              {"request_writers", s.request_writers()}};
 }
 
 json to_json(const imp::msg::Scene& s) {
   return json{{"scene_hash", s.scene_hash()}, {"json", s.json()}};
+}
+
+json to_json(const imp::msg::Policy& s) {
+  return json{{"policy_hash", s.policy_hash()}, {"json", s.json()}};
 }
 
 json to_json(const imp::msg::TrajectoryRequest& s) {
@@ -44,22 +49,40 @@ json to_json(const imp::msg::Trajectory& s) {
 }
 
 json to_json(const imp::msg::EpisodeRequest& s) {
-  return json{{"request_id", s.request_id()},
+  json candidates = json::array();
+  for (const auto& c : s.candidates()) {
+    candidates.push_back({{"candidate", c.candidate()}, {"attempt", c.attempt()}, {"weights", c.weights()}});
+  }
+  return json{{"worker_id", s.worker_id()},
               {"learner_id", s.learner_id()},
-              {"worker_id", s.worker_id()},
+              {"incarnation", s.incarnation()},
+              {"batch", s.batch()},
               {"scene_hash", s.scene_hash()},
               {"trajectory_id", s.trajectory_id()},
-              {"policy_json", s.policy_json()},
-              {"weights", s.weights()},
+              {"policy_hash", s.policy_hash()},
               {"steps", s.steps()},
-              {"candidate", s.candidate()}};
+              {"candidates", candidates}};
+}
+
+json to_json(const imp::msg::EpisodeSummary& s) {
+  return json{{"status", s.status()},
+              {"reason", s.reason()},
+              {"steps_completed", s.steps_completed()},
+              {"mean_spring_energy", s.mean_spring_energy()},
+              {"mean_joint_spring_energy", s.mean_joint_spring_energy()},
+              {"mean_elastic_energy", s.mean_elastic_energy()},
+              {"tracking_rmse", s.tracking_rmse()},
+              {"energy_transferred", s.energy_transferred()},
+              {"peak_torque", s.peak_torque()},
+              {"limit_hits", s.limit_hits()}};
 }
 
 json to_json(const imp::msg::EpisodeResult& s) {
-  return json{{"request_id", s.request_id()}, {"learner_id", s.learner_id()},
-              {"worker_id", s.worker_id()},   {"candidate", s.candidate()},
+  return json{{"learner_id", s.learner_id()}, {"incarnation", s.incarnation()},
+              {"batch", s.batch()},           {"worker_id", s.worker_id()},
+              {"candidate", s.candidate()},   {"attempt", s.attempt()},
               {"status", s.status()},         {"message", s.message()},
-              {"value", s.value()},           {"summary_json", s.summary_json()},
+              {"value", s.value()},           {"summary", to_json(s.summary())},
               {"run_time_s", s.run_time_s()}};
 }
 

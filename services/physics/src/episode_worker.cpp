@@ -1,8 +1,7 @@
 #include "imp/physics/episode_worker.hpp"
 
 #include "imp/common/hash.hpp"
-#include "imp/learner/policy_episode.hpp"
-#include "imp/physics/episode_io.hpp"
+#include "imp/policy/policy_episode.hpp"
 #include "imp/physics/scene_file.hpp"
 
 #include <chrono>
@@ -11,86 +10,152 @@
 
 namespace imp::physics {
 
-std::string EpisodeWorker::add_scene(const std::string& scene_hash, const std::string& json) {
+std::string WorkerCatalog::add_scene(const std::string& scene_hash, const std::string& json) {
   if (content_hash(json) != scene_hash) return "scene " + scene_hash + ": hash does not match its text";
   try {
     const nlohmann::json doc = config::parse_json_text(json, "scene " + scene_hash);
-    scenes_[scene_hash] = parse_scene(config::Node(doc, "scene " + scene_hash));
+    auto scene = std::make_shared<const Scene>(parse_scene(config::Node(doc, "scene " + scene_hash)));
+    std::lock_guard<std::mutex> lock(mutex_);
+    scenes_[scene_hash] = std::move(scene);
   } catch (const config::ConfigError& e) {
     return e.what();
   }
   return {};
 }
 
-void EpisodeWorker::add_trajectory(const std::string& trajectory_id,
-                                   gen::SampledTrajectory trajectory) {
-  trajectories_[trajectory_id] = std::move(trajectory);
+std::string WorkerCatalog::add_policy(const std::string& policy_hash, const std::string& json) {
+  if (content_hash(json) != policy_hash) {
+    return "policy " + policy_hash + ": hash does not match its text";
+  }
+  const std::string origin = "policy " + policy_hash;
+  try {
+    const nlohmann::json doc = config::parse_json_text(json, origin);
+    const config::Node n(doc, origin);
+    n.expect_keys({"policy", "objective"});
+    auto entry = std::make_shared<PolicyEntry>();
+    entry->policy = n.at("policy").json();
+    entry->objective = policy::parse_objective(n.at("objective"));
+    std::lock_guard<std::mutex> lock(mutex_);
+    policies_[policy_hash] = std::move(entry);
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  } catch (const std::invalid_argument& e) {
+    return origin + ": " + e.what();
+  }
+  return {};
 }
 
-EpisodeWorker::Setup& EpisodeWorker::setup_for(const WorkRequest& r) {
-  const std::string key = r.scene_hash + "|" + std::to_string(r.steps) + "|" + r.policy_json;
+void WorkerCatalog::add_trajectory(const std::string& trajectory_id,
+                                   gen::SampledTrajectory trajectory) {
+  auto t = std::make_shared<const gen::SampledTrajectory>(std::move(trajectory));
+  std::lock_guard<std::mutex> lock(mutex_);
+  trajectories_[trajectory_id] = std::move(t);
+}
+
+template <class Map>
+static auto find_shared(std::mutex& m, const Map& map, const std::string& key) {
+  std::lock_guard<std::mutex> lock(m);
+  auto it = map.find(key);
+  return it == map.end() ? typename Map::mapped_type{} : it->second;
+}
+
+std::shared_ptr<const Scene> WorkerCatalog::scene(const std::string& hash) const {
+  return find_shared(mutex_, scenes_, hash);
+}
+std::shared_ptr<const PolicyEntry> WorkerCatalog::policy(const std::string& hash) const {
+  return find_shared(mutex_, policies_, hash);
+}
+std::shared_ptr<const gen::SampledTrajectory> WorkerCatalog::trajectory(const std::string& id) const {
+  return find_shared(mutex_, trajectories_, id);
+}
+
+std::string WorkerCatalog::missing(const WorkItem& item) const {
+  std::string out;
+  auto add = [&](const char* what, const std::string& id) {
+    out += (out.empty() ? "unknown " : ", unknown ") + std::string(what) + " " + id;
+  };
+  if (!scene(item.scene_hash)) add("scene", item.scene_hash);
+  if (!policy(item.policy_hash)) add("policy", item.policy_hash);
+  if (!trajectory(item.trajectory_id)) add("trajectory", item.trajectory_id);
+  return out;
+}
+
+EpisodeWorker::Setup& EpisodeWorker::setup_for(const WorkItem& item, const Scene& scene,
+                                               const PolicyEntry& entry) {
+  const std::string key =
+      item.scene_hash + "|" + std::to_string(item.steps) + "|" + item.policy_hash;
   auto it = setups_.find(key);
   if (it != setups_.end()) return *it->second;
   auto s = std::make_unique<Setup>();
-  s->scene = scenes_.at(r.scene_hash);
-  s->scene.timing.steps = r.steps;
-  const std::string origin = "request " + r.request_id + " policy_json";
-  const nlohmann::json doc = config::parse_json_text(r.policy_json, origin);
-  const config::Node n(doc, origin);
-  n.expect_keys({"policy", "objective"});
+  s->scene = scene;
+  s->scene.timing.steps = item.steps;
   const std::size_t joints = s->scene.learner().joints.size();
-  s->policy = std::make_unique<learn::Policy>(learn::parse_policy(n.at("policy"), joints), joints);
-  s->objective = learn::parse_objective(n.at("objective"));
+  const std::string origin = "policy " + item.policy_hash;
+  s->policy = std::make_unique<policy::Policy>(
+      policy::parse_policy(config::Node(entry.policy, origin), joints), joints);
+  s->objective = entry.objective;
   s->base = scene_impedance(s->scene);
   s->runner = std::make_unique<EpisodeRunner>(s->scene);
   if (setups_.size() > 16) setups_.clear();  // bounded cache: a few experiments at a time
   return *setups_.emplace(key, std::move(s)).first->second;
 }
 
-WorkResult EpisodeWorker::run(const WorkRequest& r) {
+WorkResult EpisodeWorker::run(const WorkItem& item) {
   const auto start = std::chrono::steady_clock::now();
   WorkResult out;
-  out.request_id = r.request_id;
-  out.learner_id = r.learner_id;
-  out.candidate = r.candidate;
+  out.learner_id = item.learner_id;
+  out.incarnation = item.incarnation;
+  out.batch = item.batch;
+  out.candidate = item.candidate;
+  out.attempt = item.attempt;
   out.value = std::numeric_limits<double>::quiet_NaN();
-  auto bad = [&](std::string why) {
-    out.status = WorkStatus::bad_request;
+  auto fail = [&](WorkStatus status, std::string why) {
+    out.status = status;
     out.message = std::move(why);
+    out.summary.status = EpisodeStatus::invalid_input;
+    out.summary.reason = out.message;
     return out;
   };
-  auto scene = scenes_.find(r.scene_hash);
-  if (scene == scenes_.end()) return bad("unknown scene " + r.scene_hash);
-  auto traj = trajectories_.find(r.trajectory_id);
-  if (traj == trajectories_.end()) return bad("unknown trajectory " + r.trajectory_id);
-  if (r.steps > scene->second.timing.steps) {
-    return bad("steps " + std::to_string(r.steps) + " exceeds the scene's " +
-               std::to_string(scene->second.timing.steps));
-  }
-  for (double w : r.weights) {
-    if (!std::isfinite(w)) return bad("weights contain a non-finite value");
+  const auto scene = catalog_.scene(item.scene_hash);
+  const auto entry = catalog_.policy(item.policy_hash);
+  const auto trajectory = catalog_.trajectory(item.trajectory_id);
+  if (!scene || !entry || !trajectory) return fail(WorkStatus::not_ready, catalog_.missing(item));
+  if (item.steps > scene->timing.steps) {
+    return fail(WorkStatus::bad_request, "steps " + std::to_string(item.steps) +
+                                             " exceeds the scene's " +
+                                             std::to_string(scene->timing.steps));
   }
   Setup* setup = nullptr;
   try {
-    setup = &setup_for(r);
+    setup = &setup_for(item, *scene, *entry);
   } catch (const config::ConfigError& e) {
-    return bad(e.what());
+    return fail(WorkStatus::bad_request, e.what());
   } catch (const std::invalid_argument& e) {
-    return bad(std::string("policy: ") + e.what());
+    return fail(WorkStatus::bad_request, std::string("policy: ") + e.what());
   }
-  if (r.weights.size() != setup->policy->weight_count()) {
-    return bad("expected " + std::to_string(setup->policy->weight_count()) + " weights, got " +
-               std::to_string(r.weights.size()));
+  if (item.weights.size() != setup->policy->weight_count()) {
+    return fail(WorkStatus::bad_request,
+                "expected " + std::to_string(setup->policy->weight_count()) + " weights, got " +
+                    std::to_string(item.weights.size()));
   }
-  const learn::PolicyEvaluation e = learn::evaluate_policy(
-      *setup->runner, traj->second, *setup->policy, setup->base, setup->objective, r.weights, false);
+  const double bound = setup->policy->spec().weight_bound;
+  for (double w : item.weights) {
+    if (!std::isfinite(w)) return fail(WorkStatus::bad_request, "weights contain a non-finite value");
+    if (std::abs(w) > bound) {
+      return fail(WorkStatus::bad_request,
+                  "a weight lies outside the policy's bound of " + std::to_string(bound));
+    }
+  }
+  const policy::PolicyEvaluation e =
+      policy::evaluate_policy(*setup->runner, *trajectory, *setup->policy, setup->base,
+                              setup->objective, item.weights, false);
   const EpisodeSummary& s = e.episode.summary;
   out.status = s.status == EpisodeStatus::ok              ? WorkStatus::ok
                : s.status == EpisodeStatus::invalid_input ? WorkStatus::invalid_input
                                                           : WorkStatus::diverged;
   out.message = s.reason;
   out.value = e.value;
-  out.summary_json = summary_to_json(s).dump();
+  out.summary = s;
   out.run_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -1,7 +1,9 @@
-// imp-physics: the episode worker service. DDS glue around physics::EpisodeWorker:
-// scenes and trajectories arrive by reference (transient-local topics), requests addressed to
-// this worker are queued fairly across learners (round-robin) and run on --slots threads,
-// results go back on imp/episode/result. Status on imp/service/status every 0.5 s.
+// imp-physics: the episode worker service. DDS glue around physics::WorkerCatalog,
+// physics::WorkQueue and physics::EpisodeWorker: scenes, policies and trajectories arrive by
+// reference (transient-local topics), requests addressed to this worker are split into one
+// work item per candidate and queued fairly across learners, --slots threads run them, and
+// each result goes back on imp/episode/result as soon as its episode ends. Status on
+// imp/service/status every 0.5 s, with the request writers matched (the handshake).
 #include "imp/common/json_config.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
@@ -9,17 +11,16 @@
 #include "imp/generator/trajectory_message.hpp"
 #include "imp/physics/episode_worker.hpp"
 #include "imp/physics/live_role.hpp"
+#include "imp/physics/summary_message.hpp"
+#include "imp/physics/work_queue.hpp"
 
 #include <CLI/CLI.hpp>
 #include <imp/msg/impPubSubTypes.h>
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
-#include <deque>
 #include <iostream>
 #include <map>
-#include <mutex>
 #include <thread>
 
 namespace {
@@ -27,76 +28,53 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace imp;
 
-// Requests waiting for a slot, one queue per learner, served round-robin so that learners
-// sharing this worker get equal turns.
-class FairQueue {
- public:
-  void push(physics::WorkRequest r) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    queues_[r.learner_id].push_back(std::move(r));
-    ++size_;
-    cv_.notify_one();
-  }
-  bool pop(physics::WorkRequest& out, const std::atomic<bool>& stop) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait_for(lock, std::chrono::milliseconds(200), [&] { return size_ > 0 || stop.load(); });
-    if (size_ == 0) return false;
-    auto it = queues_.upper_bound(last_);
-    if (it == queues_.end()) it = queues_.begin();
-    while (it->second.empty()) {
-      if (++it == queues_.end()) it = queues_.begin();
-    }
-    out = std::move(it->second.front());
-    it->second.pop_front();
-    last_ = it->first;
-    --size_;
-    return true;
-  }
-  std::size_t size() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return size_;
-  }
+constexpr std::size_t max_candidates_per_request = 256;
 
- private:
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
-  std::map<std::string, std::deque<physics::WorkRequest>> queues_;
-  std::string last_;
-  std::size_t size_ = 0;
-};
-
-// Scenes and trajectories received so far, shared by the slot threads.
-struct Catalog {
-  std::mutex mutex;
-  std::map<std::string, std::string> scenes;  // hash -> json
-  std::map<std::string, gen::SampledTrajectory> trajectories;
-};
-
-physics::WorkRequest from_message(const msg::EpisodeRequest& m) {
-  physics::WorkRequest r;
-  r.request_id = m.request_id();
-  r.learner_id = m.learner_id();
-  r.scene_hash = m.scene_hash();
-  r.trajectory_id = m.trajectory_id();
-  r.policy_json = m.policy_json();
-  r.weights = m.weights();
-  r.steps = m.steps();
-  r.candidate = m.candidate();
-  return r;
+physics::WorkItem item_from(const msg::EpisodeRequest& m, const msg::CandidateRequest& c) {
+  physics::WorkItem i;
+  i.learner_id = m.learner_id();
+  i.incarnation = m.incarnation();
+  i.batch = m.batch();
+  i.scene_hash = m.scene_hash();
+  i.trajectory_id = m.trajectory_id();
+  i.policy_hash = m.policy_hash();
+  i.steps = m.steps();
+  i.candidate = c.candidate();
+  i.attempt = c.attempt();
+  i.weights = c.weights();
+  return i;
 }
 
 msg::EpisodeResult to_message(const physics::WorkResult& r, const std::string& worker_id) {
   msg::EpisodeResult m;
-  m.request_id(r.request_id);
   m.learner_id(r.learner_id);
+  m.incarnation(r.incarnation);
+  m.batch(r.batch);
   m.worker_id(worker_id);
   m.candidate(r.candidate);
+  m.attempt(r.attempt);
   m.status(static_cast<std::int32_t>(r.status));
   m.message(r.message);
   m.value(r.value);
-  m.summary_json(r.summary_json);
+  m.summary(physics::to_message(r.summary));
   m.run_time_s(r.run_time_s);
   return m;
+}
+
+physics::WorkResult refusal(const physics::WorkItem& i, physics::WorkStatus status,
+                            std::string why) {
+  physics::WorkResult r;
+  r.learner_id = i.learner_id;
+  r.incarnation = i.incarnation;
+  r.batch = i.batch;
+  r.candidate = i.candidate;
+  r.attempt = i.attempt;
+  r.status = status;
+  r.message = std::move(why);
+  r.value = std::numeric_limits<double>::quiet_NaN();
+  r.summary.status = physics::EpisodeStatus::invalid_input;
+  r.summary.reason = r.message;
+  return r;
 }
 
 }  // namespace
@@ -113,16 +91,25 @@ int main(int argc, char** argv) {
   try {
     imp::dds::ServiceRuntime rt("physics", options);
     using SceneReader = imp::dds::Reader<msg::ScenePubSubType, msg::Scene>;
+    using PolicyReader = imp::dds::Reader<msg::PolicyPubSubType, msg::Policy>;
     using TrajectoryReader = imp::dds::Reader<msg::TrajectoryPubSubType, msg::Trajectory>;
     using RequestReader = imp::dds::Reader<msg::EpisodeRequestPubSubType, msg::EpisodeRequest>;
     using ResultWriter = imp::dds::Writer<msg::EpisodeResultPubSubType, msg::EpisodeResult>;
     SceneReader scenes(rt.node(), imp::dds::topic::scene, imp::dds::TopicKind::state);
+    PolicyReader policies(rt.node(), imp::dds::topic::policy, imp::dds::TopicKind::state);
     TrajectoryReader trajectories(rt.node(), imp::dds::topic::trajectory, imp::dds::TopicKind::state);
     RequestReader requests(rt.node(), imp::dds::topic::episode_request, imp::dds::TopicKind::stream);
     ResultWriter results(rt.node(), imp::dds::topic::episode_result, imp::dds::TopicKind::stream);
 
-    Catalog catalog;
-    FairQueue queue;
+    physics::WorkerCatalog catalog;
+    physics::WorkQueue queue;
+    std::mutex results_mutex;
+    auto send = [&](const physics::WorkResult& r) {
+      std::lock_guard<std::mutex> lock(results_mutex);
+      if (!results.write(to_message(r, rt.id()))) {
+        rt.log().error("could not send the result of {} candidate {}", r.learner_id, r.candidate);
+      }
+    };
     std::atomic<bool> stop{false};
     std::atomic<std::uint32_t> running{0};
     std::atomic<std::uint64_t> completed{0};
@@ -130,89 +117,95 @@ int main(int argc, char** argv) {
     std::vector<std::thread> threads;
     for (unsigned i = 0; i < slots; ++i) {
       threads.emplace_back([&] {
-        physics::EpisodeWorker worker;
-        physics::WorkRequest r;
+        physics::EpisodeWorker worker(catalog);
+        physics::WorkItem item;
         while (!stop.load()) {
-          if (!queue.pop(r, stop)) continue;
+          if (!queue.pop(item, std::chrono::milliseconds(200))) continue;
           ++running;
-          {  // bring this slot's worker up to date with what it needs
-            std::lock_guard<std::mutex> lock(catalog.mutex);
-            auto s = catalog.scenes.find(r.scene_hash);
-            if (s != catalog.scenes.end() && !worker.has_scene(r.scene_hash)) {
-              worker.add_scene(s->first, s->second);
-            }
-            auto t = catalog.trajectories.find(r.trajectory_id);
-            if (t != catalog.trajectories.end() && !worker.has_trajectory(r.trajectory_id)) {
-              worker.add_trajectory(t->first, t->second);
-            }
-          }
-          const physics::WorkResult result = worker.run(r);
+          const physics::WorkResult result = worker.run(item);
           if (result.status == physics::WorkStatus::bad_request) {
-            rt.log().warn("bad request {} from {}: {}", r.request_id, r.learner_id, result.message);
+            rt.log().warn("bad request from {} (candidate {}): {}", item.learner_id,
+                          item.candidate, result.message);
           }
-          if (!results.write(to_message(result, rt.id()))) {
-            rt.log().error("could not send the result of {}", r.request_id);
-          }
-          rt.log().debug("result {} status {} value {}", r.request_id,
-                         static_cast<int>(result.status), result.value);
+          send(result);
           --running;
           ++completed;
         }
       });
     }
 
-    // Requests whose scene or trajectory has not arrived yet wait a little: transient-local
-    // history can reach a late-joining worker after the first request.
-    std::deque<std::pair<Clock::time_point, physics::WorkRequest>> waiting;
+    std::map<std::string, std::uint64_t> incarnations;  // newest seen per learner id
     auto last_status = Clock::now() - std::chrono::seconds(1);
+    std::vector<std::string> announced;
+    auto ready = [&](const physics::WorkItem& i) { return catalog.missing(i).empty(); };
     while (!rt.stopping()) {
       for (const auto& s : scenes.take()) {
-        physics::EpisodeWorker check;
-        const std::string why = check.add_scene(s.scene_hash(), s.json());
-        if (!why.empty()) {
-          rt.log().error("rejected scene: {}", why);
-          continue;
-        }
-        std::lock_guard<std::mutex> lock(catalog.mutex);
-        catalog.scenes[s.scene_hash()] = s.json();
+        const std::string why = catalog.add_scene(s.scene_hash(), s.json());
+        if (!why.empty()) rt.log().error("rejected scene: {}", why);
+      }
+      for (const auto& p : policies.take()) {
+        const std::string why = catalog.add_policy(p.policy_hash(), p.json());
+        if (!why.empty()) rt.log().error("rejected policy: {}", why);
       }
       for (const auto& t : trajectories.take()) {
         if (!t.error().empty()) continue;
         try {
-          gen::SampledTrajectory sampled = gen::from_message(t);
-          std::lock_guard<std::mutex> lock(catalog.mutex);
-          catalog.trajectories[t.trajectory_id()] = std::move(sampled);
+          catalog.add_trajectory(t.trajectory_id(), gen::from_message(t));
         } catch (const std::invalid_argument& e) {
           rt.log().error("rejected trajectory {}: {}", t.trajectory_id(), e.what());
         }
       }
       for (const auto& m : requests.wait_take(std::chrono::milliseconds(20))) {
         if (m.worker_id() != rt.id()) continue;
-        rt.log().debug("request {} (candidate {}) from {}", m.request_id(), m.candidate(),
-                       m.learner_id());
-        waiting.emplace_back(Clock::now(), from_message(m));
-      }
-      while (!waiting.empty()) {
-        auto& [since, r] = waiting.front();
-        bool known;
-        {
-          std::lock_guard<std::mutex> lock(catalog.mutex);
-          known = catalog.scenes.count(r.scene_hash) && catalog.trajectories.count(r.trajectory_id);
+        auto& newest = incarnations[m.learner_id()];
+        if (m.incarnation() < newest) continue;  // a dead incarnation's late request
+        if (m.incarnation() > newest) {
+          if (newest != 0) {
+            const std::size_t n = queue.drop_learner(m.learner_id(), m.incarnation());
+            rt.log().info("learner {} restarted: dropped {} item(s) of its old run",
+                          m.learner_id(), n);
+          }
+          newest = m.incarnation();
         }
-        if (!known && Clock::now() - since < std::chrono::seconds(3)) break;
-        queue.push(std::move(r));  // unknown after 3 s: the worker answers bad_request
-        waiting.pop_front();
+        rt.log().debug("request {}/{} from {}: {} candidate(s)", m.incarnation(), m.batch(),
+                       m.learner_id(), m.candidates().size());
+        std::size_t index = 0;
+        for (const auto& c : m.candidates()) {
+          physics::WorkItem item = item_from(m, c);
+          if (++index > max_candidates_per_request) {
+            send(refusal(item, physics::WorkStatus::bad_request,
+                         "more than " + std::to_string(max_candidates_per_request) +
+                             " candidates in one request"));
+            continue;
+          }
+          const bool is_ready = ready(item);
+          if (!queue.push(item, is_ready)) {
+            send(refusal(item, physics::WorkStatus::not_ready, "worker queue full"));
+          }
+        }
       }
-      if (Clock::now() - last_status >= std::chrono::milliseconds(500)) {
-        const auto in_flight =
-            static_cast<std::uint32_t>(queue.size() + waiting.size() + running.load());
-        rt.publish_status(in_flight ? "busy" : "idle", slots, in_flight, completed.load());
+      for (const auto& item : queue.recheck(ready)) {
+        send(refusal(item, physics::WorkStatus::not_ready, catalog.missing(item)));
+      }
+      // A newly matched learner is told at once (the handshake), not at the next tick.
+      auto matched = requests.matched_writers();
+      if (Clock::now() - last_status >= std::chrono::milliseconds(500) || matched != announced) {
+        const auto in_flight = static_cast<std::uint32_t>(queue.size() + running.load());
+        rt.publish_status(in_flight ? "busy" : "idle", slots, in_flight, completed.load(), matched);
+        announced = std::move(matched);
         last_status = Clock::now();
       }
     }
-    rt.log().info("stopping: finishing {} running episode(s)", running.load());
+    // Announce the stop with the real slot count first: learners hand this worker's queued
+    // work to others at once (a hand-over, not a loss); running episodes still finish.
+    rt.publish_status("stopping", slots, static_cast<std::uint32_t>(queue.size() + running.load()),
+                      completed.load(), requests.matched_writers());
+    rt.log().info("stopping: finishing {} running episode(s), {} queued handed back",
+                  running.load(), queue.size());
     stop.store(true);
+    queue.wake_all();
     for (auto& t : threads) t.join();
+    results.wait_acknowledged(std::chrono::milliseconds(500));
     return 0;
   } catch (const imp::config::ConfigError& e) {
     std::cerr << "imp-physics: " << e.what() << "\n";

@@ -164,9 +164,22 @@ struct PhysicsWorld::Impl {
       if (!m) continue;
       m->setVelocityTarget(0.0, 1.0);
       m->setMaxAppliedImpulse(0.0);
+      m->internalSetAppliedImpulse(0, 0.0);
     }
+    clear_limit_impulses(arm);
     mb->forwardKinematics(scratch_rot, scratch_pos);
     mb->updateCollisionObjectWorldTransforms(scratch_rot, scratch_pos);
+  }
+
+  // The solver writes a constraint's applied impulse only for the rows it solved in a step;
+  // a row it skipped keeps the value of an earlier step — of an earlier episode, even — and
+  // limit_active read it as a hit (limit_hits then depended on what ran before). The solver
+  // does not warm-start these rows from the stored value, so clearing it changes no motion.
+  static void clear_limit_impulses(Arm& arm) {
+    for (auto* l : arm.limits) {
+      l->internalSetAppliedImpulse(0, 0.0);
+      l->internalSetAppliedImpulse(1, 0.0);
+    }
   }
 
   // True when no constraint could act during a step of dt: no velocity motors, and every
@@ -315,6 +328,7 @@ void PhysicsWorld::step(double dt) {
   } else {
     for (Arm& arm : w.arms) {
       arm.body->updateCollisionObjectWorldTransforms(w.scratch_rot, w.scratch_pos);
+      Impl::clear_limit_impulses(arm);
     }
     // Exactly one internal step of dt (maxSubSteps 1, fixedTimeStep dt): Bullet's defaults
     // would interpolate and drop the applied forces (PHYSICS-PITFALLS.md).

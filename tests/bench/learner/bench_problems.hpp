@@ -3,7 +3,7 @@
 // with a 1-5-1 network. Every problem is a pure function of (x, evaluation index), so all
 // methods see exactly the same values, on any machine.
 
-#include "imp/learner/network.hpp"
+#include "imp/policy/network.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -44,7 +44,7 @@ std::vector<Problem> de_jong_problems(double budget_scale);
 /// The paper's function approximation: f(x) = sin 2x + 2 exp(-16 x^2), x in [-1, 1].
 struct FitData {
   std::vector<double> x, y;  ///< 101 evenly spaced samples
-  imp::learn::FeedForwardNetwork net{{1, 5, 1}, imp::learn::Activation::linear};
+  imp::policy::FeedForwardNetwork net{{1, 5, 1}, imp::policy::Activation::linear};
   FitData();
   double target_function(double x) const;
   /// Mean squared error of the network over the samples.

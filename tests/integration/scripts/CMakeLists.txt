@@ -6,6 +6,8 @@ set(IMP_INTEGRATION_SCRIPTS
   distributed_matches_embedded
   kill_worker
   late_worker
+  late_worker_after_generator
+  worker_sigterm_handover
   two_learners
   no_leak_on_eth0)
 

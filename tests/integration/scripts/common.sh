@@ -212,7 +212,13 @@ expect_completed() {
   grep -q '"status": "completed"' "$s" || fail "$label: summary status is not completed: $(grep '"status"' "$s" | tail -n1)"
   grep -q "^  \"evaluations\": $budget,\?\$" "$s" || fail "$label: summary evaluations is not $budget: $(grep '^  "evaluations"' "$s")"
 }
-# resent_count NAME: "N sent again" from the learner's final log line.
+# resent_count NAME: candidates sent again (worker lost + deadline passed) from the learner's
+# final log line ("sent again: L lost, D deadline, H handed over").
 resent_count() {
-  sed -n 's/.* \([0-9][0-9]*\) sent again.*/\1/p' "$TMP/$1.log" | tail -n1
+  sed -n 's/.*sent again: \([0-9][0-9]*\) lost, \([0-9][0-9]*\) deadline.*/\1 \2/p' "$TMP/$1.log" |
+    tail -n1 | awk '{ print $1 + $2 }'
+}
+# handover_count NAME: candidates handed over by workers that stopped gracefully.
+handover_count() {
+  sed -n 's/.*deadline, \([0-9][0-9]*\) handed over.*/\1/p' "$TMP/$1.log" | tail -n1
 }

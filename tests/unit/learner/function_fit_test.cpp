@@ -1,7 +1,7 @@
 // The paper's benchmark as a test: network 1-5-1 trained by DHC fits
 // f(x) = sin 2x + 2 exp(-16 x^2) on [-1, 1] (101 points) to MSE < 0.01 with a fixed seed.
 #include "imp/learner/dhc.hpp"
-#include "imp/learner/network.hpp"
+#include "imp/policy/network.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@ namespace imp::learn {
 namespace {
 
 TEST(FunctionFit, DhcTrainsThePapersNetworkToMseBelowOneHundredth) {
-  const FeedForwardNetwork net({1, 5, 1}, Activation::linear);
+  const policy::FeedForwardNetwork net({1, 5, 1}, policy::Activation::linear);
   ASSERT_EQ(net.weight_count(), 16u);
   std::vector<double> xs, ys;
   for (int i = 0; i <= 100; ++i) {

@@ -85,14 +85,25 @@ TEST(MsgJson, EveryFieldOfTheTypeSequencesAsArrays) {
   s.completed(std::numeric_limits<std::uint64_t>::max());
   s.time_ns(-5);
   const nlohmann::json js = to_json(s);
-  EXPECT_EQ(js.size(), 10u);
+  EXPECT_EQ(js.size(), 11u);
   EXPECT_EQ(js.at("completed").get<std::uint64_t>(), std::numeric_limits<std::uint64_t>::max());
   EXPECT_EQ(js.at("time_ns").get<std::int64_t>(), -5);
 
   EXPECT_EQ(to_json(imp::msg::Scene{}).size(), 2u);
+  EXPECT_EQ(to_json(imp::msg::Policy{}).size(), 2u);
   EXPECT_EQ(to_json(imp::msg::TrajectoryRequest{}).size(), 3u);
-  EXPECT_EQ(to_json(imp::msg::EpisodeRequest{}).size(), 9u);
-  EXPECT_EQ(to_json(imp::msg::EpisodeResult{}).size(), 9u);
+  imp::msg::EpisodeRequest req;
+  imp::msg::CandidateRequest c;
+  c.candidate(7);
+  c.weights({0.5, -0.5});
+  req.candidates({c, c});
+  const nlohmann::json jr = to_json(req);
+  EXPECT_EQ(jr.size(), 9u);
+  EXPECT_EQ(jr.at("candidates").size(), 2u);
+  EXPECT_EQ(jr.at("candidates")[1].at("weights"), nlohmann::json({0.5, -0.5}));
+  const nlohmann::json jres = to_json(imp::msg::EpisodeResult{});
+  EXPECT_EQ(jres.size(), 11u);
+  EXPECT_EQ(jres.at("summary").size(), 10u);  // typed, not a JSON string
   EXPECT_EQ(to_json(imp::msg::LearnerProgress{}).size(), 11u);
   EXPECT_EQ(to_json(imp::msg::LogRecord{}).size(), 7u);
 }

@@ -81,6 +81,26 @@ TEST(Episode, IsBitIdenticalWhateverRanBefore) {
   EXPECT_NE(first, fingerprint(runner.run(cfg.trajectory, soft)));
 }
 
+// The defect: configuration 2 (velocity motors, limit hits) counted limit_hits from a stale
+// solver impulse, so the count depended on the episode run before in the same process.
+TEST(Episode, LimitHitsDoNotDependOnTheEpisodeBefore) {
+  Config cfg = load_config(2);
+  Impedance hard = scene_impedance(cfg.scene);
+  Impedance other = hard;
+  const double impulses[] = {7.855383745381468, 0.005092049134266392, 0.007503573579421884};
+  for (std::size_t j = 0; j < hard.joints.size() && j < 3; ++j) hard.joints[j].max_impulse = impulses[j];
+  for (auto& j : other.joints) j.max_impulse *= 0.3;
+
+  EpisodeRunner fresh(cfg.scene);
+  const EpisodeSummary alone = fresh.run(cfg.trajectory, hard).summary;
+  EpisodeRunner runner(cfg.scene);
+  runner.run(cfg.trajectory, other);
+  const EpisodeSummary after = runner.run(cfg.trajectory, hard).summary;
+  EXPECT_GT(alone.limit_hits, 0u) << "the case must hit its limits to test anything";
+  EXPECT_EQ(after.limit_hits, alone.limit_hits);
+  EXPECT_EQ(after.energy_transferred, alone.energy_transferred);
+}
+
 TEST(Episode, PidTracksASlowTarget) {
   Scene scene = default_scene();
   gen::TrajectorySpec spec;

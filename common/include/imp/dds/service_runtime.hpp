@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace imp::dds {
 
@@ -36,6 +37,10 @@ std::optional<int> parse_service_command_line(CLI::App& app, int argc, char** ar
 
 std::string host_name();
 
+/// Registers the contract's type objects with Fast DDS. Call before creating any
+/// participant (ServiceRuntime does; tools that build a Node themselves must too).
+void register_types();
+
 /// The build identity: workers with the same one give bit-identical results.
 std::string build_id();
 
@@ -55,8 +60,11 @@ class ServiceRuntime {
   /// The flag behind stopping(), for loops that take an atomic (learn::LearnOptions::stop).
   const std::atomic<bool>* stop_flag() const;
 
+  /// `request_writers`: the imp/episode/request writers this service's reader matched (the
+  /// handshake, see idl/imp.idl); empty for services that read no requests.
   void publish_status(const std::string& state, std::uint32_t slots = 0,
-                      std::uint32_t in_flight = 0, std::uint64_t completed = 0);
+                      std::uint32_t in_flight = 0, std::uint64_t completed = 0,
+                      const std::vector<std::string>& request_writers = {});
 
  private:
   std::string kind_;

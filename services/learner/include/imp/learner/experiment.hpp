@@ -9,9 +9,9 @@
 #include "imp/common/json_config.hpp"
 #include "imp/generator/sampled_trajectory.hpp"
 #include "imp/learner/optimizer.hpp"
-#include "imp/learner/policy.hpp"
-#include "imp/learner/policy_episode.hpp"
-#include "imp/learner/policy_file.hpp"
+#include "imp/policy/policy.hpp"
+#include "imp/policy/policy_episode.hpp"
+#include "imp/policy/policy_file.hpp"
 #include "imp/physics/episode.hpp"
 #include "imp/physics/scene.hpp"
 
@@ -23,6 +23,26 @@
 #include <string>
 
 namespace imp::learn {
+
+// The policy, network and objective live below the learner (policy/), shared with the
+// episode workers; the learner uses them by their plain names.
+using policy::Activation;
+using policy::evaluate_policy;
+using policy::Feature;
+using policy::FeedForwardNetwork;
+using policy::ImpedanceParam;
+using policy::objective_to_json;
+using policy::objective_value;
+using policy::ObjectiveKind;
+using policy::ObjectiveSpec;
+using policy::OutputMapping;
+using policy::parse_objective;
+using policy::parse_policy;
+using policy::Policy;
+using policy::policy_to_json;
+using policy::PolicyEvaluation;
+using policy::PolicySpec;
+using policy::to_string;
 
 struct ExperimentSpec {
   std::string name;

@@ -38,7 +38,7 @@ struct LearnResult {
   double best_value = 0.0;
   std::vector<double> best_weights;
   double elapsed_s = 0.0;          ///< this process's share
-  double evaluations_per_s = 0.0;  ///< this process's rate
+  double evaluations_per_s = 0.0;  ///< this process's rate of committed evaluations
 };
 
 /// Runs to the budget or target (or until *stop); throws std::runtime_error on I/O errors.

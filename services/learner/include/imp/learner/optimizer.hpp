@@ -13,7 +13,7 @@
 // - save() captures the whole committed state; restore() on a fresh optimizer of the same
 //   settings continues exactly. Candidates in flight at save() are asked again after restore().
 
-#include "imp/learner/goal.hpp"
+#include "imp/policy/goal.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +26,8 @@
 #include <vector>
 
 namespace imp::learn {
+
+using policy::Goal;
 
 struct OptimizerSettings {
   Goal goal = Goal::minimize;

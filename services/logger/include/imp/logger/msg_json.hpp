@@ -13,9 +13,11 @@ namespace imp::logger {
 
 nlohmann::json to_json(const imp::msg::ServiceStatus& s);
 nlohmann::json to_json(const imp::msg::Scene& s);
+nlohmann::json to_json(const imp::msg::Policy& s);
 nlohmann::json to_json(const imp::msg::TrajectoryRequest& s);
 nlohmann::json to_json(const imp::msg::Trajectory& s);
 nlohmann::json to_json(const imp::msg::EpisodeRequest& s);
+nlohmann::json to_json(const imp::msg::EpisodeSummary& s);
 nlohmann::json to_json(const imp::msg::EpisodeResult& s);
 nlohmann::json to_json(const imp::msg::LearnerProgress& s);
 nlohmann::json to_json(const imp::msg::LogRecord& s);

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace imp::learn {
+namespace imp::policy {
 
 enum class Activation {
   tanh01,  ///< (tanh(v) + 1) / 2, in [0, 1]
@@ -48,4 +48,4 @@ class FeedForwardNetwork {
 
 Activation parse_activation(const std::string& name);  ///< "tanh01" | "linear"
 
-}  // namespace imp::learn
+}  // namespace imp::policy

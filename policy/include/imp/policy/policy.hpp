@@ -7,7 +7,7 @@
 // episode, the paper's set-up) or per-step features evaluated in the control loop
 // (state-dependent impedance).
 
-#include "imp/learner/network.hpp"
+#include "imp/policy/network.hpp"
 #include "imp/physics/episode.hpp"
 #include "imp/physics/impedance.hpp"
 
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace imp::learn {
+namespace imp::policy {
 
 enum class ImpedanceParam { kp, ki, kd, max_impulse };
 const char* to_string(ImpedanceParam p);
@@ -72,4 +72,4 @@ class Policy {
   FeedForwardNetwork network_;
 };
 
-}  // namespace imp::learn
+}  // namespace imp::policy

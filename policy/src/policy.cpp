@@ -1,9 +1,9 @@
-#include "imp/learner/policy.hpp"
+#include "imp/policy/policy.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace imp::learn {
+namespace imp::policy {
 
 const char* to_string(ImpedanceParam p) {
   switch (p) {
@@ -112,4 +112,4 @@ physics::Impedance Policy::impedance(const std::vector<double>& weights,
   return impedance(weights, std::vector<double>(input_size(), 0.0), base);
 }
 
-}  // namespace imp::learn
+}  // namespace imp::policy

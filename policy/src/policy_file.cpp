@@ -1,10 +1,10 @@
-#include "imp/learner/policy_file.hpp"
+#include "imp/policy/policy_file.hpp"
 
 #include <limits>
 #include <optional>
 #include <string>
 
-namespace imp::learn {
+namespace imp::policy {
 namespace {
 
 using config::Node;
@@ -151,4 +151,4 @@ double objective_value(const ObjectiveSpec& objective, const physics::EpisodeSum
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-}  // namespace imp::learn
+}  // namespace imp::policy

@@ -4,13 +4,13 @@
 // the in-process learner and the episode workers use, so their results are bit-identical.
 
 #include "imp/generator/sampled_trajectory.hpp"
-#include "imp/learner/policy.hpp"
-#include "imp/learner/policy_file.hpp"
+#include "imp/policy/policy.hpp"
+#include "imp/policy/policy_file.hpp"
 #include "imp/physics/episode.hpp"
 
 #include <vector>
 
-namespace imp::learn {
+namespace imp::policy {
 
 struct PolicyEvaluation {
   double value = 0.0;  ///< the objective (NaN if the episode failed)
@@ -22,4 +22,4 @@ PolicyEvaluation evaluate_policy(physics::EpisodeRunner& runner,
                                  const physics::Impedance& base, const ObjectiveSpec& objective,
                                  const std::vector<double>& weights, bool record);
 
-}  // namespace imp::learn
+}  // namespace imp::policy

@@ -1,8 +1,8 @@
 #pragma once
 
-namespace imp::learn {
+namespace imp::policy {
 
 /// Whether an objective is to be minimised or maximised.
 enum class Goal { minimize, maximize };
 
-}  // namespace imp::learn
+}  // namespace imp::policy

@@ -3,15 +3,15 @@
 // experiment files) and the episode workers (which receive them in requests).
 
 #include "imp/common/json_config.hpp"
-#include "imp/learner/goal.hpp"
-#include "imp/learner/policy.hpp"
+#include "imp/policy/goal.hpp"
+#include "imp/policy/policy.hpp"
 #include "imp/physics/episode.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
 
-namespace imp::learn {
+namespace imp::policy {
 
 enum class ObjectiveKind {
   mean_elastic_energy,  ///< the paper's: mean of spring + joint virtual-spring energy (J)
@@ -35,4 +35,4 @@ ObjectiveSpec parse_objective(const config::Node& node);
 nlohmann::json policy_to_json(const PolicySpec& policy);
 nlohmann::json objective_to_json(const ObjectiveSpec& objective);
 
-}  // namespace imp::learn
+}  // namespace imp::policy

@@ -2,13 +2,13 @@
 // Scratch buffers are thread_local, so forward() allocates only its result and
 // loss_gradient() allocates nothing once the buffers have grown to the largest network used
 // on the calling thread.
-#include "imp/learner/network.hpp"
+#include "imp/policy/network.hpp"
 
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
-namespace imp::learn {
+namespace imp::policy {
 namespace {
 
 double hidden_activation(double v) { return 0.5 * (std::tanh(v) + 1.0); }
@@ -165,4 +165,4 @@ Activation parse_activation(const std::string& name) {
                               "\"");
 }
 
-}  // namespace imp::learn
+}  // namespace imp::policy

@@ -1,6 +1,6 @@
-#include "imp/learner/policy_episode.hpp"
+#include "imp/policy/policy_episode.hpp"
 
-namespace imp::learn {
+namespace imp::policy {
 
 PolicyEvaluation evaluate_policy(physics::EpisodeRunner& runner,
                                  const gen::SampledTrajectory& trajectory, const Policy& policy,
@@ -19,4 +19,4 @@ PolicyEvaluation evaluate_policy(physics::EpisodeRunner& runner,
   return out;
 }
 
-}  // namespace imp::learn
+}  // namespace imp::policy

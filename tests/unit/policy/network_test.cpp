@@ -1,6 +1,6 @@
 // FeedForwardNetwork: hand-computed forward pass, weight layout and count, bias-only network,
 // output activations, back-propagation against finite differences, size errors.
-#include "imp/learner/network.hpp"
+#include "imp/policy/network.hpp"
 
 #include "imp/common/random.hpp"
 
@@ -10,7 +10,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace imp::learn {
+namespace imp::policy {
 namespace {
 
 // A 2-2-1 network chosen so that every activation is a round number. ln 3 is used because
@@ -165,4 +165,4 @@ TEST(FeedForwardNetwork, ParseActivationAcceptsOnlyTheTwoNames) {
 }
 
 }  // namespace
-}  // namespace imp::learn
+}  // namespace imp::policy

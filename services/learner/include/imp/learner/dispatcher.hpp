@@ -1,0 +1,149 @@
+#pragma once
+// Which candidate goes to which episode worker, and when it is sent again: the learner's
+// distributed evaluator without DDS (dds/dds_evaluator.cpp only moves messages), so that
+// every rule here has a unit test.
+//
+// - Handshake: a worker is used only once its status lists this learner's request writer
+//   (its reader has matched it; a request written before that would be lost).
+// - Pipelining: a worker holds up to slots + ahead candidates, `ahead` following the
+//   measured round trip and episode time (the bandwidth-delay product), at least
+//   `min_ahead`. Candidates for one worker leave in one batch.
+// - Nothing is lost: a candidate whose worker is lost (no status for lost_after) or passes
+//   its deadline is sent again to another worker; a worker announcing "stopping" hands its
+//   candidates back at once (a hand-over, not a loss); a worker that lets requests pass their
+//   deadline without ever answering is demoted (not used for a while); a "not ready" answer
+//   (the worker lacks the scene, policy or trajectory yet) is retried without counting as an
+//   attempt until not_ready_limit; a late duplicate, a result for an id this learner does
+//   not have, and a result from a worker the candidate was never sent to are dropped and
+//   counted.
+// - Deterministic where it matters: the committed run does not depend on which worker
+//   answers (workers of one build give bit-identical values); ties go to the first id.
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace imp::learn {
+
+struct DispatcherOptions {
+  double lost_after_s = 2.0;        ///< a worker without status for this long is lost
+  double deadline_s = 3.0;          ///< unanswered this long: sent again elsewhere
+  double hardware_extra_s = 0.0;    ///< added to hardware workers' deadline (2 x episode)
+  std::uint32_t min_ahead = 1;      ///< candidates queued at a worker beyond its slots
+  std::uint32_t max_ahead = 32;
+  std::uint32_t max_slots = 64;     ///< announced slots above this are capped
+  double not_ready_limit_s = 60.0;  ///< "not ready" answers retried this long, then failed
+  double not_ready_backoff_s = 0.1; ///< a worker that answered "not ready" rests this long
+  std::uint32_t demote_after = 2;   ///< deadlines missed in a row by a worker that never answered
+  double demotion_s = 30.0;
+  /// Before the first request, wait this long at most for every known recorder (logger)
+  /// to confirm the handshake, so that recordings hold a run from its first request.
+  double recorder_wait_s = 3.0;
+};
+
+/// One service's status, as far as dispatching is concerned.
+struct WorkerAnnouncement {
+  std::string id;
+  std::string kind;   ///< "physics" | "hardware" | "logger" | ...
+  std::string state;  ///< "stopping" hands work back at once
+  std::uint32_t slots = 0;
+  bool confirmed = false;  ///< its status lists this learner's request writer
+};
+
+struct Send {
+  std::uint64_t candidate = 0;
+  std::uint32_t attempt = 0;
+  const std::vector<double>* weights = nullptr;  ///< valid until the next call
+};
+
+struct Batch {
+  std::string worker;
+  std::vector<Send> sends;
+};
+
+enum class ResultAction {
+  deliver,  ///< the candidate's result: commit it
+  retry,    ///< "not ready": it was queued again
+  give_up,  ///< "not ready" past the limit: deliver as a failed evaluation
+  drop      ///< duplicate, unknown id, or not from a worker it was sent to
+};
+
+struct DispatcherCounters {
+  std::size_t resent_lost = 0;      ///< worker lost
+  std::size_t resent_deadline = 0;  ///< deadline passed
+  std::size_t handed_over = 0;      ///< worker stopped gracefully
+  std::size_t not_ready = 0;
+  std::size_t dropped_duplicate = 0;
+  std::size_t dropped_unknown = 0;
+  std::size_t dropped_unaddressed = 0;
+  std::size_t demotions = 0;
+};
+
+class Dispatcher {
+ public:
+  using Clock = std::chrono::steady_clock;
+  Dispatcher(DispatcherOptions options, Clock::time_point start);
+
+  /// Returns log lines for what changed (worker joined, lost, stopped).
+  std::vector<std::string> on_status(const WorkerAnnouncement& a, Clock::time_point now);
+  void submit(std::uint64_t candidate, std::vector<double> weights);
+  /// Lost workers and passed deadlines; returns log lines.
+  std::vector<std::string> check(Clock::time_point now);
+  /// What to send now, one batch per worker.
+  std::vector<Batch> dispatch(Clock::time_point now);
+  /// On deliver and give_up, `weights` (if given) receives the candidate's weights.
+  ResultAction on_result(const std::string& worker, std::uint64_t candidate, bool not_ready,
+                         double run_time_s, Clock::time_point now,
+                         std::vector<double>* weights = nullptr);
+
+  std::size_t free_slots() const;
+  std::size_t live_workers() const;
+  std::size_t in_flight() const { return pending_.size(); }
+  const DispatcherCounters& counters() const { return counters_; }
+  /// The per-worker pipeline depth in use now (slots + ahead), for reports.
+  std::uint32_t capacity(const std::string& worker) const;
+  /// Workers a candidate was sent to (for tests and logs).
+  const std::set<std::string>* sent_to(std::uint64_t candidate) const;
+
+ private:
+  struct Worker {
+    std::uint32_t slots = 0;
+    bool hardware = false;
+    bool confirmed = false;
+    bool answered = false;
+    std::uint32_t missed = 0;  ///< deadlines passed in a row while never having answered
+    Clock::time_point last_seen, resting_until, demoted_until;
+    std::set<std::uint64_t> outstanding;
+  };
+  struct Pending {
+    std::vector<double> weights;
+    std::string worker;  ///< empty: waiting to be sent
+    std::uint32_t attempt = 0;
+    Clock::time_point sent;
+    Clock::time_point first_not_ready;
+    bool not_ready_seen = false;
+    std::set<std::string> sent_to;
+  };
+  bool usable(const Worker& w, Clock::time_point now) const;
+  std::uint32_t capacity(const Worker& w) const;
+  void requeue(std::uint64_t id, Pending& p, bool front);
+
+  DispatcherOptions options_;
+  Clock::time_point start_;
+  bool started_ = false;  ///< the first request has gone out
+  std::map<std::string, Worker> workers_;
+  std::map<std::string, bool> recorders_;  ///< logger id -> confirmed
+  std::map<std::uint64_t, Pending> pending_;
+  std::deque<std::uint64_t> unassigned_;
+  std::set<std::uint64_t> delivered_;
+  double rtt_s_ = 0.0;      ///< EWMA of (result time - send time - run time)
+  double episode_s_ = 0.0;  ///< EWMA of the workers' run time per episode
+  DispatcherCounters counters_;
+};
+
+}  // namespace imp::learn

@@ -1,0 +1,270 @@
+#include "imp/learner/dispatcher.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace imp::learn {
+namespace {
+
+using Clock = Dispatcher::Clock;
+
+Clock::duration seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+double seconds_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+bool is_episode_worker(const std::string& kind) { return kind == "physics" || kind == "hardware"; }
+
+}  // namespace
+
+Dispatcher::Dispatcher(DispatcherOptions options, Clock::time_point start)
+    : options_(options), start_(start) {}
+
+std::vector<std::string> Dispatcher::on_status(const WorkerAnnouncement& a, Clock::time_point now) {
+  std::vector<std::string> log;
+  if (a.kind == "logger") {
+    recorders_[a.id] = a.confirmed;
+    return log;
+  }
+  if (!is_episode_worker(a.kind)) return log;
+  auto it = workers_.find(a.id);
+  if (a.state == "stopping") {
+    if (it == workers_.end()) return log;
+    std::size_t n = 0;
+    const std::set<std::uint64_t> held = it->second.outstanding;  // requeue() edits it
+    for (auto id = held.rbegin(); id != held.rend(); ++id) {  // front-pushed: keep the order
+      auto p = pending_.find(*id);
+      if (p == pending_.end() || p->second.worker != a.id) continue;
+      requeue(*id, p->second, true);
+      ++counters_.handed_over;
+      ++n;
+    }
+    workers_.erase(it);
+    log.push_back("worker " + a.id + " stopping: " + std::to_string(n) +
+                  " candidate(s) handed over to other workers");
+    return log;
+  }
+  if (a.slots == 0) return log;
+  if (it == workers_.end()) {
+    it = workers_.emplace(a.id, Worker{}).first;
+    log.push_back("worker " + a.id + " (" + std::to_string(a.slots) + " slots)");
+  }
+  Worker& w = it->second;
+  w.slots = std::min(a.slots, options_.max_slots);
+  w.hardware = a.kind == "hardware";
+  if (a.confirmed && !w.confirmed) log.push_back("worker " + a.id + " confirmed the handshake");
+  w.confirmed = a.confirmed;
+  w.last_seen = now;
+  return log;
+}
+
+void Dispatcher::submit(std::uint64_t candidate, std::vector<double> weights) {
+  Pending p;
+  p.weights = std::move(weights);
+  pending_[candidate] = std::move(p);
+  unassigned_.push_back(candidate);
+}
+
+void Dispatcher::requeue(std::uint64_t id, Pending& p, bool front) {
+  auto w = workers_.find(p.worker);
+  if (w != workers_.end()) w->second.outstanding.erase(id);
+  p.worker.clear();
+  if (front) {
+    unassigned_.push_front(id);
+  } else {
+    unassigned_.push_back(id);
+  }
+}
+
+std::vector<std::string> Dispatcher::check(Clock::time_point now) {
+  std::vector<std::string> log;
+  for (auto it = workers_.begin(); it != workers_.end();) {
+    if (now - it->second.last_seen > seconds(options_.lost_after_s)) {
+      const std::string lost = it->first;
+      std::size_t n = 0;
+      const std::set<std::uint64_t>& held = it->second.outstanding;
+      for (auto id = held.rbegin(); id != held.rend(); ++id) {  // front-pushed: keep the order
+        auto p = pending_.find(*id);
+        if (p == pending_.end() || p->second.worker != lost) continue;
+        p->second.worker.clear();
+        unassigned_.push_front(*id);
+        ++counters_.resent_lost;
+        ++n;
+      }
+      it = workers_.erase(it);
+      log.push_back("worker " + lost + " lost (no status for " +
+                    std::to_string(options_.lost_after_s) + " s): " + std::to_string(n) +
+                    " candidate(s) sent again");
+    } else {
+      ++it;
+    }
+  }
+  std::vector<std::uint64_t> expired;
+  for (auto& [id, p] : pending_) {
+    if (p.worker.empty()) continue;
+    auto w = workers_.find(p.worker);
+    const double deadline = options_.deadline_s +
+                            (w != workers_.end() && w->second.hardware ? options_.hardware_extra_s : 0.0);
+    if (now - p.sent <= seconds(deadline)) continue;
+    if (w != workers_.end() && !w->second.answered && ++w->second.missed >= options_.demote_after) {
+      w->second.demoted_until = now + seconds(options_.demotion_s);
+      w->second.missed = 0;
+      ++counters_.demotions;
+      log.push_back("worker " + w->first + " demoted for " + std::to_string(options_.demotion_s) +
+                    " s: it never answered");
+    }
+    log.push_back("candidate " + std::to_string(id) + " sent again (deadline passed on " +
+                  p.worker + ")");
+    expired.push_back(id);
+  }
+  for (auto id = expired.rbegin(); id != expired.rend(); ++id) {  // oldest first, at the front
+    requeue(*id, pending_.at(*id), true);
+    ++counters_.resent_deadline;
+  }
+  return log;
+}
+
+bool Dispatcher::usable(const Worker& w, Clock::time_point now) const {
+  return w.confirmed && now >= w.resting_until && now >= w.demoted_until;
+}
+
+std::uint32_t Dispatcher::capacity(const Worker& w) const {
+  // Enough queued at the worker to cover the round trip: slots x rtt / episode more.
+  std::uint32_t ahead = options_.min_ahead;
+  if (episode_s_ > 0.0 && rtt_s_ > 0.0) {
+    const double need = std::ceil(static_cast<double>(w.slots) * rtt_s_ / episode_s_);
+    ahead = std::max(ahead, static_cast<std::uint32_t>(std::min(need, 1e6)));
+  }
+  return w.slots + std::min(ahead, options_.max_ahead);
+}
+
+std::uint32_t Dispatcher::capacity(const std::string& worker) const {
+  auto it = workers_.find(worker);
+  return it == workers_.end() ? 0 : capacity(it->second);
+}
+
+std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
+  std::vector<Batch> out;
+  if (!started_) {
+    const bool recorders_ready = std::all_of(recorders_.begin(), recorders_.end(),
+                                             [](const auto& r) { return r.second; });
+    if (!recorders_ready && now - start_ < seconds(options_.recorder_wait_s)) return out;
+  }
+  std::map<std::string, std::size_t> batch_of;
+  while (!unassigned_.empty()) {
+    const std::uint64_t id = unassigned_.front();
+    auto p = pending_.find(id);
+    if (p == pending_.end() || !p->second.worker.empty()) {  // delivered meanwhile, or sent
+      unassigned_.pop_front();
+      continue;
+    }
+    // The least loaded usable worker with room; ties: the first by id.
+    std::string best;
+    double best_load = 0.0;
+    for (const auto& [wid, w] : workers_) {
+      if (!usable(w, now) || w.outstanding.size() >= capacity(w)) continue;
+      const double load = static_cast<double>(w.outstanding.size()) / w.slots;
+      if (best.empty() || load < best_load) {
+        best_load = load;
+        best = wid;
+      }
+    }
+    if (best.empty()) break;
+    unassigned_.pop_front();
+    Pending& pending = p->second;
+    ++pending.attempt;
+    pending.worker = best;
+    pending.sent = now;
+    pending.sent_to.insert(best);
+    workers_[best].outstanding.insert(id);
+    auto [slot, added] = batch_of.try_emplace(best, out.size());
+    if (added) out.push_back(Batch{best, {}});
+    out[slot->second].sends.push_back(Send{id, pending.attempt, &pending.weights});
+    started_ = true;
+  }
+  return out;
+}
+
+ResultAction Dispatcher::on_result(const std::string& worker, std::uint64_t candidate,
+                                   bool not_ready, double run_time_s, Clock::time_point now,
+                                   std::vector<double>* weights) {
+  auto p = pending_.find(candidate);
+  if (p == pending_.end()) {
+    if (delivered_.count(candidate)) {
+      ++counters_.dropped_duplicate;
+    } else {
+      ++counters_.dropped_unknown;
+    }
+    return ResultAction::drop;
+  }
+  Pending& pending = p->second;
+  if (!pending.sent_to.count(worker)) {
+    ++counters_.dropped_unaddressed;
+    return ResultAction::drop;
+  }
+  auto w = workers_.find(worker);
+  if (w != workers_.end()) {
+    w->second.outstanding.erase(candidate);
+    w->second.answered = true;
+    w->second.missed = 0;
+  }
+  if (not_ready) {
+    ++counters_.not_ready;
+    if (!pending.not_ready_seen) {
+      pending.not_ready_seen = true;
+      pending.first_not_ready = now;
+    }
+    if (seconds_between(pending.first_not_ready, now) < options_.not_ready_limit_s) {
+      if (w != workers_.end()) w->second.resting_until = now + seconds(options_.not_ready_backoff_s);
+      if (pending.worker == worker) {
+        --pending.attempt;  // not an attempt: the worker could not start it
+        requeue(candidate, pending, false);
+      }
+      return ResultAction::retry;
+    }
+  } else if (pending.worker == worker && run_time_s >= 0.0 && std::isfinite(run_time_s)) {
+    // Round trip without the episode: what pipelining has to hide.
+    const double rtt = std::max(0.0, seconds_between(pending.sent, now) - run_time_s);
+    const double a = 0.1;
+    rtt_s_ = rtt_s_ == 0.0 ? rtt : (1 - a) * rtt_s_ + a * rtt;
+    episode_s_ = episode_s_ == 0.0 ? run_time_s : (1 - a) * episode_s_ + a * run_time_s;
+  }
+  // Whoever answered first wins; the copies elsewhere become late duplicates.
+  if (!pending.worker.empty() && pending.worker != worker) {
+    auto other = workers_.find(pending.worker);
+    if (other != workers_.end()) other->second.outstanding.erase(candidate);
+  }
+  const bool gave_up = not_ready;
+  if (weights) *weights = std::move(pending.weights);
+  pending_.erase(p);
+  delivered_.insert(candidate);
+  return gave_up ? ResultAction::give_up : ResultAction::deliver;
+}
+
+std::size_t Dispatcher::free_slots() const {
+  std::size_t free = 0;
+  const auto now = Clock::now();
+  for (const auto& [id, w] : workers_) {
+    if (!w.confirmed || now < w.demoted_until) continue;
+    const std::size_t cap = capacity(w);
+    free += cap > w.outstanding.size() ? cap - w.outstanding.size() : 0;
+  }
+  std::size_t waiting = 0;
+  for (std::uint64_t id : unassigned_) {
+    auto p = pending_.find(id);
+    if (p != pending_.end() && p->second.worker.empty()) ++waiting;
+  }
+  return free > waiting ? free - waiting : 0;
+}
+
+std::size_t Dispatcher::live_workers() const { return workers_.size(); }
+
+const std::set<std::string>* Dispatcher::sent_to(std::uint64_t candidate) const {
+  auto p = pending_.find(candidate);
+  return p == pending_.end() ? nullptr : &p->second.sent_to;
+}
+
+}  // namespace imp::learn

@@ -1,0 +1,67 @@
+// Benchmark helper (not a test): an episode worker that answers every candidate at once,
+// without physics, so that a learner's dispatch rate is measured alone (tests/bench/
+// dds_throughput.sh, "stub worker" row). It speaks the real contract: status with the
+// handshake, one result per candidate; the value is -sum(w^2) (a smooth problem, so the
+// optimizer commits a realistic share of its asks).
+//   stub_worker [--domain D] [--id NAME] [--slots K]
+#include "imp/dds/endpoints.hpp"
+#include "imp/dds/service_runtime.hpp"
+#include "imp/dds/topics.hpp"
+
+#include <CLI/CLI.hpp>
+#include <imp/msg/impPubSubTypes.h>
+
+#include <chrono>
+#include <iostream>
+
+namespace msg = imp::msg;
+
+int main(int argc, char** argv) {
+  CLI::App app{"stub_worker: answers every episode request at once (benchmark helper)"};
+  imp::dds::ServiceOptions options;
+  imp::dds::add_service_options(app, options);
+  unsigned slots = 1;
+  app.add_option("--slots", slots, "Slots to announce")->check(CLI::Range(1, 64));
+  if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
+  try {
+    imp::dds::ServiceRuntime rt("physics", options);
+    imp::dds::Reader<msg::EpisodeRequestPubSubType, msg::EpisodeRequest> requests(
+        rt.node(), imp::dds::topic::episode_request, imp::dds::TopicKind::stream);
+    imp::dds::Writer<msg::EpisodeResultPubSubType, msg::EpisodeResult> results(
+        rt.node(), imp::dds::topic::episode_result, imp::dds::TopicKind::stream);
+    std::uint64_t completed = 0;
+    auto last_status = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+    std::vector<std::string> announced;
+    while (!rt.stopping()) {
+      for (const auto& r : requests.wait_take(std::chrono::milliseconds(20))) {
+        if (r.worker_id() != rt.id()) continue;
+        for (const auto& c : r.candidates()) {
+          double v = 0.0;
+          for (double w : c.weights()) v -= w * w;
+          msg::EpisodeResult out;
+          out.learner_id(r.learner_id());
+          out.incarnation(r.incarnation());
+          out.batch(r.batch());
+          out.worker_id(rt.id());
+          out.candidate(c.candidate());
+          out.attempt(c.attempt());
+          out.status(0);
+          out.value(v);
+          results.write(out);
+          ++completed;
+        }
+      }
+      auto matched = requests.matched_writers();
+      if (std::chrono::steady_clock::now() - last_status > std::chrono::milliseconds(500) ||
+          matched != announced) {
+        rt.publish_status("idle", slots, 0, completed, matched);
+        announced = std::move(matched);
+        last_status = std::chrono::steady_clock::now();
+      }
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "stub_worker: " << e.what() << "\n";
+    return 1;
+  }
+}

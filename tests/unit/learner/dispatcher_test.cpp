@@ -1,0 +1,205 @@
+// The learner's dispatching rules (learn::Dispatcher), without DDS: handshake, batching,
+// pipelining, hand-over on a graceful stop, loss, deadlines, demotion, "not ready" retries,
+// and results that must be dropped.
+#include "imp/learner/dispatcher.hpp"
+
+#include <gtest/gtest.h>
+
+namespace imp::learn {
+namespace {
+
+using Clock = Dispatcher::Clock;
+using std::chrono::milliseconds;
+
+WorkerAnnouncement worker(const std::string& id, std::uint32_t slots, bool confirmed = true,
+                          const std::string& state = "idle") {
+  return WorkerAnnouncement{id, "physics", state, slots, confirmed};
+}
+
+std::size_t total_sends(const std::vector<Batch>& batches) {
+  std::size_t n = 0;
+  for (const auto& b : batches) n += b.sends.size();
+  return n;
+}
+
+class DispatcherTest : public ::testing::Test {
+ protected:
+  DispatcherTest() : t0(Clock::now()), d(options(), t0) {}
+  static DispatcherOptions options() {
+    DispatcherOptions o;
+    o.recorder_wait_s = 0.0;
+    return o;
+  }
+  void submit(std::uint64_t n) {
+    for (std::uint64_t i = 1; i <= n; ++i) d.submit(i, {double(i)});
+  }
+  Clock::time_point t0;
+  Dispatcher d;
+};
+
+TEST_F(DispatcherTest, NothingIsSentBeforeTheWorkerConfirmsTheHandshake) {
+  d.on_status(worker("w1", 1, false), t0);
+  submit(1);
+  EXPECT_TRUE(d.dispatch(t0).empty());
+  EXPECT_EQ(d.free_slots(), 0u);
+  d.on_status(worker("w1", 1, true), t0);
+  const auto batches = d.dispatch(t0);
+  ASSERT_EQ(batches.size(), 1u);
+  EXPECT_EQ(batches[0].worker, "w1");
+  EXPECT_EQ(batches[0].sends.at(0).candidate, 1u);
+  EXPECT_EQ(batches[0].sends.at(0).attempt, 1u);
+}
+
+TEST_F(DispatcherTest, OneBatchPerWorkerFilledUpToSlotsPlusAhead) {
+  d.on_status(worker("w1", 4), t0);
+  EXPECT_EQ(d.capacity("w1"), 5u);  // 4 slots + min_ahead 1
+  submit(8);
+  const auto batches = d.dispatch(t0);
+  ASSERT_EQ(batches.size(), 1u);
+  EXPECT_EQ(batches[0].sends.size(), 5u);
+  EXPECT_EQ(d.free_slots(), 0u);
+}
+
+TEST_F(DispatcherTest, TheLeastLoadedWorkerGetsTheNextCandidate) {
+  d.on_status(worker("a", 1), t0);
+  d.on_status(worker("b", 1), t0);
+  submit(4);
+  const auto batches = d.dispatch(t0);
+  ASSERT_EQ(batches.size(), 2u);
+  EXPECT_EQ(batches[0].sends.size(), 2u);
+  EXPECT_EQ(batches[1].sends.size(), 2u);
+  EXPECT_EQ(batches[0].sends[0].candidate, 1u);  // a, then b, then a: balanced
+  EXPECT_EQ(batches[1].sends[0].candidate, 2u);
+}
+
+TEST_F(DispatcherTest, PipelineDepthFollowsTheMeasuredRoundTrip) {
+  d.on_status(worker("w1", 1), t0);
+  submit(1);
+  d.dispatch(t0);
+  // Episode 1 ms, answered after 6 ms: 5 ms of round trip to hide -> 5 ahead.
+  EXPECT_EQ(d.on_result("w1", 1, false, 0.001, t0 + milliseconds(6)), ResultAction::deliver);
+  EXPECT_EQ(d.capacity("w1"), 1u + 5u);
+}
+
+TEST_F(DispatcherTest, AStoppingWorkerHandsItsWorkOverAtOnceEvenWithZeroSlots) {
+  d.on_status(worker("a", 1), t0);
+  submit(2);
+  ASSERT_EQ(total_sends(d.dispatch(t0)), 2u);
+  d.on_status(worker("b", 1), t0);
+  // ServiceRuntime's last status says slots 0: it must still count as a stop.
+  d.on_status(WorkerAnnouncement{"a", "physics", "stopping", 0, true}, t0 + milliseconds(1));
+  EXPECT_EQ(d.counters().handed_over, 2u);
+  EXPECT_EQ(d.counters().resent_lost + d.counters().resent_deadline, 0u);
+  const auto batches = d.dispatch(t0 + milliseconds(1));
+  ASSERT_EQ(batches.size(), 1u);
+  EXPECT_EQ(batches[0].worker, "b");
+  EXPECT_EQ(batches[0].sends.size(), 2u);
+  EXPECT_EQ(batches[0].sends[0].attempt, 2u);
+}
+
+TEST_F(DispatcherTest, ALostWorkersCandidatesGoElsewhere) {
+  d.on_status(worker("a", 1), t0);
+  submit(1);
+  d.dispatch(t0);
+  d.on_status(worker("b", 1), t0 + milliseconds(1500));
+  d.check(t0 + milliseconds(2100));  // a: no status for 2.1 s
+  EXPECT_EQ(d.live_workers(), 1u);
+  EXPECT_EQ(d.counters().resent_lost, 1u);
+  const auto batches = d.dispatch(t0 + milliseconds(2100));
+  ASSERT_EQ(batches.size(), 1u);
+  EXPECT_EQ(batches[0].worker, "b");
+}
+
+TEST_F(DispatcherTest, AResultForACandidateRequeuedButNotYetResentIsDeliveredOnce) {
+  // The defect: a worker paused past the loss deadline answers after its work was queued
+  // again but before it went out; the candidate must be delivered once and never sent.
+  d.on_status(worker("a", 1), t0);
+  submit(1);
+  d.dispatch(t0);
+  d.check(t0 + milliseconds(2100));  // a lost; no other worker: candidate waits
+  EXPECT_EQ(d.in_flight(), 1u);
+  std::vector<double> weights;
+  EXPECT_EQ(d.on_result("a", 1, false, 0.001, t0 + milliseconds(3000), &weights),
+            ResultAction::deliver);
+  EXPECT_EQ(weights, std::vector<double>{1.0});
+  d.on_status(worker("b", 1), t0 + milliseconds(3000));
+  EXPECT_TRUE(d.dispatch(t0 + milliseconds(3000)).empty());
+  EXPECT_EQ(d.on_result("a", 1, false, 0.001, t0 + milliseconds(3001)), ResultAction::drop);
+  EXPECT_EQ(d.counters().dropped_duplicate, 1u);
+}
+
+TEST_F(DispatcherTest, ResultsFromWorkersNeverAddressedAndUnknownIdsAreDropped) {
+  d.on_status(worker("a", 1), t0);
+  submit(1);
+  d.dispatch(t0);
+  EXPECT_EQ(d.on_result("forger", 1, false, 0.001, t0), ResultAction::drop);
+  EXPECT_EQ(d.counters().dropped_unaddressed, 1u);
+  EXPECT_EQ(d.on_result("a", 99, false, 0.001, t0), ResultAction::drop);
+  EXPECT_EQ(d.counters().dropped_unknown, 1u);
+  EXPECT_EQ(d.on_result("a", 1, false, 0.001, t0), ResultAction::deliver);
+}
+
+TEST_F(DispatcherTest, NotReadyIsRetriedWithoutCountingAnAttemptThenGivenUp) {
+  d.on_status(worker("a", 1), t0);
+  submit(1);
+  d.dispatch(t0);
+  EXPECT_EQ(d.on_result("a", 1, true, 0.0, t0 + milliseconds(5)), ResultAction::retry);
+  EXPECT_TRUE(d.dispatch(t0 + milliseconds(50)).empty());  // a rests 0.1 s
+  const auto again = d.dispatch(t0 + milliseconds(200));
+  ASSERT_EQ(total_sends(again), 1u);
+  EXPECT_EQ(again[0].sends[0].attempt, 1u);
+  EXPECT_EQ(d.on_result("a", 1, true, 0.0, t0 + std::chrono::seconds(61)), ResultAction::give_up);
+  EXPECT_EQ(d.in_flight(), 0u);
+}
+
+TEST_F(DispatcherTest, AWorkerThatNeverAnswersIsDemoted) {
+  // A fake worker whose id sorts first must not stall learning.
+  d.on_status(worker("a-fake", 1), t0);
+  d.on_status(worker("b-real", 1), t0);
+  submit(2);
+  d.dispatch(t0);
+  auto t = t0;
+  for (int round = 0; round < 3; ++round) {
+    t += milliseconds(3100);
+    d.on_status(worker("a-fake", 1), t);
+    d.on_status(worker("b-real", 1), t);
+    d.check(t);
+    d.dispatch(t);
+    const auto* where = d.sent_to(1);
+    ASSERT_NE(where, nullptr);
+  }
+  EXPECT_GE(d.counters().demotions, 1u);
+  // Once demoted, everything goes to the real worker.
+  d.on_result("b-real", 2, false, 0.001, t);
+  submit(0);
+  d.submit(3, {3.0});
+  for (const auto& b : d.dispatch(t)) EXPECT_EQ(b.worker, "b-real");
+}
+
+TEST_F(DispatcherTest, AnnouncedSlotsAreCapped) {
+  d.on_status(worker("greedy", 100000), t0);
+  EXPECT_LE(d.capacity("greedy"), 64u + 32u);
+}
+
+TEST(DispatcherRecorders, TheFirstRequestWaitsForKnownRecordersBounded) {
+  DispatcherOptions o;
+  o.recorder_wait_s = 3.0;
+  const auto t0 = Clock::now();
+  Dispatcher d(o, t0);
+  d.on_status(WorkerAnnouncement{"logger-1", "logger", "idle", 0, false}, t0);
+  d.on_status(worker("w", 1), t0);
+  d.submit(1, {1.0});
+  EXPECT_TRUE(d.dispatch(t0 + milliseconds(100)).empty());
+  d.on_status(WorkerAnnouncement{"logger-1", "logger", "idle", 0, true}, t0 + milliseconds(200));
+  EXPECT_EQ(total_sends(d.dispatch(t0 + milliseconds(200))), 1u);
+
+  Dispatcher late(o, t0);  // a logger that never confirms delays the start by 3 s at most
+  late.on_status(WorkerAnnouncement{"logger-2", "logger", "idle", 0, false}, t0);
+  late.on_status(worker("w", 1), t0);
+  late.submit(1, {1.0});
+  EXPECT_TRUE(late.dispatch(t0 + milliseconds(2900)).empty());
+  EXPECT_EQ(total_sends(late.dispatch(t0 + milliseconds(3100))), 1u);
+}
+
+}  // namespace
+}  // namespace imp::learn

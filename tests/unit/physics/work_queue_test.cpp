@@ -1,0 +1,97 @@
+// The worker's queue (physics::WorkQueue) and catalog: fairness, no head-of-line blocking on
+// an unknown scene, bounds, freeing, restarts of a learner; the weight bound and not_ready
+// answers of the EpisodeWorker.
+#include "imp/physics/episode_worker.hpp"
+#include "imp/physics/work_queue.hpp"
+
+#include <gtest/gtest.h>
+
+namespace imp::physics {
+namespace {
+
+using std::chrono::milliseconds;
+
+WorkItem item(const std::string& learner, std::uint64_t candidate, std::uint64_t incarnation = 1) {
+  WorkItem i;
+  i.learner_id = learner;
+  i.candidate = candidate;
+  i.incarnation = incarnation;
+  return i;
+}
+
+TEST(WorkQueue, LearnersAreServedRoundRobin) {
+  WorkQueue q;
+  for (std::uint64_t c = 1; c <= 3; ++c) ASSERT_TRUE(q.push(item("a", c), true));
+  ASSERT_TRUE(q.push(item("b", 10), true));
+  WorkItem out;
+  std::vector<std::string> order;
+  while (q.pop(out, milliseconds(0))) order.push_back(out.learner_id);
+  EXPECT_EQ(order, (std::vector<std::string>{"a", "b", "a", "a"}));
+  EXPECT_EQ(q.learners(), 0u);  // emptied queues are freed
+}
+
+TEST(WorkQueue, AnItemWaitingForItsSceneDoesNotBlockOthers) {
+  WorkQueue q({4096, 64, milliseconds(3000)});
+  const auto t0 = WorkQueue::Clock::now();
+  ASSERT_TRUE(q.push(item("a", 1), false, t0));  // unknown scene: parked
+  ASSERT_TRUE(q.push(item("b", 2), true, t0));
+  WorkItem out;
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));
+  EXPECT_EQ(out.candidate, 2u);
+  EXPECT_FALSE(q.pop(out, milliseconds(0)));
+  // Still missing after the grace period: handed back to be answered not_ready.
+  const auto never = [](const WorkItem&) { return false; };
+  EXPECT_TRUE(q.recheck(never, t0 + milliseconds(100)).empty());
+  const auto expired = q.recheck(never, t0 + milliseconds(3000));
+  ASSERT_EQ(expired.size(), 1u);
+  EXPECT_EQ(expired[0].candidate, 1u);
+  EXPECT_EQ(q.size(), 0u);
+}
+
+TEST(WorkQueue, AParkedItemRunsOnceItsInputsArrive) {
+  WorkQueue q;
+  ASSERT_TRUE(q.push(item("a", 1), false));
+  EXPECT_TRUE(q.recheck([](const WorkItem&) { return true; }).empty());
+  WorkItem out;
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));
+  EXPECT_EQ(out.candidate, 1u);
+}
+
+TEST(WorkQueue, BoundedPerLearnerAndInLearners) {
+  WorkQueue q({2, 2, milliseconds(3000)});
+  EXPECT_TRUE(q.push(item("a", 1), true));
+  EXPECT_TRUE(q.push(item("a", 2), false));
+  EXPECT_FALSE(q.push(item("a", 3), true));  // a holds 2 (one parked)
+  EXPECT_TRUE(q.push(item("b", 4), true));
+  EXPECT_FALSE(q.push(item("c", 5), true));  // 2 learners queued
+  EXPECT_EQ(q.size(), 3u);
+}
+
+TEST(WorkQueue, AnOldIncarnationsItemsAreDropped) {
+  WorkQueue q;
+  ASSERT_TRUE(q.push(item("a", 1, 100), true));
+  ASSERT_TRUE(q.push(item("a", 2, 100), false));
+  ASSERT_TRUE(q.push(item("a", 1, 200), true));
+  EXPECT_EQ(q.drop_learner("a", 200), 2u);
+  WorkItem out;
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));
+  EXPECT_EQ(out.incarnation, 200u);
+  EXPECT_FALSE(q.pop(out, milliseconds(0)));
+}
+
+TEST(WorkerCatalog, RejectsAPolicyWhoseHashDoesNotMatchAndReportsWhatIsMissing) {
+  WorkerCatalog c;
+  EXPECT_NE(c.add_policy("0000000000000000", "{}"), "");
+  WorkItem i = item("a", 1);
+  i.scene_hash = "s";
+  i.policy_hash = "p";
+  i.trajectory_id = "t";
+  EXPECT_EQ(c.missing(i), "unknown scene s, unknown policy p, unknown trajectory t");
+  EpisodeWorker w(c);
+  const WorkResult r = w.run(i);
+  EXPECT_EQ(r.status, WorkStatus::not_ready);
+  EXPECT_TRUE(std::isnan(r.value));
+}
+
+}  // namespace
+}  // namespace imp::physics
