@@ -44,6 +44,16 @@ foreach(script IN LISTS IMP_NETNS_SCRIPTS)
     PROCESSORS 2
     ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
 endforeach()
+# The same run with unicast discovery peers instead of multicast.
+add_test(NAME integration.netns_distributed_peers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_distributed.sh
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(integration.netns_distributed_peers PROPERTIES
+  TIMEOUT 150
+  LABELS "integration;netns"
+  SKIP_RETURN_CODE 77
+  PROCESSORS 2
+  ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR};NETNS_DISCOVERY=peers;IMP_TEST_DOMAIN=25")
 
 # Deployment (docs/deployment.md): imp ps under load, stale shared memory, install to a prefix.
 foreach(script IN ITEMS ps_lists_all stale_shm install_prefix)

@@ -3,6 +3,8 @@
 # and imp-learner on h1, one imp-physics worker on h2 and one on h3. Budget 300: the best
 # weights and value must be bit-identical to the embedded run's, and both remote workers must
 # have sent results (the logger's recording on h1 holds results from each).
+# NETNS_DISCOVERY=peers (ctest: integration.netns_distributed_peers): the same with unicast
+# discovery peers (IMP_DDS_PEERS) instead of multicast.
 set -euo pipefail
 # shellcheck disable=SC2034,SC1091
 TEST_NAME=netns_distributed
@@ -14,7 +16,7 @@ source "$(dirname "$0")/netns_lib.sh"
 say "embedded reference: imp learn --budget $BUDGET"
 EMB=$(run_embedded "$TMP/embedded" --budget "$BUDGET")
 
-say "cluster $NETNS_PREFIX: h1 generator + logger + learner, h2 and h3 one worker each (domain $DOMAIN)"
+say "cluster $NETNS_PREFIX: h1 generator + logger + learner, h2 and h3 one worker each (domain $DOMAIN, ${NETNS_DISCOVERY:-multicast} discovery)"
 t0=$(now)
 host_generator 1 gen-h1
 host_logger 1 logger-h1 "$TMP/recording"

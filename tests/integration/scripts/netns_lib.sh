@@ -24,6 +24,12 @@ NETNS_ON_EXIT=true
 trap 'rc=$?; set +e; eval "$NETNS_ON_EXIT"; netns_destroy "$NETNS_PREFIX"; (exit $rc); cleanup' EXIT
 netns_create "$NETNS_PREFIX" "${NETNS_HOSTS:-3}" || fail "cannot create the namespaces"
 export IMP_DDS_INTERFACE=$NETNS_SUBNET.0/24
+# NETNS_DISCOVERY=peers: unicast discovery to every host's address (IMP_DDS_PEERS, no
+# multicast) instead of multicast on the bridge.
+if [ "${NETNS_DISCOVERY:-multicast}" = peers ]; then
+  IMP_DDS_PEERS=$(seq -s, -f "$NETNS_SUBNET.%g" 1 "${NETNS_HOSTS:-3}")
+  export IMP_DDS_PEERS
+fi
 
 # in_host K NAME LIMIT CMD...: start_bg inside host K (ip netns exec keeps the pid).
 in_host() {
