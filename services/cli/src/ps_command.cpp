@@ -65,7 +65,12 @@ class DiscoveryFeed : public eprosima::fastdds::dds::DomainParticipantListener {
     if (key == own_ || ignored_.count(key) > 0) return;
     // Other observing tools (imp ps, imp tail) have no status to list: waiting for their
     // endpoints would only make several ps started at once wait for each other.
-    if (name.rfind("imp-ps-", 0) == 0 || name.rfind("imp-tail-", 0) == 0) {
+    // A Fast DDS discovery server has no endpoints of its own either: its GUID prefix is
+    // "DS" + id + "_EPROSIMA" (44.53.<id>.5f.45.50.52.4f.53.49.4d.41).
+    const bool server = key.rfind("44.53.", 0) == 0 &&
+                        key.size() > 26 && key.compare(key.size() - 26, 26,
+                                                       "5f.45.50.52.4f.53.49.4d.41") == 0;
+    if (server || name.rfind("imp-ps-", 0) == 0 || name.rfind("imp-tail-", 0) == 0) {
       ignored_.insert(key);
       return;
     }
