@@ -1,5 +1,9 @@
 # The IDL contract, compiled by fastddsgen at build time into one library (imp::idl).
-# The generated sources live in the build tree only; -typeobject is needed for content filters.
+# The generated sources live in the build tree only. Without -typeobject: fastddsgen 2.3's
+# type-object code re-registers every type in the constructor of every message struct (78% of
+# the learner's instructions per episode, measured with callgrind), and Fast DDS's lazily built
+# TypeObjectFactory raced discovery threads (SIGSEGV in imp ps). Nothing here needs type
+# objects: no content filters, no dynamic types; peers match by type name.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 # Every *.idl here is one part of the contract: imp.idl (episodes, services, logs) and, when
@@ -11,11 +15,11 @@ foreach(name imp live)
   if(NOT EXISTS ${idl})
     continue()
   endif()
-  set(out ${gen}/${name}.cxx ${gen}/${name}PubSubTypes.cxx ${gen}/${name}TypeObject.cxx)
+  set(out ${gen}/${name}.cxx ${gen}/${name}PubSubTypes.cxx)
   add_custom_command(
-    OUTPUT ${out} ${gen}/${name}.h ${gen}/${name}PubSubTypes.h ${gen}/${name}TypeObject.h
+    OUTPUT ${out} ${gen}/${name}.h ${gen}/${name}PubSubTypes.h
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}
-    COMMAND ${FASTDDSGEN} -typeobject -replace -d ${gen} ${idl}
+    COMMAND ${FASTDDSGEN} -replace -d ${gen} ${idl}
     DEPENDS ${idl}
     COMMENT "fastddsgen: generating the imp::msg types from ${name}.idl"
     VERBATIM)

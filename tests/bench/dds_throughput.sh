@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Benchmark (not a test): committed episodes per second of a learning run through the
 # services with 1 and 2 imp-physics workers, against the embedded run (imp learn, one
-# process), same experiment and budget, side by side; and the learner's dispatch cost (its
-# CPU time per evaluation). Targets: 1 worker >= 0.9x embedded, 2 workers >= 1.6x.
+# process), same experiment and budget, side by side; the learner's dispatch cost (its CPU
+# time per committed episode); and the learner alone against a stub worker that answers at
+# once (tests/bench/stub_worker.cpp). Every rate counts committed evaluations only.
+# Targets (issue 7): 1 worker >= 0.95x embedded, 2 workers >= 1.7x, learner CPU <= 10 us per
+# committed episode, stub >= 20k episodes/s.
 #   tests/bench/dds_throughput.sh [--budget N] [--experiment FILE] [--bin BUILD_DIR] [--domain D]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -27,29 +30,35 @@ field() { grep "\"$1\"" "$2" | head -1 | sed 's/.*: *//; s/,$//'; }
 "$bin/services/cli/imp" learn "$experiment" --budget "$budget" --out "$tmp/embedded" --quiet > "$tmp/embedded.json" 2>/dev/null
 embedded=$(field evaluations_per_s_last_process "$tmp/embedded.json")
 
-run_stack() {  # run_stack WORKERS -> prints "rate cpu_us resent"
-  local n=$1
-  local d=$((domain + n))
+run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET]] -> prints "rate cpu_us resent rows"
+  local n=$1 worker=${2:-$bin/services/physics/imp-physics} b=${3:-$budget}
+  local d=$((domain + n + ${#worker} % 7))
+  local tag=dist$n-$(basename "$worker")
   pids=()
   timeout 300 "$bin/services/generator/imp-generator" --domain $d --log-level warn 2>/dev/null & pids+=($!)
   for i in $(seq 1 "$n"); do
-    timeout 300 "$bin/services/physics/imp-physics" --domain $d --id "w$i" --log-level warn 2>/dev/null & pids+=($!)
+    timeout 300 "$worker" --domain $d --id "w$i" --log-level warn 2>/dev/null & pids+=($!)
   done
   sleep 1
-  timeout 300 "$bin/services/learner/imp-learner" "$experiment" --budget "$budget" --domain $d \
-    --out "$tmp/dist$n" --log-level warn > "$tmp/dist$n.json" 2>"$tmp/dist$n.log"
+  timeout 300 "$bin/services/learner/imp-learner" "$experiment" --budget "$b" --domain $d \
+    --out "$tmp/$tag" --log-level warn > "$tmp/$tag.json" 2>"$tmp/$tag.log"
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
-  echo "$(field evaluations_per_s_last_process "$tmp/dist$n.json") $(field learner_cpu_us_per_evaluation "$tmp/dist$n.json") $(field sent_again "$tmp/dist$n.json")"
+  local rows
+  rows=$(($(wc -l < "$(ls -d "$tmp/$tag"/*/ | head -1)evaluations.csv") - 1))
+  echo "$(field evaluations_per_s_last_process "$tmp/$tag.json") $(field learner_cpu_us_per_evaluation "$tmp/$tag.json") $(field sent_again "$tmp/$tag.json") $rows"
 }
-read -r one cpu1 resent1 <<<"$(run_stack 1)"
-read -r two cpu2 resent2 <<<"$(run_stack 2)"
+read -r one cpu1 resent1 rows1 <<<"$(run_stack 1)"
+read -r two cpu2 resent2 rows2 <<<"$(run_stack 2)"
+stub_budget=$((budget * 10))
+read -r stub cpus resents rowss <<<"$(run_stack 1 "$bin/tests/bench/stub_worker" "$stub_budget")"
 
 episode_us=$(awk -v r="$embedded" 'BEGIN { printf "%.0f", 1e6 / r }')
 printf '%s, budget %s, %s\n\n' "$(basename "$experiment")" "$budget" "$(nproc) cores"
-printf '| run | committed episodes/s | ratio to embedded | learner CPU per episode (us) |\n|---|---|---|---|\n'
-printf '| embedded (imp learn) | %.1f | 1.00 | - |\n' "$embedded"
-awk -v e="$embedded" -v r="$one" -v c="$cpu1" 'BEGIN { printf "| services, 1 worker | %.1f | %.2f | %.0f |\n", r, r / e, c }'
-awk -v e="$embedded" -v r="$two" -v c="$cpu2" 'BEGIN { printf "| services, 2 workers | %.1f | %.2f | %.0f |\n", r, r / e, c }'
+printf '| run | committed episodes/s | ratio to embedded | learner CPU per committed episode (us) | episodes run / committed |\n|---|---|---|---|---|\n'
+printf '| embedded (imp learn) | %.1f | 1.00 | - | 1.00 |\n' "$embedded"
+awk -v e="$embedded" -v r="$one" -v c="$cpu1" -v n="$rows1" -v b="$budget" 'BEGIN { printf "| services, 1 worker (target >= 0.95) | %.1f | %.2f | %.0f | %.2f |\n", r, r / e, c, n / b }'
+awk -v e="$embedded" -v r="$two" -v c="$cpu2" -v n="$rows2" -v b="$budget" 'BEGIN { printf "| services, 2 workers (target >= 1.7) | %.1f | %.2f | %.0f | %.2f |\n", r, r / e, c, n / b }'
+awk -v r="$stub" -v c="$cpus" -v n="$rowss" -v b="$stub_budget" 'BEGIN { printf "| learner + stub worker, budget %d (target >= 20000/s) | %.1f | - | %.0f | %.2f |\n", b, r, c, n / b }'
 awk -v ep="$episode_us" -v c="$cpu2" 'BEGIN { printf "\nan episode takes about %d us here; one learner could keep about %.0f workers busy (episode time / learner CPU per episode)\n", ep, ep / c }'
 echo "requests sent again: $resent1 (1 worker), $resent2 (2 workers)"

@@ -3,11 +3,6 @@
 #include "imp/dds/log_sink.hpp"
 #include "imp/dds/topics.hpp"
 
-#include <imp/msg/impTypeObject.h>
-#if __has_include(<imp/msg/liveTypeObject.h>)
-#include <imp/msg/liveTypeObject.h>
-#define IMP_HAVE_LIVE_TYPES 1
-#endif
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <unistd.h>
 
@@ -58,20 +53,6 @@ std::string host_name() {
   return buf;
 }
 
-void register_types() {
-  // Fast DDS builds its TypeObjectFactory lazily; a receive thread that discovers an
-  // endpoint while the main thread is still registering a type raced it (SIGSEGV in imp ps).
-  // Registering every type once, before any participant exists, removes the race.
-  static const bool registered = [] {
-    registerimpTypes();
-#ifdef IMP_HAVE_LIVE_TYPES
-    registerliveTypes();
-#endif
-    return true;
-  }();
-  (void)registered;
-}
-
 std::string build_id() { return std::string("imp-") + __DATE__ + "-" + __TIME__; }
 
 ServiceRuntime::ServiceRuntime(std::string kind, const ServiceOptions& options)
@@ -80,7 +61,6 @@ ServiceRuntime::ServiceRuntime(std::string kind, const ServiceOptions& options)
                            : options.id;
   DdsConfig dds = options.dds;
   dds.name = id_;
-  register_types();
   node_ = std::make_unique<Node>(dds);
   auto console = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
   network_sink_ = std::make_shared<DdsLogSink>(*node_, kind_, id_);

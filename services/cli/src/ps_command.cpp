@@ -14,7 +14,6 @@
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <imp/msg/impPubSubTypes.h>
-#include <imp/msg/impTypeObject.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -177,10 +176,8 @@ int run_ps_command(const PsArgs& a) {
     config.peers = a.dds.peers;
     config.discovery_server = a.dds.discovery_server;
     config.observer = true;  // sees every endpoint under a discovery server
-    // The contract's type objects before the participant exists: Fast DDS builds its
-    // TypeObjectFactory lazily, and a receive thread discovering an endpoint while this thread
-    // registered a type raced it (SIGSEGV in 2 of 60 runs).
-    registerimpTypes();
+    // No type objects are generated (idl/CMakeLists.txt): the TypeObjectFactory race that
+    // killed imp ps in 2 of 60 runs cannot happen.
     dds::Node node(config);
     feed.set_own(node.participant()->guid().guidPrefix, node.partition());
     dds::Reader<imp::msg::ServiceStatusPubSubType, imp::msg::ServiceStatus> status(

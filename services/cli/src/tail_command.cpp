@@ -4,7 +4,6 @@
 
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/participant.hpp"
-#include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
 #include "imp/logger/log_format.hpp"
 #include "imp/logger/msg_json.hpp"
@@ -124,7 +123,6 @@ int run_tail_command(const TailArgs& a) {
   try {
     dds::DdsConfig config{a.dds.domain, a.dds.profile_file,
                           "imp-tail-" + std::to_string(::getpid())};
-    dds::register_types();
     dds::Node node(config);
     dds::Reader<imp::msg::LogRecordPubSubType, imp::msg::LogRecord> reader(node, dds::topic::log,
                                                                            dds::TopicKind::log);

@@ -98,9 +98,9 @@ void DdsEvaluator::start() {
 
 std::size_t DdsEvaluator::free_slots() const { return dispatcher_.free_slots(); }
 
+// Queued only: the next pump sends everything submitted meanwhile, one batch per worker.
 void DdsEvaluator::submit(std::uint64_t id, const std::vector<double>& weights) {
   dispatcher_.submit(id, weights);
-  send_batches();
 }
 
 void DdsEvaluator::send_batches() {
@@ -147,8 +147,8 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     const std::uint64_t id = r.candidate();
     const bool not_ready = r.status() == 4;
     EvaluationResult e;
-    const ResultAction action = dispatcher_.on_result(r.worker_id(), id, not_ready,
-                                                      r.run_time_s(), Clock::now(), &e.weights);
+    const ResultAction action = dispatcher_.on_result(
+        r.worker_id(), id, not_ready, r.run_time_s(), Clock::now(), &e.weights, r.queue_s());
     if (action == ResultAction::drop || action == ResultAction::retry) continue;
     e.id = id;
     e.value = r.status() == 0 ? r.value() : std::numeric_limits<double>::quiet_NaN();

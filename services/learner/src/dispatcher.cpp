@@ -190,7 +190,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
 
 ResultAction Dispatcher::on_result(const std::string& worker, std::uint64_t candidate,
                                    bool not_ready, double run_time_s, Clock::time_point now,
-                                   std::vector<double>* weights) {
+                                   std::vector<double>* weights, double queue_s) {
   auto p = pending_.find(candidate);
   if (p == pending_.end()) {
     if (delivered_.count(candidate)) {
@@ -227,7 +227,10 @@ ResultAction Dispatcher::on_result(const std::string& worker, std::uint64_t cand
     }
   } else if (pending.worker == worker && run_time_s >= 0.0 && std::isfinite(run_time_s)) {
     // Round trip without the episode: what pipelining has to hide.
-    const double rtt = std::max(0.0, seconds_between(pending.sent, now) - run_time_s);
+    // The time it queued at the worker is not network: counting it made a deeper queue
+    // look like a longer round trip, which deepened the queue further.
+    const double at_worker = run_time_s + (std::isfinite(queue_s) ? std::max(0.0, queue_s) : 0.0);
+    const double rtt = std::max(0.0, seconds_between(pending.sent, now) - at_worker);
     const double a = 0.1;
     rtt_s_ = rtt_s_ == 0.0 ? rtt : (1 - a) * rtt_s_ + a * rtt;
     episode_s_ = episode_s_ == 0.0 ? run_time_s : (1 - a) * episode_s_ + a * run_time_s;

@@ -109,6 +109,9 @@ WorkResult EpisodeWorker::run(const WorkItem& item) {
   out.candidate = item.candidate;
   out.attempt = item.attempt;
   out.value = std::numeric_limits<double>::quiet_NaN();
+  if (item.received != std::chrono::steady_clock::time_point{}) {
+    out.queue_s = std::chrono::duration<double>(start - item.received).count();
+  }
   auto fail = [&](WorkStatus status, std::string why) {
     out.status = status;
     out.message = std::move(why);

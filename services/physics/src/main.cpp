@@ -42,6 +42,7 @@ physics::WorkItem item_from(const msg::EpisodeRequest& m, const msg::CandidateRe
   i.candidate = c.candidate();
   i.attempt = c.attempt();
   i.weights = c.weights();
+  i.received = std::chrono::steady_clock::now();
   return i;
 }
 
@@ -58,6 +59,7 @@ msg::EpisodeResult to_message(const physics::WorkResult& r, const std::string& w
   m.value(r.value);
   m.summary(physics::to_message(r.summary));
   m.run_time_s(r.run_time_s);
+  m.queue_s(r.queue_s);
   return m;
 }
 

@@ -81,6 +81,18 @@ TEST_F(DispatcherTest, PipelineDepthFollowsTheMeasuredRoundTrip) {
   EXPECT_EQ(d.capacity("w1"), 1u + 5u);
 }
 
+TEST_F(DispatcherTest, TimeQueuedAtTheWorkerIsNotRoundTrip) {
+  // Counting queue time as network made a deeper queue look like a longer round trip, which
+  // deepened the queue further (3x wasted speculation measured).
+  d.on_status(worker("w1", 1), t0);
+  submit(1);
+  d.dispatch(t0);
+  std::vector<double> w;
+  // 6 ms in all: 1 ms episode, 4 ms queued behind others, 1 ms of network.
+  d.on_result("w1", 1, false, 0.001, t0 + milliseconds(6), &w, 0.004);
+  EXPECT_EQ(d.capacity("w1"), 1u + 1u);
+}
+
 TEST_F(DispatcherTest, AStoppingWorkerHandsItsWorkOverAtOnceEvenWithZeroSlots) {
   d.on_status(worker("a", 1), t0);
   submit(2);

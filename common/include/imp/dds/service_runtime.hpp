@@ -37,9 +37,6 @@ std::optional<int> parse_service_command_line(CLI::App& app, int argc, char** ar
 
 std::string host_name();
 
-/// Registers the contract's type objects with Fast DDS. Call before creating any
-/// participant (ServiceRuntime does; tools that build a Node themselves must too).
-void register_types();
 
 /// The build identity: workers with the same one give bit-identical results.
 std::string build_id();

@@ -96,10 +96,12 @@ class Dispatcher {
   std::vector<std::string> check(Clock::time_point now);
   /// What to send now, one batch per worker.
   std::vector<Batch> dispatch(Clock::time_point now);
-  /// On deliver and give_up, `weights` (if given) receives the candidate's weights.
+  /// `worker_s`: the time the candidate spent at the worker (queued + running), so that the
+  /// rest is the network's round trip. On deliver and give_up, `weights` (if given) receives
+  /// the candidate's weights.
   ResultAction on_result(const std::string& worker, std::uint64_t candidate, bool not_ready,
                          double run_time_s, Clock::time_point now,
-                         std::vector<double>* weights = nullptr);
+                         std::vector<double>* weights = nullptr, double queue_s = 0.0);
 
   std::size_t free_slots() const;
   std::size_t live_workers() const;
@@ -141,7 +143,7 @@ class Dispatcher {
   std::map<std::uint64_t, Pending> pending_;
   std::deque<std::uint64_t> unassigned_;
   std::set<std::uint64_t> delivered_;
-  double rtt_s_ = 0.0;      ///< EWMA of (result time - send time - run time)
+  double rtt_s_ = 0.0;      ///< EWMA of (result time - send time - queue time - run time)
   double episode_s_ = 0.0;  ///< EWMA of the workers' run time per episode
   DispatcherCounters counters_;
 };

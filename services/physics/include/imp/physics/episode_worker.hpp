@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -38,6 +39,7 @@ struct WorkItem {
   std::uint64_t candidate = 0;
   std::uint32_t attempt = 0;
   std::vector<double> weights;
+  std::chrono::steady_clock::time_point received{};  ///< when the worker took it (queue time)
 };
 
 enum class WorkStatus : std::int32_t {
@@ -59,6 +61,7 @@ struct WorkResult {
   double value = 0.0;
   EpisodeSummary summary;
   double run_time_s = 0.0;
+  double queue_s = 0.0;  ///< from `received` to the start of the episode
 };
 
 /// What imp/policy carries: the policy (parsed against a scene's joints when it is used
