@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, starts the services on this host
-# (imp-generator, N imp-physics workers, imp-logger; deploy/up.sh), runs the paper's
-# configuration-1 experiment (learning the joints' kp with Dynamic Hill Climbing) to the end
-# with imp-learner, prints the result and the plots' paths, and stops the services
-# (deploy/down.sh).
+# (imp-generator, N imp-physics workers, imp-logger; deploy/up.sh), runs an impedance-matching
+# experiment on the paper's arm (match-3link: learn J0's kp and kd with Dynamic Hill Climbing
+# to maximise the power absorbed from a partner; its optimum is known) to the end with
+# imp-learner, prints the learned gains next to the analytic and grid optimum
+# (tools/match_report.py), the plots' paths (learning curve, tracking, objective landscape),
+# and stops the services (deploy/down.sh).
 #   deploy/main-job.sh [--experiment FILE] [--sims N] [--domain D] [--runs N] [--embedded]
-#   defaults: deploy/experiments/config1-kp.json, 2 workers, domain 0, 1 run; --embedded: one
+#   defaults: deploy/experiments/match-3link.json, 2 workers, domain 0, 1 run; --embedded: one
 #   process, no DDS. --runs N: N runs one after the other on the same services, with the
 #   experiment's seed, seed+1, ..., seed+N-1 (each its own run directory and plots).
 set -euo pipefail

@@ -143,10 +143,17 @@ int run_plot_command(const PlotArgs& a) {
           << "set title " << gp(spec.name + " (" + spec.algorithm + "): " + objective) << "\n"
           << "set xlabel 'evaluation'\nset ylabel " << gp(objective) << "\nset grid\n"
           << "set key outside right top\n"
-          << "plot " << gp(dir + "/evaluations.csv")
-          << " using 1:3 skip 1 with points pt 7 ps 0.4 "
-          << "lc rgb '#9999cc' title 'evaluated', '' using 1:12 skip 1 with lines lw 2 "
-          << "lc rgb '#cc3333' title 'best so far'\n";
+          << "plot " << gp(dir + "/evaluations.csv");
+    // Column 13 says whether the optimizer used the value: discarded speculations (DHC with
+    // several candidates in flight) are drawn apart, pale, so none looks above the best.
+    if (column_of(first_line(dir + "/evaluations.csv"), "committed") == 13) {
+      curve << " using 1:($13 == 1 ? $3 : 1/0) skip 1 with points pt 7 ps 0.4 "
+            << "lc rgb '#5555aa' title 'committed', '' using 1:($13 == 0 ? $3 : 1/0) skip 1 "
+            << "with points pt 6 ps 0.4 lc rgb '#cccccc' title 'discarded speculation', ''";
+    } else {  // a run written before the column existed
+      curve << " using 1:3 skip 1 with points pt 7 ps 0.4 lc rgb '#9999cc' title 'evaluated', ''";
+    }
+    curve << " using 1:12 skip 1 with lines lw 2 lc rgb '#cc3333' title 'best so far'\n";
     curve_script = curve.str();
 
     std::ostringstream tracking;

@@ -165,8 +165,15 @@ class Dhc final : public Optimizer {
       issued_.pop_front();
       const double v = results_[front.id];
       results_.erase(front.id);
+      resolved_.push_back({front.id, true});
       commit(front.proposal, v);
     }
+  }
+
+  std::optional<std::vector<Resolution>> take_resolved() override {
+    std::vector<Resolution> out;
+    out.swap(resolved_);
+    return out;
   }
 
   bool done() const override {
@@ -239,6 +246,7 @@ class Dhc final : public Optimizer {
     asked_ = j.at("asked").get<std::size_t>();
     issued_.clear();
     results_.clear();
+    resolved_.clear();
   }
 
  private:
@@ -417,7 +425,10 @@ class Dhc final : public Optimizer {
     ++committed_.evaluations;
     if (moved) {
       // Everything speculated after this point assumed it would fail.
-      for (const Issued& i : issued_) results_.erase(i.id);
+      for (const Issued& i : issued_) {
+        results_.erase(i.id);
+        resolved_.push_back({i.id, false});
+      }
       issued_.clear();
     }
   }
@@ -428,6 +439,7 @@ class Dhc final : public Optimizer {
   State speculative_;
   std::deque<Issued> issued_;
   std::map<std::uint64_t, double> results_;
+  std::vector<Resolution> resolved_;  // since the last take_resolved(); not saved (transient)
   std::uint64_t next_id_ = 1;
   std::size_t asked_ = 0;
 };

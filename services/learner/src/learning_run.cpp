@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <map>
+#include <set>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -64,8 +66,9 @@ class EvaluationLog {
   EvaluationLog(const EvaluationLog&) = delete;
   EvaluationLog& operator=(const EvaluationLog&) = delete;
 
+  /// `committed`: the optimizer used this value (0: a discarded speculation).
   void append(std::size_t evaluation, const EvaluationResult& r, double best,
-              const physics::Impedance& imp, const Policy& policy) {
+              const physics::Impedance& imp, const Policy& policy, bool committed) {
     const physics::EpisodeSummary& s = r.summary;
     double rmse = 0.0;
     for (double e : s.tracking_rmse) rmse += e;
@@ -75,7 +78,7 @@ class EvaluationLog {
         << ',' << exact(s.mean_elastic_energy) << ',' << exact(s.mean_spring_energy) << ','
         << exact(s.mean_joint_spring_energy) << ',' << exact(s.energy_transferred) << ','
         << exact(rmse) << ',' << exact(s.peak_torque) << ',' << s.limit_hits << ','
-        << exact(best);
+        << exact(best) << ',' << (committed ? 1 : 0);
     for (const OutputMapping& o : policy.spec().outputs) {
       const physics::JointImpedance& j = imp.joints[o.joint];
       const double v = o.param == ImpedanceParam::kp   ? j.kp
@@ -99,7 +102,7 @@ class EvaluationLog {
     std::string h =
         "evaluation,id,value,status,mean_elastic_energy,mean_spring_energy,"
         "mean_joint_spring_energy,energy_transferred,tracking_rmse,peak_torque,limit_hits,"
-        "best_value";
+        "best_value,committed";
     const auto& joints = setup.scene().learner().joints;
     for (const OutputMapping& o : setup.policy().spec().outputs) {
       h += std::string(",") + to_string(o.param) + "." + joints[o.joint].name;
@@ -177,6 +180,18 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   // candidate while it handles a later result, so the best is looked up here by its weights.
   std::deque<EvaluationResult> recent;
   constexpr std::size_t recent_limit = 4096;
+  struct Row {
+    std::size_t evaluation;
+    EvaluationResult result;
+    double best;
+  };
+  std::map<std::uint64_t, Row> unresolved;        // told, fate not known yet
+  std::set<std::uint64_t> discarded_untold;        // discarded before their value came
+  auto write_row = [&](const Row& row, bool committed) {
+    log.append(row.evaluation, row.result, row.best,
+               setup.policy().impedance(row.result.weights, setup.base_impedance()),
+               setup.policy(), committed);
+  };
   const std::size_t budget = setup.spec().budget;
 
   auto checkpoint = [&] {
@@ -229,9 +244,27 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       --in_flight;
       optimizer->tell(result->id, result->value);
       const OptimizerProgress p = optimizer->progress();
-      log.append(p.evaluations, *result, p.best_value,
-                 setup.policy().impedance(result->weights, setup.base_impedance()),
-                 setup.policy());
+      // A row is written once the optimizer says whether it used the value (a speculative
+      // optimizer may decide only when an earlier candidate's value arrives).
+      unresolved.emplace(result->id, Row{p.evaluations, *result, p.best_value});
+      if (auto settled = optimizer->take_resolved()) {
+        for (const Resolution& r : *settled) {
+          auto row = unresolved.find(r.id);
+          if (row == unresolved.end()) {
+            if (!r.committed) discarded_untold.insert(r.id);
+            continue;
+          }
+          write_row(row->second, r.committed);
+          unresolved.erase(row);
+        }
+        if (discarded_untold.erase(result->id) && unresolved.count(result->id)) {
+          write_row(unresolved.at(result->id), false);
+          unresolved.erase(result->id);
+        }
+      } else {
+        write_row(unresolved.at(result->id), true);
+        unresolved.erase(result->id);
+      }
       recent.push_back(std::move(*result));
       if (recent.size() > recent_limit) recent.pop_front();
       if (p.evaluations > 0 && (!best.known || optimizer->best_value() != best.value)) {
@@ -250,6 +283,9 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
     if (seconds_since(last_checkpoint) >= options.checkpoint_interval_s) checkpoint();
     if (seconds_since(last_progress) >= options.progress_interval_s) report();
   }
+  // Told values the run ended without using: speculations past the end of the budget.
+  for (const auto& [id, row] : unresolved) write_row(row, false);
+  unresolved.clear();
   checkpoint();
   report();
 

@@ -82,23 +82,30 @@ TEST(Episode, IsBitIdenticalWhateverRanBefore) {
 }
 
 // The defect: configuration 2 (velocity motors, limit hits) counted limit_hits from a stale
-// solver impulse, so the count depended on the episode run before in the same process.
-TEST(Episode, LimitHitsDoNotDependOnTheEpisodeBefore) {
+// solver impulse, so the count depended on the episodes run before in the same process: the
+// sixth evaluation of `imp learn config2-impulse` (these gains, in this order) showed 343
+// hits, `imp episode` with its gains 269.
+TEST(Episode, LimitHitsDoNotDependOnTheEpisodesBefore) {
   Config cfg = load_config(2);
-  Impedance hard = scene_impedance(cfg.scene);
-  Impedance other = hard;
-  const double impulses[] = {7.855383745381468, 0.005092049134266392, 0.007503573579421884};
-  for (std::size_t j = 0; j < hard.joints.size() && j < 3; ++j) hard.joints[j].max_impulse = impulses[j];
-  for (auto& j : other.joints) j.max_impulse *= 0.3;
-
-  EpisodeRunner fresh(cfg.scene);
-  const EpisodeSummary alone = fresh.run(cfg.trajectory, hard).summary;
+  const double sequence[][3] = {{4.4160821351976312, 0.31368624576601589, 0.93294351668232989},
+                                {7.7477857822198084, 0.31368624576601589, 0.93294351668232989},
+                                {7.8553837453814683, 0.31368624576601589, 0.93294351668232989},
+                                {7.8553837453814683, 6.0665368889170557, 0.93294351668232989},
+                                {7.8553837453814683, 0.0077738326573660813, 0.93294351668232989},
+                                {7.8553837453814683, 0.0051178497777766363, 0.93294351668232989}};
+  auto impedance = [&](const double* impulses) {
+    Impedance imp = scene_impedance(cfg.scene);
+    for (std::size_t j = 0; j < imp.joints.size() && j < 3; ++j) imp.joints[j].max_impulse = impulses[j];
+    return imp;
+  };
   EpisodeRunner runner(cfg.scene);
-  runner.run(cfg.trajectory, other);
-  const EpisodeSummary after = runner.run(cfg.trajectory, hard).summary;
+  EpisodeSummary last;
+  for (const auto& gains : sequence) last = runner.run(cfg.trajectory, impedance(gains)).summary;
+  EpisodeRunner fresh(cfg.scene);
+  const EpisodeSummary alone = fresh.run(cfg.trajectory, impedance(sequence[5])).summary;
   EXPECT_GT(alone.limit_hits, 0u) << "the case must hit its limits to test anything";
-  EXPECT_EQ(after.limit_hits, alone.limit_hits);
-  EXPECT_EQ(after.energy_transferred, alone.energy_transferred);
+  EXPECT_EQ(last.limit_hits, alone.limit_hits);
+  EXPECT_EQ(last.energy_transferred, alone.energy_transferred);
 }
 
 TEST(Episode, PidTracksASlowTarget) {

@@ -56,6 +56,13 @@ struct OptimizerProgress {
   std::size_t restarts = 0;
 };
 
+/// What became of a told candidate: its value was used by the sequential algorithm
+/// (committed), or a speculation that an earlier success made unnecessary (discarded).
+struct Resolution {
+  std::uint64_t id = 0;
+  bool committed = true;
+};
+
 class Optimizer {
  public:
   virtual ~Optimizer() = default;
@@ -66,6 +73,9 @@ class Optimizer {
   virtual OptimizerProgress progress() const = 0;
   virtual std::vector<double> best_x() const = 0;
   virtual double best_value() const = 0;
+  /// Candidates whose fate was settled since the last call (also ids asked but not told yet,
+  /// when a success discards them). Nothing (the default): every tell commits at once.
+  virtual std::optional<std::vector<Resolution>> take_resolved() { return std::nullopt; }
   virtual nlohmann::json save() const = 0;
   virtual void restore(const nlohmann::json& state) = 0;
 };
