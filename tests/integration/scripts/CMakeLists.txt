@@ -8,6 +8,7 @@ set(IMP_INTEGRATION_SCRIPTS
   late_worker
   late_worker_after_generator
   worker_sigterm_handover
+  paused_worker
   two_learners
   no_leak_on_eth0)
 
