@@ -9,6 +9,7 @@ set(IMP_INTEGRATION_SCRIPTS
   late_worker_after_generator
   worker_sigterm_handover
   paused_worker
+  logger_first_request
   two_learners
   no_leak_on_eth0)
 
