@@ -7,7 +7,7 @@
 set -euo pipefail
 # shellcheck disable=SC2034,SC2046,SC1091  # TEST_NAME/DOMAIN are read by common.sh
 TEST_NAME=late_worker_after_generator
-DOMAIN=${IMP_TEST_DOMAIN:-25}
+DOMAIN=${IMP_TEST_DOMAIN:-29}
 BUDGET=300
 source "$(dirname "$0")/common.sh"
 
