@@ -212,6 +212,18 @@ expect_completed() {
   grep -q '"status": "completed"' "$s" || fail "$label: summary status is not completed: $(grep '"status"' "$s" | tail -n1)"
   grep -q "^  \"evaluations\": $budget,\?\$" "$s" || fail "$label: summary evaluations is not $budget: $(grep '^  "evaluations"' "$s")"
 }
+# wait_rows OUTDIR ROWS LIMIT_S: until the learner's evaluations.csv has ROWS data rows.
+wait_rows() {
+  local out=$1 want=$2 deadline=$((SECONDS + $3)) rows=0 d
+  while :; do
+    d=$(run_dir "$out")
+    [ -n "$d" ] && rows=$(data_rows "$d/evaluations.csv")
+    [ "$rows" -ge "$want" ] && return 0
+    is_running "${WAIT_ROWS_LEARNER:-learner}" || fail "learner ended before evaluations.csv had $want rows (had $rows)"
+    [ $SECONDS -lt $deadline ] || fail "evaluations.csv has $rows rows after $3 s (wanted $want)"
+    sleep 0.05
+  done
+}
 # resent_count NAME: candidates sent again (worker lost + deadline passed) from the learner's
 # final log line ("sent again: L lost, D deadline, H handed over").
 resent_count() {

@@ -59,15 +59,3 @@ expect_network() {
   grep -q "interface $2" "$TMP/$1.log" || fail "$1 did not run on interface $2: $(grep -m1 'started on domain' "$TMP/$1.log")"
 }
 
-# wait_rows OUTDIR ROWS LIMIT_S: until the learner's evaluations.csv has ROWS data rows.
-wait_rows() {
-  local out=$1 want=$2 deadline=$((SECONDS + $3)) rows=0 d
-  while :; do
-    d=$(run_dir "$out")
-    [ -n "$d" ] && rows=$(data_rows "$d/evaluations.csv")
-    [ "$rows" -ge "$want" ] && return 0
-    is_running learner || fail "learner ended before evaluations.csv had $want rows (had $rows)"
-    [ $SECONDS -lt $deadline ] || fail "evaluations.csv has $rows rows after $3 s (wanted $want)"
-    sleep 0.05
-  done
-}

@@ -18,16 +18,8 @@ start_generator gen
 start_worker w1 1
 start_worker w2 1
 start_learner learner "$TMP/dist" --budget "$BUDGET"
-deadline=$((SECONDS + 60))
-rows=0
-while :; do
-  DIST=$(run_dir "$TMP/dist")
-  [ -n "$DIST" ] && rows=$(data_rows "$DIST/evaluations.csv")
-  [ "$rows" -ge "$STOP_AT_ROWS" ] && break
-  is_running learner || fail "learner ended before $STOP_AT_ROWS rows (had $rows)"
-  [ $SECONDS -lt $deadline ] || fail "evaluations.csv still has $rows rows after 60 s"
-  sleep 0.02
-done
+wait_rows "$TMP/dist" "$STOP_AT_ROWS" 60
+rows=$(data_rows "$(run_dir "$TMP/dist")/evaluations.csv")
 victim=$(service_pid w1) || fail "cannot find the pid of worker w1"
 kill -TERM "$victim"
 say "sent SIGTERM to worker w1 (pid $victim) at $rows rows"
