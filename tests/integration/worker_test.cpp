@@ -261,3 +261,30 @@ TEST(DdsDefaults, AProfileFileWithoutAnImpProfileIsAnErrorNotAFallBack) {
 }
 
 }  // namespace
+
+namespace {
+
+// Hostile input: the generated key code throws for a key longer than 255 characters (one
+// such sample killed the service that read it); the guarded type support says "no" instead.
+TEST(GuardedTypes, AnOverlongKeyOrATruncatedPayloadIsRefusedNotThrown) {
+  msg::EpisodeRequest request;
+  request.worker_id(std::string(300, 'x'));
+  eprosima::fastrtps::rtps::InstanceHandle_t handle;
+  msg::EpisodeRequestPubSubType raw;
+  EXPECT_ANY_THROW(raw.getKey(&request, &handle, false)) << "the unguarded type no longer throws: "
+                                                            "this test shows nothing";
+  imp::dds::GuardedPubSub<msg::EpisodeRequestPubSubType> guarded;
+  EXPECT_FALSE(guarded.getKey(&request, &handle, false));
+
+  msg::EpisodeResult result;
+  result.learner_id("learner");
+  result.message(std::string(1000, 'm'));
+  imp::dds::GuardedPubSub<msg::EpisodeResultPubSubType> results;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(results.getSerializedSizeProvider(&result)());
+  ASSERT_TRUE(results.serialize(&result, &payload));
+  payload.length = 40;  // cut inside the message string
+  msg::EpisodeResult out;
+  EXPECT_FALSE(results.deserialize(&payload, &out));
+}
+
+}  // namespace

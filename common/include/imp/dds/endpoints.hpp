@@ -39,12 +39,44 @@ eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind);
 /// An endpoint's GUID as 32 hex digits (what the request handshake exchanges).
 std::string handle_hex(const eprosima::fastrtps::rtps::InstanceHandle_t& handle);
 
+/// A fastddsgen PubSubType whose key and (de)serialization fail with `false`, never with an
+/// exception: the generated getKey serializes the key into a buffer sized for 255 characters
+/// and throws for a longer one, in the middleware's receive thread — one sample with an
+/// over-long key killed the service that read it — and the generated deserialize catches
+/// only one exception type. A false return makes Fast DDS drop the sample.
+template <class PubSub>
+class GuardedPubSub final : public PubSub {
+ public:
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    try {
+      return PubSub::serialize(data, payload);
+    } catch (...) {
+      return false;
+    }
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return PubSub::deserialize(payload, data);
+    } catch (...) {
+      return false;
+    }
+  }
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
+              bool force_md5) override {
+    try {
+      return PubSub::getKey(data, handle, force_md5);
+    } catch (...) {
+      return false;
+    }
+  }
+};
+
 /// `PubSub` is a fastddsgen PubSubType; its data type is `Data`.
 template <class PubSub, class Data>
 class Writer {
  public:
   Writer(Node& node, const std::string& topic_name, TopicKind kind) {
-    auto* topic = node.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
+    auto* topic = node.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new GuardedPubSub<PubSub>()));
     writer_ = node.publisher()->create_datawriter(topic, writer_qos(kind));
     if (!writer_) throw std::runtime_error("cannot create DDS writer on " + topic_name);
   }
@@ -76,7 +108,7 @@ class Reader {
  public:
   Reader(Node& node, const std::string& topic_name, TopicKind kind)
       : listener_(this), subscriber_(node.subscriber()) {
-    auto* topic = node.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
+    auto* topic = node.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new GuardedPubSub<PubSub>()));
     reader_ = subscriber_->create_datareader(topic, reader_qos(kind), &listener_);
     if (!reader_) throw std::runtime_error("cannot create DDS reader on " + topic_name);
   }
