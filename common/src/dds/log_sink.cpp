@@ -3,6 +3,7 @@
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
 
+#include <algorithm>
 #include <unistd.h>
 
 #include <chrono>
@@ -27,7 +28,8 @@ void DdsLogSink::sink_it_(const spdlog::details::log_msg& msg) {
   const std::string name(level.data(), level.size());
   r.level(name == "warning" ? "warn" : name);
   r.time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(msg.time.time_since_epoch()).count());
-  r.message(std::string(msg.payload.data(), msg.payload.size()));
+  // imp/log bounds a message to 4096 characters (idl/imp.idl); a longer one is cut, not lost.
+  r.message(std::string(msg.payload.data(), std::min<std::size_t>(msg.payload.size(), 4096)));
   writer_.write(r);
 }
 

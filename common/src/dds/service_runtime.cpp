@@ -59,6 +59,9 @@ ServiceRuntime::ServiceRuntime(std::string kind, const ServiceOptions& options)
     : kind_(std::move(kind)) {
   id_ = options.id.empty() ? kind_ + "-" + host_name() + "-" + std::to_string(::getpid())
                            : options.id;
+  if (id_.size() > 128) {  // the contract bounds service ids (idl/imp.idl)
+    throw std::invalid_argument("--id: at most 128 characters, got " + std::to_string(id_.size()));
+  }
   DdsConfig dds = options.dds;
   dds.name = id_;
   node_ = std::make_unique<Node>(dds);

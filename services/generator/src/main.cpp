@@ -40,7 +40,7 @@ msg::Trajectory sample(const msg::TrajectoryRequest& req, const std::string& sce
     return gen::to_message(req.trajectory_id(),
                            gen::sample_trajectory(spec, physics::sampling_context(scene)));
   } catch (const std::exception& e) {
-    out.error(e.what());
+    out.error(std::string(e.what()).substr(0, 4096));  // the contract's bound
     return out;
   }
 }

@@ -10,7 +10,12 @@
 
 namespace imp::physics {
 
+namespace {
+constexpr std::size_t max_document_bytes = 1 << 20;  // scenes and policies (idl/imp.idl)
+}
+
 std::string WorkerCatalog::add_scene(const std::string& scene_hash, const std::string& json) {
+  if (json.size() > max_document_bytes) return "scene " + scene_hash + ": larger than 1 MiB";
   if (content_hash(json) != scene_hash) return "scene " + scene_hash + ": hash does not match its text";
   try {
     const nlohmann::json doc = config::parse_json_text(json, "scene " + scene_hash);
@@ -24,6 +29,7 @@ std::string WorkerCatalog::add_scene(const std::string& scene_hash, const std::s
 }
 
 std::string WorkerCatalog::add_policy(const std::string& policy_hash, const std::string& json) {
+  if (json.size() > max_document_bytes) return "policy " + policy_hash + ": larger than 1 MiB";
   if (content_hash(json) != policy_hash) {
     return "policy " + policy_hash + ": hash does not match its text";
   }

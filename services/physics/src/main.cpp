@@ -55,7 +55,7 @@ msg::EpisodeResult to_message(const physics::WorkResult& r, const std::string& w
   m.candidate(r.candidate);
   m.attempt(r.attempt);
   m.status(static_cast<std::int32_t>(r.status));
-  m.message(r.message);
+  m.message(r.message.substr(0, 4096));  // the contract's bound (idl/imp.idl)
   m.value(r.value);
   m.summary(physics::to_message(r.summary));
   m.run_time_s(r.run_time_s);

@@ -11,7 +11,7 @@ namespace imp::physics {
 inline imp::msg::EpisodeSummary to_message(const EpisodeSummary& s) {
   imp::msg::EpisodeSummary m;
   m.status(static_cast<std::uint8_t>(s.status));
-  m.reason(s.reason);
+  m.reason(s.reason.substr(0, 4096));  // the contract's bound (idl/imp.idl)
   m.steps_completed(static_cast<std::uint32_t>(s.steps_completed));
   m.mean_spring_energy(s.mean_spring_energy);
   m.mean_joint_spring_energy(s.mean_joint_spring_energy);
