@@ -32,6 +32,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libnlopt-dev gnuplot-nox tcpdump
   libmujoco-dev valgrind
+  libwebsocketpp-dev libasio-dev chromium nodejs
 )
 
 missing=()
@@ -40,6 +41,9 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+
+# npm comes with nodesource's nodejs, in its own package with Debian's.
+if ! command -v npm >/dev/null 2>&1; then missing+=(npm); fi
 
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup.sh: installing ${missing[*]}"
@@ -50,6 +54,16 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 else
   echo "setup.sh: all packages present"
+fi
+
+# The viewer's page (three.js) and its tests' Node packages, pinned by the lock file
+# (tests/node-viewer/package-lock.json); reinstalled only when the lock file changed.
+viewer_node="$here/tests/node-viewer"
+if [ -f "$viewer_node/package-lock.json" ] &&
+   { [ ! -f "$viewer_node/node_modules/.package-lock.json" ] ||
+     [ "$viewer_node/package-lock.json" -nt "$viewer_node/node_modules/.package-lock.json" ]; }; then
+  echo "setup.sh: npm ci in tests/node-viewer"
+  (cd "$viewer_node" && npm ci --no-audit --no-fund)
 fi
 
 if [ "$do_build" -eq 1 ]; then
