@@ -99,7 +99,7 @@ else
   ossl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$ca_key"
   # The CA signs identities and documents for 10 years; identities expire after --days.
   ossl req -x509 -new -key "$ca_key" -sha256 -days 3650 -subj "/O=imp/CN=imp CA" \
-    -addext "basicConstraints=critical,CA:TRUE" -addext "keyUsage=critical,keyCertSign,cRLSign" \
+    -addext "basicConstraints=critical,CA:TRUE" -addext "keyUsage=critical,keyCertSign,cRLSign,digitalSignature" \
     -out "$ca_cert"
   new_ca=1
   echo "make-keystore.sh: new CA $ca_cert: every identity is issued anew" >&2
@@ -110,7 +110,7 @@ chmod 644 "$ca_cert"
 sign_doc() {
   local xml=$1 p7s=$2
   if [ -f "$p7s" ] && [ "$new_ca" = 0 ] &&
-     openssl smime -verify -in "$p7s" -CAfile "$ca_cert" -out "$tmp/signed" 2>/dev/null &&
+     openssl smime -verify -text -in "$p7s" -CAfile "$ca_cert" -out "$tmp/signed" 2>/dev/null &&
      cmp -s <(tr -d '\r' <"$tmp/signed") "$xml"; then
     return 0
   fi
