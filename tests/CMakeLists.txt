@@ -18,13 +18,21 @@ target_compile_definitions(imp_test_support INTERFACE
 
 imp_add_test(common_test
   SOURCES unit/common/json_config_test.cpp
+          unit/common/json_limits_test.cpp
+          unit/common/printable_test.cpp
   LIBS imp::common)
+
+# Mutated project files through every JSON reader: only ConfigError, never a crash.
+imp_add_test(json_mutation_test
+  SOURCES unit/common/json_mutation_test.cpp
+  LIBS imp::learner)
 
 imp_add_test(generator_test
   SOURCES unit/generator/lemniscate_test.cpp
           unit/generator/random_trajectory_test.cpp
           unit/generator/force_signal_test.cpp
           unit/generator/trajectory_spec_test.cpp
+          unit/generator/frequency_modulation_test.cpp
   LIBS imp::generator)
 
 imp_add_test(physics_test
@@ -90,3 +98,7 @@ add_subdirectory(integration/scripts)
 if(IMP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+
+# Users' conventions, episode plots, URDF import (tests/unit/cli/CMakeLists.txt).
+add_subdirectory(unit/cli)

@@ -1,4 +1,5 @@
 add_library(imp_generator
+  src/frequency_modulation.cpp
   src/lemniscate.cpp
   src/random_trajectory.cpp
   src/force_signal.cpp

@@ -31,24 +31,41 @@ PlanePoint unit_curve(LemniscateShape shape, double s) {
 
 }  // namespace
 
-Lemniscate::Lemniscate(const LemniscateSpec& spec) : spec_(spec) {
-  if (!(spec.period > 0.0) || !std::isfinite(spec.period)) {
+namespace {
+double checked_period(double period) {
+  if (!(period > 0.0) || !std::isfinite(period)) {
     throw std::invalid_argument("Lemniscate: period must be a positive finite number of seconds");
   }
+  return period;
+}
+}  // namespace
+
+Lemniscate::Lemniscate(const LemniscateSpec& spec)
+    : spec_(spec), schedule_(checked_period(spec.period), spec.modulation) {
   if (!(spec.size >= 0.0) || !std::isfinite(spec.size)) {
     throw std::invalid_argument("Lemniscate: size must be a non-negative finite length");
   }
 }
 
+bool Lemniscate::constant_rate() const {
+  return spec_.modulation.kind == FrequencyModulationKind::constant;
+}
+
+double Lemniscate::curve_parameter(double t) const {
+  // The stationary partner keeps its original expression, so its samples stay bit-identical.
+  if (constant_rate()) return (kTwoPi / spec_.period) * t + spec_.phase;
+  return kTwoPi * schedule_.cycles(t) + spec_.phase;
+}
+
 Eigen::Vector3d Lemniscate::position(double t) const {
-  const double s = (kTwoPi / spec_.period) * t + spec_.phase;
+  const double s = curve_parameter(t);
   const PlanePoint p = unit_curve(spec_.shape, s);
   return spec_.centre + spec_.size * (p.x * spec_.axis_u + p.y * spec_.axis_v);
 }
 
 Eigen::Vector3d Lemniscate::velocity(double t) const {
-  const double ds_dt = kTwoPi / spec_.period;
-  const double s = ds_dt * t + spec_.phase;
+  const double ds_dt = constant_rate() ? kTwoPi / spec_.period : kTwoPi * schedule_.frequency(t);
+  const double s = curve_parameter(t);
   const PlanePoint p = unit_curve(spec_.shape, s);
   return (spec_.size * ds_dt) * (p.dx * spec_.axis_u + p.dy * spec_.axis_v);
 }

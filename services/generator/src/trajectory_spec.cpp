@@ -54,8 +54,59 @@ JointTargetsSpec parse_joints(const Node& node) {
   return out;
 }
 
+/// A number, or [lo, hi] with lo <= hi that the seed draws from; `positive`: > 0, else >= 0.
+SeededRange range_or(const Node& node, std::string_view key, SeededRange fallback, bool positive) {
+  if (!node.has(key)) return fallback;
+  const Node n = node.at(key);
+  const char* what = positive ? "a positive number or a range [lo, hi] of positive numbers"
+                              : "a number >= 0 or a range [lo, hi] of numbers >= 0";
+  SeededRange r;
+  if (n.is_array()) {
+    if (n.size() != 2) n.fail(what);
+    r.lo = n[0].as_number();
+    r.hi = n[1].as_number();
+    if (!(r.lo <= r.hi)) n.fail("a range [lo, hi] with lo <= hi");
+  } else {
+    r.lo = r.hi = n.as_number();
+  }
+  if (positive ? !(r.lo > 0.0) : !(r.lo >= 0.0)) n.fail(what);
+  return r;
+}
+
+FrequencyModulation parse_modulation(const Node& node) {
+  if (!node.is_object()) node.fail("an object");
+  const std::string type = node.choice("type", {"constant", "chirp", "steps"});
+  FrequencyModulation m;
+  if (type == "constant") {
+    node.expect_keys({"type"});
+    return m;
+  }
+  if (type == "chirp") {
+    node.expect_keys({"type", "end_period", "start_time", "duration", "seed"});
+    m.kind = FrequencyModulationKind::chirp;
+    m.end_period = positive_or(node, "end_period", m.end_period);
+    m.start_time = range_or(node, "start_time", m.start_time, false);
+    m.duration = range_or(node, "duration", m.duration, true);
+  } else {
+    node.expect_keys({"type", "periods", "dwell", "seed"});
+    m.kind = FrequencyModulationKind::steps;
+    const Node periods = node.at("periods");
+    if (!periods.is_array() || periods.size() < 1 || periods.size() > 1000) {
+      periods.fail("an array of 1 to 1000 positive periods (s)");
+    }
+    for (std::size_t i = 0; i < periods.size(); ++i) {
+      const double p = periods[i].as_number();
+      if (!(p > 0.0)) periods[i].fail("a positive period (s)");
+      m.periods.push_back(p);
+    }
+    m.dwell = range_or(node, "dwell", m.dwell, true);
+  }
+  m.seed = seed_or(node, m.seed);
+  return m;
+}
+
 LemniscateSpec parse_lemniscate(const Node& node) {
-  node.expect_keys({"type", "shape", "centre", "size", "plane", "period", "phase"});
+  node.expect_keys({"type", "shape", "centre", "size", "plane", "period", "phase", "modulation"});
   LemniscateSpec l;
   if (node.has("shape")) {
     l.shape = node.choice("shape", {"bernoulli", "gerono"}) == "gerono"
@@ -82,6 +133,7 @@ LemniscateSpec parse_lemniscate(const Node& node) {
   }
   l.period = positive_or(node, "period", l.period);
   l.phase = node.number_or("phase", l.phase);
+  if (auto m = node.find("modulation")) l.modulation = parse_modulation(*m);
   return l;
 }
 
@@ -200,7 +252,9 @@ SampledTrajectory sample_trajectory(const TrajectorySpec& spec, const SamplingCo
 
   auto time = [&](std::size_t k) { return static_cast<double>(k) * context.control_period; };
   if (const auto* path = std::get_if<LemniscateSpec>(&spec.partner.kind)) {
-    const Lemniscate curve(*path);
+    LemniscateSpec l = *path;
+    if (context.seed_override) l.modulation.seed = *context.seed_override;
+    const Lemniscate curve(l);
     out.partner = PartnerKind::path;
     out.partner_position.reserve(samples);
     out.partner_velocity.reserve(samples);
