@@ -31,3 +31,6 @@ add_library(imp::idl ALIAS imp_idl)
 # Generated code: compiled without our warning flags, included as a system directory.
 target_include_directories(imp_idl SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(imp_idl PUBLIC fastrtps fastcdr)
+
+# ROS 2 message types (idl/ros2/): generated with fastddsgen -typeros2, in a library of their own.
+add_subdirectory(ros2)

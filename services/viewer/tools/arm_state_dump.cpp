@@ -1,0 +1,50 @@
+// imp-arm-state-dump: a plain DDS subscriber of imp/arm/state that prints each sample as one
+// JSON line (doubles at round-trip precision) until --count samples or --duration seconds.
+// A test helper: it is the reference the viewer's channels are compared with.
+#include "imp/dds/endpoints.hpp"
+#include "imp/dds/topics.hpp"
+
+#include <CLI/CLI.hpp>
+#include <imp/msg/livePubSubTypes.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"imp-arm-state-dump: prints imp/arm/state samples as JSON lines (a test helper)"};
+  int domain = 0;
+  std::size_t count = 100;
+  double duration = 10.0;
+  app.add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
+  app.add_option("--count", count, "Stop after this many samples")->capture_default_str();
+  app.add_option("--duration", duration, "Stop after this many seconds")
+      ->check(CLI::Range(0.1, 3600.0))->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    imp::dds::Node node(imp::dds::DdsConfig{domain, {}, "imp-arm-state-dump"});
+    imp::dds::Reader<imp::msg::ArmStatePubSubType, imp::msg::ArmState> reader(
+        node, imp::dds::topic::arm_state, imp::dds::TopicKind::sample);
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration);
+    std::size_t printed = 0;
+    while (printed < count && std::chrono::steady_clock::now() < end) {
+      for (const auto& m : reader.wait_take(std::chrono::milliseconds(50))) {
+        if (printed >= count) break;
+        std::cout << nlohmann::json{{"arm_id", m.arm_id().to_string()},
+                                    {"sequence_number", m.sequence_number()},
+                                    {"time_ns", m.time_ns()},
+                                    {"q", m.q()},
+                                    {"qd", m.qd()},
+                                    {"effort", m.effort()}}
+                         .dump()
+                  << "\n";
+        ++printed;
+      }
+    }
+    std::cout.flush();
+    return printed > 0 ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "imp-arm-state-dump: " << e.what() << "\n";
+    return 1;
+  }
+}
