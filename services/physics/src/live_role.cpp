@@ -11,10 +11,14 @@
 #include "imp/dds/service_runtime.hpp"
 #include "imp/physics/live_arm.hpp"
 #include "imp/physics/scene_file.hpp"
+#include "imp/ros2/joint_state_publisher.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
+#include <cstdlib>
 #include <iostream>
+#include <memory>
 
 namespace imp::physics {
 
@@ -46,6 +50,10 @@ int run_live_role(int argc, char** argv) {
   app.add_option("--physics-dt", arm_options.physics_dt, "Physics step, s")
       ->check(CLI::Range(1e-5, 0.01))->capture_default_str();
   app.add_option("--cycles", max_cycles, "Stop after this many control cycles (0: until stopped)");
+  bool ros2 = false;
+  app.add_flag("--ros2", ros2, "Also publish the state as ROS 2 sensor_msgs/JointState on "
+                               "rt/joint_states (/joint_states in ROS 2; docs/ros2.md); "
+                               "IMP_ROS2=1 does the same");
   if (auto code = dds::parse_service_command_line(app, argc, argv)) return *code;
 
   arm_bridge::BridgeConfig cfg;
@@ -81,6 +89,20 @@ int run_live_role(int argc, char** argv) {
     }
     arm_bridge::LiveRunOptions run;
     run.max_cycles = max_cycles;
+    const char* ros2_env = std::getenv("IMP_ROS2");
+    std::unique_ptr<ros2::JointStatePublisher> joint_states;
+    if (ros2 || (ros2_env && std::string(ros2_env) == "1")) {
+      std::vector<std::string> names;
+      for (const auto& j : cfg.joints) names.push_back(j.name);
+      joint_states = std::make_unique<ros2::JointStatePublisher>(rt.node(), names);
+      rt.log().info("ROS 2: publishing sensor_msgs/JointState on /joint_states (DDS rt/joint_states, "
+                    "domain {})", options.dds.domain);
+      run.after_cycle = [&joint_states](const arm_bridge::StateSample& s) {
+        const auto now = std::chrono::system_clock::now().time_since_epoch();
+        joint_states->publish(s.q, s.qd, s.effort,
+                              std::chrono::duration_cast<std::chrono::nanoseconds>(now).count());
+      };
+    }
     const auto result = arm_bridge::run_live(rt, bridge, *rt.stop_flag(), run);
     rt.log().info("live arm {}: {} cycles, {} overruns, {} s simulated", cfg.arm_id,
                   result.cycles, result.overruns, arm.time());
