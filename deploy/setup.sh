@@ -24,7 +24,8 @@ while [ $# -gt 0 ]; do
   shift
 done
 
-# Build and runtime dependencies (DESIGN.md). libmujoco-dev is for the benchmark only.
+# Build and runtime dependencies (DESIGN.md). libmujoco-dev is for the benchmark only;
+# liburdfdom-dev reads URDF arms (imp scene-from-urdf), graphviz renders docs/images/*.dot.
 packages=(
   build-essential cmake pkg-config
   libbullet-dev libeigen3-dev libspdlog-dev nlohmann-json3-dev libcli11-dev
@@ -33,6 +34,7 @@ packages=(
   libnlopt-dev gnuplot-nox tcpdump
   libmujoco-dev valgrind
   libwebsocketpp-dev libasio-dev chromium nodejs
+  liburdfdom-dev graphviz
 )
 
 missing=()
