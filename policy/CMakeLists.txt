@@ -3,6 +3,7 @@
 # the objectives and their file format. Below the learner, above the physics library.
 add_library(imp_policy
   src/network.cpp
+  src/oscillation_estimator.cpp
   src/policy.cpp
   src/policy_file.cpp
   src/policy_episode.cpp

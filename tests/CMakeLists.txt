@@ -54,6 +54,7 @@ imp_add_test(learner_test
 
 imp_add_test(policy_test
   SOURCES unit/policy/network_test.cpp
+          unit/policy/oscillation_estimator_test.cpp
   LIBS imp::policy)
 
 imp_add_test(logger_test

@@ -21,6 +21,8 @@ const char* to_string(Feature f) {
     case Feature::joint_velocity: return "joint_velocity";
     case Feature::interaction_force: return "interaction_force";
     case Feature::spring_energy: return "spring_energy";
+    case Feature::partner_frequency: return "partner_frequency";
+    case Feature::partner_phase: return "partner_phase";
   }
   return "?";
 }
@@ -32,7 +34,9 @@ std::size_t feature_size(Feature f, std::size_t joints) {
     case Feature::joint_error:
     case Feature::joint_velocity: return joints;
     case Feature::interaction_force: return 3;
-    case Feature::spring_energy: return 1;
+    case Feature::spring_energy:
+    case Feature::partner_frequency: return 1;
+    case Feature::partner_phase: return 2;
   }
   return 0;
 }
@@ -67,7 +71,9 @@ Policy::Policy(PolicySpec spec, std::size_t joints)
 
 std::size_t Policy::input_size() const { return network_.input_count(); }
 
-std::vector<double> Policy::features(const physics::StepObservation& obs) const {
+std::vector<double> Policy::features(const physics::StepObservation& obs,
+                                     FeatureState& state) const {
+  state.oscillation.observe(obs.time, obs.interaction_force);
   std::vector<double> in;
   in.reserve(input_size());
   for (Feature f : spec_.inputs) {
@@ -82,6 +88,11 @@ std::vector<double> Policy::features(const physics::StepObservation& obs) const 
         for (int k = 0; k < 3; ++k) in.push_back(obs.interaction_force[k] / 100.0);
         break;
       case Feature::spring_energy: in.push_back(obs.spring_energy / 100.0); break;
+      case Feature::partner_frequency: in.push_back(state.oscillation.frequency()); break;
+      case Feature::partner_phase:
+        in.push_back(std::sin(state.oscillation.phase()));
+        in.push_back(std::cos(state.oscillation.phase()));
+        break;
     }
   }
   return in;

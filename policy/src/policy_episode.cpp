@@ -8,9 +8,10 @@ PolicyEvaluation evaluate_policy(physics::EpisodeRunner& runner,
                                  const std::vector<double>& weights, bool record) {
   physics::EpisodeOptions options;
   options.record = record;
+  FeatureState state;  // this episode's estimates
   if (policy.state_dependent()) {
     options.on_step = [&](const physics::StepObservation& obs, physics::Impedance& imp) {
-      imp = policy.impedance(weights, policy.features(obs), base);
+      imp = policy.impedance(weights, policy.features(obs, state), base);
     };
   }
   PolicyEvaluation out;

@@ -1,5 +1,7 @@
 #include "imp/policy/policy_file.hpp"
 
+#include "imp/common/input_limits.hpp"
+
 #include <limits>
 #include <optional>
 #include <string>
@@ -45,7 +47,9 @@ void parse_outputs(const Node& list, std::size_t joints, PolicySpec& policy) {
       }
       const Node pair = per_joint ? range[k] : range;
       const std::vector<double> r = pair.as_numbers(2);
-      if (!(r[0] >= 0.0 && r[0] < r[1])) pair.fail("[lower, upper] with 0 <= lower < upper");
+      if (!(r[0] >= 0.0 && r[0] < r[1] && r[1] <= limits::kMaxGain)) {
+        pair.fail("[lower, upper] with 0 <= lower < upper <= 1e9");
+      }
       if (log_scale && !(r[0] > 0.0)) pair.fail("lower > 0 for a log scale");
       policy.outputs.push_back({param, which[k], r[0], r[1], log_scale});
     }
@@ -65,10 +69,14 @@ PolicySpec parse_policy(const Node& n, std::size_t joints) {
       else if (name == "joint_velocity") p.inputs.push_back(Feature::joint_velocity);
       else if (name == "interaction_force") p.inputs.push_back(Feature::interaction_force);
       else if (name == "spring_energy") p.inputs.push_back(Feature::spring_energy);
-      else f.fail("one of 'joint_error', 'joint_velocity', 'interaction_force', 'spring_energy'");
+      else if (name == "partner_frequency") p.inputs.push_back(Feature::partner_frequency);
+      else if (name == "partner_phase") p.inputs.push_back(Feature::partner_phase);
+      else f.fail("one of 'joint_error', 'joint_velocity', 'interaction_force', 'spring_energy', "
+                  "'partner_frequency', 'partner_phase'");
     }
   }
   if (auto hidden = n.find("hidden")) {
+    if (hidden->size() > 8) hidden->fail("at most 8 hidden layers");
     for (std::size_t i = 0; i < hidden->size(); ++i) {
       const long long h = (*hidden)[i].as_integer();
       if (h < 1 || h > 1000) (*hidden)[i].fail("a layer size in [1, 1000]");

@@ -8,6 +8,7 @@
 // (state-dependent impedance).
 
 #include "imp/policy/network.hpp"
+#include "imp/policy/oscillation_estimator.hpp"
 #include "imp/physics/episode.hpp"
 #include "imp/physics/impedance.hpp"
 
@@ -34,7 +35,14 @@ enum class Feature {
   joint_error,        ///< target - q per learner joint, in rad
   joint_velocity,     ///< qd per learner joint, in rad/s
   interaction_force,  ///< force on the end effector, x y z, in units of 100 N
-  spring_energy       ///< interaction spring's elastic energy, in units of 100 J
+  spring_energy,      ///< interaction spring's elastic energy, in units of 100 J
+  partner_frequency,  ///< causal estimate of the partner's frequency, in Hz (0 until known)
+  partner_phase       ///< sin and cos of the causal estimate of the partner's phase
+};
+
+/// What stateful features remember within one episode (a fresh one per episode).
+struct FeatureState {
+  OscillationEstimator oscillation;
 };
 const char* to_string(Feature f);
 
@@ -55,8 +63,8 @@ class Policy {
   std::size_t weight_count() const { return network_.weight_count(); }
   bool state_dependent() const { return !spec_.inputs.empty(); }
 
-  /// Feature vector for one control step.
-  std::vector<double> features(const physics::StepObservation& obs) const;
+  /// Feature vector for one control step; `state` carries the estimates between steps.
+  std::vector<double> features(const physics::StepObservation& obs, FeatureState& state) const;
   /// `base` with the mapped outputs of net(weights, inputs) written in.
   physics::Impedance impedance(const std::vector<double>& weights,
                                const std::vector<double>& inputs,
