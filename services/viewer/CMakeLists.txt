@@ -40,3 +40,8 @@ install(TARGETS imp-viewer RUNTIME DESTINATION bin)
 add_executable(imp-arm-state-dump tools/arm_state_dump.cpp)
 target_link_libraries(imp-arm-state-dump PRIVATE imp::dds imp::idl nlohmann_json::nlohmann_json)
 imp_set_warnings(imp-arm-state-dump)
+
+# Test helper (not installed): a ROS 2-style subscriber of rt/joint_states (docs/ros2.md).
+add_executable(imp-ros2-probe tools/ros2_joint_state_probe.cpp)
+target_link_libraries(imp-ros2-probe PRIVATE imp::ros2 imp::dds imp::idl)
+imp_set_warnings(imp-ros2-probe)

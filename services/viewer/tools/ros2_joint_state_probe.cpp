@@ -1,0 +1,253 @@
+// imp-ros2-probe: what a ROS 2 subscriber of /joint_states would see, checked against the live
+// arm state. Two subscribers of rt/joint_states with ROS 2's default QoS (reliable, volatile,
+// keep-last 10), each on its own participant:
+//   typed  the JointState type generated from idl/ros2/sensor_msgs.idl, registered under
+//          "sensor_msgs::msg::dds_::JointState_" (it only matches a writer of that name);
+//   raw    the bytes of each sample under the same type name, decoded here by hand following
+//          ROS 2 Humble's CDR layout (encapsulation CDR_LE, Header{Time{int32, uint32},
+//          string}, string[], float64[] x 3), independent of the generated code.
+// Every sample's names must be --names, and its positions exactly (bit for bit) the q of an
+// imp/arm/state sample this probe also received; typed and raw must decode alike.
+// Exit 0 when --count samples passed, 1 on a mismatch or when too few arrived in --duration.
+#include "imp/dds/endpoints.hpp"
+#include "imp/dds/topics.hpp"
+#include "imp/ros2/joint_state.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+#include <imp/msg/livePubSubTypes.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace {
+
+using eprosima::fastrtps::rtps::SerializedPayload_t;
+using Bytes = std::vector<std::uint8_t>;
+
+// A type that keeps a sample's serialized bytes as they came.
+class RawJointStateType : public eprosima::fastdds::dds::TopicDataType {
+ public:
+  RawJointStateType() {
+    setName(imp::ros2::joint_state_type);
+    m_typeSize = 1u << 20;
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void*, SerializedPayload_t*) override { return false; }
+  bool deserialize(SerializedPayload_t* payload, void* data) override {
+    auto* out = static_cast<Bytes*>(data);
+    out->assign(payload->data, payload->data + payload->length);
+    return true;
+  }
+  std::function<uint32_t()> getSerializedSizeProvider(void*) override {
+    return [] { return 0u; };
+  }
+  void* createData() override { return new Bytes(); }
+  void deleteData(void* data) override { delete static_cast<Bytes*>(data); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+// ROS 2 Humble's JointState in classic CDR, by hand. Throws std::runtime_error naming the field.
+struct Decoded {
+  std::int32_t sec = 0;
+  std::uint32_t nanosec = 0;
+  std::string frame_id;
+  std::vector<std::string> name;
+  std::vector<double> position, velocity, effort;
+};
+
+class CdrReader {
+ public:
+  explicit CdrReader(const Bytes& b) : b_(b) {
+    if (b_.size() < 4 || b_[0] != 0x00 || b_[1] != 0x01) {
+      throw std::runtime_error("encapsulation: expected CDR_LE (00 01), got another header");
+    }
+  }
+  std::uint32_t u32(const char* what) {
+    align(4);
+    need(4, what);
+    std::uint32_t v;
+    std::memcpy(&v, &b_[pos_], 4);
+    pos_ += 4;
+    return v;
+  }
+  double f64(const char* what) {
+    align(8);
+    need(8, what);
+    double v;
+    std::memcpy(&v, &b_[pos_], 8);
+    pos_ += 8;
+    return v;
+  }
+  std::string str(const char* what) {
+    const std::uint32_t n = u32(what);
+    if (n == 0) throw std::runtime_error(std::string(what) + ": string length 0 (no terminator)");
+    need(n, what);
+    if (b_[pos_ + n - 1] != 0) throw std::runtime_error(std::string(what) + ": no NUL terminator");
+    std::string s(reinterpret_cast<const char*>(&b_[pos_]), n - 1);
+    pos_ += n;
+    return s;
+  }
+  std::vector<double> doubles(const char* what) {
+    const std::uint32_t n = u32(what);
+    if (n > 4096) throw std::runtime_error(std::string(what) + ": " + std::to_string(n) + " elements");
+    std::vector<double> v;
+    for (std::uint32_t i = 0; i < n; ++i) v.push_back(f64(what));
+    return v;
+  }
+
+ private:
+  // Alignment counts from the end of the 4-byte encapsulation header.
+  void align(std::size_t a) { pos_ = 4 + ((pos_ - 4 + a - 1) / a) * a; }
+  void need(std::size_t n, const char* what) const {
+    if (pos_ + n > b_.size()) throw std::runtime_error(std::string(what) + ": sample too short");
+  }
+  const Bytes& b_;
+  std::size_t pos_ = 4;
+};
+
+Decoded decode(const Bytes& b) {
+  CdrReader r(b);
+  Decoded d;
+  d.sec = static_cast<std::int32_t>(r.u32("header.stamp.sec"));
+  d.nanosec = r.u32("header.stamp.nanosec");
+  d.frame_id = r.str("header.frame_id");
+  const std::uint32_t n = r.u32("name.length");
+  if (n > 64) throw std::runtime_error("name: " + std::to_string(n) + " names");
+  for (std::uint32_t i = 0; i < n; ++i) d.name.push_back(r.str("name[]"));
+  d.position = r.doubles("position");
+  d.velocity = r.doubles("velocity");
+  d.effort = r.doubles("effort");
+  return d;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"imp-ros2-probe: subscribes to rt/joint_states as a ROS 2 node would and checks "
+               "it against imp/arm/state (a test helper)"};
+  int domain = 0;
+  std::size_t count = 50;
+  double duration = 20.0;
+  std::string names_arg;
+  app.add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
+  app.add_option("--count", count, "JointState samples to check")->capture_default_str();
+  app.add_option("--duration", duration, "Give up after this many seconds")->capture_default_str();
+  app.add_option("--names", names_arg, "Expected joint names, comma-separated")->required();
+  CLI11_PARSE(app, argc, argv);
+  std::vector<std::string> expected_names;
+  {
+    std::stringstream ss(names_arg);
+    for (std::string n; std::getline(ss, n, ',');) expected_names.push_back(n);
+  }
+  using namespace eprosima::fastdds::dds;
+  try {
+    imp::dds::Node typed_node(imp::dds::DdsConfig{domain, {}, "imp-ros2-probe-typed"});
+    imp::dds::Node raw_node(imp::dds::DdsConfig{domain, {}, "imp-ros2-probe-raw"});
+    imp::dds::Reader<imp::msg::ArmStatePubSubType, imp::msg::ArmState> states(
+        typed_node, imp::dds::topic::arm_state, imp::dds::TopicKind::sample);
+    TypeSupport typed_type(new sensor_msgs::msg::JointStatePubSubType());
+    if (typed_type.get_type_name() != imp::ros2::joint_state_type) {
+      std::cerr << "imp-ros2-probe: the generated type is named '" << typed_type.get_type_name()
+                << "', not '" << imp::ros2::joint_state_type << "'\n";
+      return 1;
+    }
+    auto* typed_topic = typed_node.topic(imp::ros2::joint_states_topic, typed_type);
+    DataReader* typed = typed_node.subscriber()->create_datareader(typed_topic, imp::ros2::reader_qos());
+    auto* raw_topic = raw_node.topic(imp::ros2::joint_states_topic, TypeSupport(new RawJointStateType()));
+    DataReader* raw = raw_node.subscriber()->create_datareader(raw_topic, imp::ros2::reader_qos());
+    if (!typed || !raw) throw std::runtime_error("cannot create the rt/joint_states readers");
+
+    std::set<std::vector<double>> seen_q;  // every q imp/arm/state carried
+    std::vector<std::vector<double>> typed_positions, raw_positions;
+    std::size_t failures = 0, checked = 0;
+    auto fail = [&](const std::string& why) {
+      if (failures++ < 5) std::cerr << "imp-ros2-probe: " << why << "\n";
+    };
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration);
+    std::vector<std::vector<double>> pending_typed, pending_raw;
+    while (checked < count && std::chrono::steady_clock::now() < end) {
+      for (const auto& s : states.take()) seen_q.insert(s.q());
+      SampleInfo info;
+      sensor_msgs::msg::JointState js;
+      while (typed->take_next_sample(&js, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        if (js.name() != expected_names) fail("typed: names " + join(js.name()) + ", expected " + names_arg);
+        if (js.velocity().size() != js.name().size() || js.effort().size() != js.name().size()) {
+          fail("typed: velocity/effort not one per joint");
+        }
+        if (js.header().stamp().nanosec() >= 1000000000u) fail("typed: nanosec out of range");
+        pending_typed.push_back(js.position());
+      }
+      Bytes bytes;
+      while (raw->take_next_sample(&bytes, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        try {
+          const Decoded d = decode(bytes);
+          if (d.name != expected_names) fail("raw: names " + join(d.name) + ", expected " + names_arg);
+          if (!d.frame_id.empty()) fail("raw: frame_id '" + d.frame_id + "', expected empty");
+          pending_raw.push_back(d.position);
+        } catch (const std::exception& e) {
+          fail(std::string("raw: ") + e.what());
+        }
+      }
+      // A position is checked once the state with that q has arrived (they travel apart).
+      auto settle = [&](std::vector<std::vector<double>>& pending, std::vector<std::vector<double>>& done) {
+        for (auto it = pending.begin(); it != pending.end();) {
+          if (seen_q.count(*it)) {
+            done.push_back(*it);
+            it = pending.erase(it);
+          } else {
+            ++it;
+          }
+        }
+      };
+      settle(pending_typed, typed_positions);
+      settle(pending_raw, raw_positions);
+      checked = std::min(typed_positions.size(), raw_positions.size());
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    // What is still pending matched no imp/arm/state sample. imp/arm/state is best-effort and
+    // its reader may match a little later than these, so a few unmatched samples are allowed
+    // (at most 2 or 5 %); more means the positions are not the arm's angles.
+    const std::size_t allowed = std::max<std::size_t>(2, checked / 20);
+    if (pending_typed.size() > allowed || pending_raw.size() > allowed) {
+      fail(std::to_string(pending_typed.size()) + " typed and " + std::to_string(pending_raw.size()) +
+           " raw positions match no imp/arm/state q (allowed " + std::to_string(allowed) + ")");
+    }
+    const std::size_t n = std::min(typed_positions.size(), raw_positions.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      if (typed_positions[i] != raw_positions[i]) {
+        fail("sample " + std::to_string(i) + ": typed and raw decodings differ");
+        break;
+      }
+    }
+    std::cout << "imp-ros2-probe: " << typed_positions.size() << " typed and " << raw_positions.size()
+              << " raw JointState samples equal to imp/arm/state (" << seen_q.size()
+              << " states seen), " << failures << " problems\n";
+    if (failures > 0) return 1;
+    if (checked < count) {
+      std::cerr << "imp-ros2-probe: only " << checked << " of " << count << " samples in " << duration << " s\n";
+      return 1;
+    }
+    typed_node.subscriber()->delete_datareader(typed);
+    raw_node.subscriber()->delete_datareader(raw);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "imp-ros2-probe: " << e.what() << "\n";
+    return 1;
+  }
+}
