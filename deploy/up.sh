@@ -7,7 +7,7 @@
 #                [--workers-only] [--no-generator] [--no-logger] [--no-learner]
 #                [--add-workers N] [--remove-workers N] [--hosts FILE]
 #                [--stack DIR] [--runs DIR] [--domain D] [--dds-profile FILE]
-#                [--dds-interface SPEC] [--wait S] [--bin DIR] [--seed S]
+#                [--dds-interface SPEC] [--wait S] [--bin DIR] [--seed S] [--secure DIR]
 #   --host H          where: this host (default), a network namespace (ip netns exec, e.g. the
 #                     test cluster of deploy/netns/) or another machine (ssh H; same paths)
 #   --workers-only    only the N workers (join a stack whose generator and learner run elsewhere)
@@ -15,6 +15,8 @@
 #                     H's N newest workers (SIGTERM: they finish the episodes they run)
 #   --hosts FILE      one line per host: "HOST [generator] [logger] [learner] [physics=N]"
 #   ids include the host: generator-H, logger-H, learner-H, physics-H-I (unique across hosts)
+#   --secure DIR      DDS-Security for every service: the keystore of
+#                     deploy/security/make-keystore.sh (IMP_DDS_SECURITY; docs/security.md)
 #   defaults: 2 sims of 1 slot, no learner, stack runs/stack, runs runs/, domain 0, wait 30 s
 # Fast DDS shared-memory files of dead processes (/dev/shm/fastrtps_*) are removed first; those
 # of running processes (their lock is held) are left alone.
@@ -22,7 +24,7 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin="${IMP_BUILD_DIR:-$here/build}"  # the build tree (deploy/setup.sh builds into build/)
 host="" sims=2 slots=1 experiment="" budget="" seed="" stack="$here/runs/stack" runs="$here/runs"
-domain=0 profile="" wait_s=30 add=0 remove=0 hosts_file="" iface=""
+domain=0 profile="" wait_s=30 add=0 remove=0 hosts_file="" iface="" secure=""
 want_gen=1 want_logger=1 want_learner=1
 shared=()  # the options a --hosts line passes on
 while [ $# -gt 0 ]; do
@@ -47,7 +49,8 @@ while [ $# -gt 0 ]; do
     --dds-interface) iface=${2:?}; shared+=(--dds-interface "$2"); shift ;;
     --wait) wait_s=${2:?}; shared+=(--wait "$2"); shift ;;
     --bin) bin=${2:?}; shared+=(--bin "$2"); shift ;;
-    -h|--help) sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --secure) secure=${2:?}; shared+=(--secure "$2"); shift ;;
+    -h|--help) sed -n '2,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "up.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -95,8 +98,14 @@ else
 fi
 [[ "$host" =~ ^[A-Za-z0-9._-]+$ ]] || { echo "up.sh: host name '$host' has characters an id cannot hold" >&2; exit 2; }
 [ -n "$iface" ] && export IMP_DDS_INTERFACE=$iface
+if [ -n "$secure" ]; then
+  [ -d "$secure/identities" ] && [ -f "$secure/public/governance.p7s" ] ||
+    { echo "up.sh: --secure '$secure' is not a keystore (make one with deploy/security/make-keystore.sh)" >&2; exit 2; }
+  IMP_DDS_SECURITY=$(cd "$secure" && pwd)
+  export IMP_DDS_SECURITY
+fi
 env_vars=()
-for v in IMP_DDS_INTERFACE IMP_DDS_PEERS IMP_DISCOVERY_SERVER IMP_DDS_PROFILE; do
+for v in IMP_DDS_INTERFACE IMP_DDS_PEERS IMP_DISCOVERY_SERVER IMP_DDS_PROFILE IMP_DDS_SECURITY; do
   [ -n "${!v:-}" ] && env_vars+=("$v=${!v}")
 done
 
