@@ -1,7 +1,11 @@
 #include "imp/common/json_config.hpp"
 
+#include "imp/common/input_limits.hpp"
+#include "imp/common/printable.hpp"
+#include "imp/common/regular_file.hpp"
+#include "json_guard.hpp"
+
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 namespace imp::config {
@@ -28,21 +32,29 @@ std::string format_number(double v) {
 }  // namespace
 
 nlohmann::json parse_json_text(const std::string& text, const std::string& origin) {
+  if (text.size() > limits::kMaxJsonFileBytes) {
+    throw ConfigError(origin + ": too large (" + std::to_string(text.size()) +
+                      " bytes of JSON, at most " + std::to_string(limits::kMaxJsonFileBytes) +
+                      ")");
+  }
+  detail::GuardedParse guard(origin);
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, guard.callback());
   } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError(origin + ": not valid JSON (at byte " + std::to_string(e.byte) +
-                      "): " + e.what());
+    throw ConfigError(origin + ": not valid JSON (at byte " + std::to_string(e.byte) + ", in " +
+                      guard.where() + "): " + detail::without_prefix(e.what()));
+  } catch (const nlohmann::json::exception& e) {
+    // out_of_range 406: a number past the double range (1e309)
+    throw ConfigError(origin + ": " + guard.where() + ": " + detail::without_prefix(e.what()) +
+                      " (expected a number within the double range)");
   }
 }
 
 nlohmann::json load_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_json_text(buffer.str(), path);
+  return parse_json_text(files::read_regular_file(path, limits::kMaxJsonFileBytes), path);
 }
+
+std::string library_message(const std::string& what) { return detail::without_prefix(what); }
 
 std::string describe(const nlohmann::json& value) {
   switch (value.type()) {
@@ -76,7 +88,7 @@ void Node::expect_keys(std::initializer_list<std::string_view> allowed) const {
     bool known = false;
     for (auto a : allowed) known = known || item.key() == a;
     if (!known) {
-      throw ConfigError(file_ + ": " + path_ + "." + item.key() + ": unknown key (expected one of " +
+      throw ConfigError(file_ + ": " + path_ + "." + text::printable(item.key(), 64) + ": unknown key (expected one of " +
                         join_choices(allowed) + ")");
     }
   }

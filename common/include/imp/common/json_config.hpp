@@ -25,12 +25,20 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Parses a JSON file; a missing file or a syntax error is a ConfigError naming the file
-/// (and the byte position of a syntax error).
+/// Parses a JSON file: only a regular file of at most limits::kMaxJsonFileBytes (a FIFO,
+/// device or directory is refused), then as parse_json_text. Every failure is a ConfigError
+/// naming the file.
 nlohmann::json load_json_file(const std::string& path);
 
-/// Parses JSON text that came from `origin` (a file name, "--impedance flag", ...).
+/// Parses JSON text that came from `origin` (a file name, "scene <hash>" for a document from
+/// the bus, ...). The one safe path for every JSON input: at most kMaxJsonFileBytes, nesting
+/// at most kMaxJsonDepth (checked while parsing, before anything recursive runs), numbers
+/// within the double range, no duplicate keys, no NUL in keys. Errors are ConfigErrors
+/// "<origin>: <json path>: <what>".
 nlohmann::json parse_json_text(const std::string& text, const std::string& origin);
+
+/// A library exception's text without nlohmann's "[json.exception.type_error.302] " prefix.
+std::string library_message(const std::string& what);
 
 /// A view of one value inside a document, remembering where it is (file and JSON path) so
 /// that every error can say so. Cheap to copy; refers to the document, which must outlive it.
