@@ -25,7 +25,8 @@ while [ $# -gt 0 ]; do
 done
 
 # Build and runtime dependencies (DESIGN.md). libmujoco-dev is for the benchmark only;
-# liburdfdom-dev reads URDF arms (imp scene-from-urdf), graphviz renders docs/images/*.dot.
+# liburdfdom-dev reads URDF arms (imp scene-from-urdf), graphviz renders docs/images/*.dot;
+# clang and libclang-rt-14-dev (libFuzzer, -fsanitize=fuzzer) build tests/fuzz.
 packages=(
   build-essential cmake pkg-config
   libbullet-dev libeigen3-dev libspdlog-dev nlohmann-json3-dev libcli11-dev
@@ -35,6 +36,7 @@ packages=(
   libmujoco-dev valgrind
   libwebsocketpp-dev libasio-dev chromium nodejs
   liburdfdom-dev graphviz
+  clang libclang-rt-14-dev
 )
 
 missing=()
