@@ -20,11 +20,8 @@
 
 namespace imp::viewer {
 extern const char* const live_idl_text;  // idl/live.idl, embedded at build time
-}
 
 namespace {
-
-using namespace imp;
 
 std::uint64_t wall_ns() {
   return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -32,8 +29,8 @@ std::uint64_t wall_ns() {
                                         .count());
 }
 
-viewer::ArmStateView view_of(const msg::ArmState& m) {
-  viewer::ArmStateView v;
+ArmStateView view_of(const msg::ArmState& m) {
+  ArmStateView v;
   v.arm_id = m.arm_id().to_string();
   v.sequence_number = m.sequence_number();
   v.time_ns = m.time_ns();
@@ -67,7 +64,7 @@ enum ChannelId : std::uint32_t { scene_channel = 1, arm_channel = 2, state_cdr_c
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{
       "imp-viewer: serves the live arm (imp/arm/state) over the Foxglove WebSocket protocol "
       "(foxglove.websocket.v1) and a 3-D page of its own over HTTP, on one port. Open "
@@ -165,3 +162,7 @@ int main(int argc, char** argv) {
     return 1;
   }
 }
+
+}  // namespace imp::viewer
+
+int main(int argc, char** argv) { return imp::viewer::run(argc, argv); }

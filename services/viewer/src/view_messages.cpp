@@ -89,7 +89,7 @@ std::string arm_message(const physics::Scene& scene, const ArmStateView& s) {
   return m.dump();
 }
 
-const char* const scene_schema = R"({
+const char* const scene_schema = R"schema({
   "title": "imp/viewer/scene",
   "description": "What imp-viewer draws: the scene's arms (base, links, joints), the partner and its path (m, world frame, z up)",
   "type": "object",
@@ -107,9 +107,9 @@ const char* const scene_schema = R"({
     "partner": {"type": "object", "properties": {"type": {"type": "string"}, "stiffness": {"type": "number"}, "damping": {"type": "number"}, "rest_length": {"type": "number"}, "body_mass": {"type": "number"}}},
     "path": {"type": "array", "items": {"type": "array", "items": {"type": "number"}}, "description": "partner path points, m"}
   }
-})";
+})schema";
 
-const char* const arm_schema = R"({
+const char* const arm_schema = R"schema({
   "title": "imp/viewer/arm",
   "description": "One imp/arm/state sample of the live arm with its drawing (joint positions from the scene's kinematics)",
   "type": "object",
@@ -132,6 +132,6 @@ const char* const arm_schema = R"({
     "energy": {"type": ["number", "null"], "description": "kinetic + potential energy of the links, J"},
     "error": {"type": "string", "description": "why points are empty, or empty"}
   }
-})";
+})schema";
 
 }  // namespace imp::viewer

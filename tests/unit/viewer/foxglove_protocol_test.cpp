@@ -130,8 +130,8 @@ TEST(ViewerMessages, SceneMessageHasTheArmAndThePath) {
   EXPECT_EQ(m["arms"][0]["links"].size(), 3u);
   EXPECT_EQ(m["arms"][0]["base"]["height"], 3.0);
   EXPECT_EQ(m["path"].size(), 2u);
-  EXPECT_NO_THROW((void)json::parse(imp::viewer::scene_schema));
-  EXPECT_NO_THROW((void)json::parse(imp::viewer::arm_schema));
+  EXPECT_FALSE(json::parse(imp::viewer::scene_schema, nullptr, false).is_discarded());
+  EXPECT_FALSE(json::parse(imp::viewer::arm_schema, nullptr, false).is_discarded());
 }
 
 }  // namespace
