@@ -2,6 +2,10 @@
 
 #include "recording_names.hpp"
 
+#include "imp/common/input_limits.hpp"
+#include "imp/common/json_config.hpp"
+#include "imp/common/regular_file.hpp"
+
 #include <cctype>
 #include <filesystem>
 #include <system_error>
@@ -51,6 +55,36 @@ std::map<unsigned, std::string> list_parts(const std::string& dir, const std::st
   return parts;
 }
 
+// One line of at most kMaxRecordingLineBytes: a longer one is read to its end without being
+// kept (too_long). `complete`: it ended with a newline. False at the end of the file.
+bool read_bounded_line(std::istream& in, std::string& line, bool& complete, bool& too_long) {
+  line.clear();
+  complete = false;
+  too_long = false;
+  std::streambuf* buf = in.rdbuf();
+  bool any = false;
+  for (;;) {
+    const int c = buf->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      return any;
+    }
+    any = true;
+    if (c == '\n') {
+      complete = true;
+      return true;
+    }
+    if (too_long) continue;
+    if (line.size() < limits::kMaxRecordingLineBytes) {
+      line.push_back(static_cast<char>(c));
+    } else {
+      too_long = true;
+      line.clear();
+      line.shrink_to_fit();
+    }
+  }
+}
+
 }  // namespace detail
 
 std::vector<std::string> recording_set(const std::string& path) {
@@ -73,6 +107,12 @@ bool RecordingReader::open_next_file() {
     current_ = files_[index_++];
     in_.close();
     in_.clear();
+    // A FIFO or a device would block the open or never end.
+    const std::string why = files::not_regular_reason(current_);
+    if (!why.empty() && why != "missing") {
+      warnings_.push_back(current_ + ": not a regular file (" + why + "), skipped");
+      continue;
+    }
     in_.open(current_, std::ios::in | std::ios::binary);
     line_ = 0;
     if (in_) return true;
@@ -87,18 +127,28 @@ bool RecordingReader::next(Record& out) {
       if (!open_next_file()) return false;
     }
     std::string line;
-    if (!std::getline(in_, line)) {
+    bool complete = false;
+    bool too_long = false;
+    if (!detail::read_bounded_line(in_, line, complete, too_long)) {
       in_.close();
       continue;
     }
     ++line_;
-    const bool complete = !in_.eof();  // getline stopped at a newline, not at the end of file
-    if (line.empty()) continue;
     const std::string where = current_ + ":" + std::to_string(line_) + ": ";
-    nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_discarded()) {
-      warnings_.push_back(
-          where + (complete ? "not JSON, skipped" : "truncated last line (no newline), skipped"));
+    if (too_long) {
+      warnings_.push_back(where + "longer than " + std::to_string(limits::kMaxRecordingLineBytes) +
+                          " bytes, skipped");
+      continue;
+    }
+    if (line.empty()) continue;
+    // The project's one JSON reading path: bounded depth (200000 levels overflowed the stack
+    // here), numbers within the double range, no duplicate keys.
+    nlohmann::json j;
+    try {
+      j = config::parse_json_text(line, current_ + ":" + std::to_string(line_));
+    } catch (const config::ConfigError& e) {
+      warnings_.push_back(complete ? std::string(e.what()) + ", skipped"
+                                   : where + "truncated last line (no newline), skipped");
       continue;
     }
     const auto t = j.find("t");

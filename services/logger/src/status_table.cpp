@@ -1,8 +1,12 @@
 #include "imp/logger/status_table.hpp"
 
+#include "imp/common/printable.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -48,52 +52,28 @@ std::string general(double v) {
   return buf;
 }
 
-// Length of the UTF-8 sequence starting at `i` (2-4), 0 when it is not valid UTF-8.
-std::size_t utf8_length(const std::string& t, std::size_t i) {
-  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(t[k]); };
-  const unsigned char c = byte(i);
-  std::size_t n = 0;
-  if (c >= 0xc2 && c <= 0xdf) n = 2;
-  else if (c >= 0xe0 && c <= 0xef) n = 3;
-  else if (c >= 0xf0 && c <= 0xf4) n = 4;
-  if (n == 0 || i + n > t.size()) return 0;
-  for (std::size_t k = 1; k < n; ++k) {
-    if ((byte(i + k) & 0xc0) != 0x80) return 0;
-  }
-  // Overlong 3/4-byte forms, surrogates and code points above U+10FFFF.
-  if (n == 3 && ((c == 0xe0 && byte(i + 1) < 0xa0) || (c == 0xed && byte(i + 1) >= 0xa0))) return 0;
-  if (n == 4 && ((c == 0xf0 && byte(i + 1) < 0x90) || (c == 0xf4 && byte(i + 1) >= 0x90))) return 0;
-  return n;
-}
-
 }  // namespace
 
 std::string printable(const std::string& text, std::size_t max_bytes) {
-  std::string out;
-  for (std::size_t i = 0; i < text.size();) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    std::size_t n = 1;
-    std::string piece;
-    if (c < 0x20 || c == 0x7f) {
-      piece = "?";
-    } else if (c < 0x80) {
-      piece = std::string(1, static_cast<char>(c));
-    } else if ((n = utf8_length(text, i)) != 0) {
-      piece = text.substr(i, n);
-    } else {
-      n = 1;
-      piece = "?";
-    }
-    if (out.size() + piece.size() > max_bytes) return out + "...";
-    out += piece;
-    i += n;
-  }
-  return out;
+  return text::printable(text, max_bytes);
 }
 
-void StatusBoard::add(const imp::msg::ServiceStatus& s) {
+std::int64_t StatusBoard::wall_clock_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+bool StatusBoard::add(const imp::msg::ServiceStatus& s, std::int64_t now_ns) {
+  const std::int64_t latest_believable =
+      now_ns > INT64_MAX - kMaxClockAheadNs ? INT64_MAX : now_ns + kMaxClockAheadNs;
+  if (s.time_ns() > latest_believable) return false;
   auto it = services_.find(s.service_id());
-  if (it == services_.end() || s.time_ns() >= it->second.time_ns()) services_[s.service_id()] = s;
+  if (it == services_.end() || s.time_ns() >= it->second.time_ns() ||
+      it->second.time_ns() > now_ns) {
+    services_[s.service_id()] = s;
+  }
+  return true;
 }
 
 void StatusBoard::add(const imp::msg::LearnerProgress& p) { learners_[p.learner_id()] = p; }
@@ -102,7 +82,7 @@ std::vector<imp::msg::ServiceStatus> StatusBoard::services(std::int64_t now_ns, 
                                                            double max_age_s) const {
   std::vector<imp::msg::ServiceStatus> out;
   for (const auto& [id, s] : services_) {
-    const double age = static_cast<double>(now_ns - s.time_ns()) * 1e-9;
+    const double age = (static_cast<double>(now_ns) - static_cast<double>(s.time_ns())) * 1e-9;
     if (!all && (age > max_age_s || s.state() == "stopping")) continue;
     out.push_back(s);
   }
@@ -123,7 +103,7 @@ std::string format_services_table(const std::vector<imp::msg::ServiceStatus>& ro
   if (rows.empty()) return "no services\n";
   std::vector<Row> body;
   for (const auto& s : rows) {
-    const double age = static_cast<double>(now_ns - s.time_ns()) * 1e-9;
+    const double age = (static_cast<double>(now_ns) - static_cast<double>(s.time_ns())) * 1e-9;
     body.push_back({printable(s.kind()), printable(s.service_id()), printable(s.host()),
                     std::to_string(s.pid()), printable(s.state()),
                     std::to_string(s.slots()), std::to_string(s.in_flight()),
@@ -152,7 +132,7 @@ std::string format_ps_json(const std::vector<imp::msg::ServiceStatus>& services,
   const auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   json out = {{"complete", complete}, {"services", json::array()}, {"learners", json::array()}};
   for (const auto& s : services) {
-    const double age = std::max(static_cast<double>(now_ns - s.time_ns()) * 1e-9, 0.0);
+    const double age = std::max((static_cast<double>(now_ns) - static_cast<double>(s.time_ns())) * 1e-9, 0.0);
     out["services"].push_back({{"kind", printable(s.kind())},
                                {"id", printable(s.service_id())},
                                {"host", printable(s.host())},

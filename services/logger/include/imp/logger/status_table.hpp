@@ -15,10 +15,17 @@
 namespace imp::logger {
 
 /// Keeps the newest status per service id (by the sender's time_ns) and the last progress per
-/// learner id.
+/// learner id. The sender's clock is not trusted past `kMaxClockAheadNs`: a status stamped
+/// further ahead of `now_ns` is dropped, and one already kept that lies ahead of now gives way
+/// to the next status of its id, so that a status with time INT64_MAX cannot hide the real
+/// service's later ones.
 class StatusBoard {
  public:
-  void add(const imp::msg::ServiceStatus& s);
+  static constexpr std::int64_t kMaxClockAheadNs = 60'000'000'000;  // 60 s of clock skew
+
+  /// Returns false when the status was dropped (stamped too far in the future).
+  bool add(const imp::msg::ServiceStatus& s, std::int64_t now_ns = wall_clock_ns());
+  static std::int64_t wall_clock_ns();
   void add(const imp::msg::LearnerProgress& p);
 
   /// Services sorted by kind then id. Unless `all`, those whose last status is older than
