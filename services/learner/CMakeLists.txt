@@ -13,6 +13,8 @@ add_library(imp_learner
   src/dispatcher.cpp
   src/run_files.cpp
   src/learning_run.cpp
+  src/seed_set.cpp
+  src/online_learning.cpp
 )
 add_library(imp::learner ALIAS imp_learner)
 target_include_directories(imp_learner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -29,6 +31,11 @@ add_library(imp::learner_dds ALIAS imp_learner_dds)
 target_include_directories(imp_learner_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds)
 target_link_libraries(imp_learner_dds PUBLIC imp::learner imp::dds imp::idl)
 imp_set_warnings(imp_learner_dds)
+
+# imp-study: held-out and online-learning studies (docs/non-stationary.md), no DDS.
+add_executable(imp-study src/study_main.cpp)
+target_link_libraries(imp-study PRIVATE imp::learner CLI11::CLI11)
+imp_set_warnings(imp-study)
 
 add_executable(imp-learner dds/main.cpp)
 target_link_libraries(imp-learner PRIVATE imp::learner_dds)

@@ -190,6 +190,7 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
       obs.qd = &obs_qd;
       obs.interaction_force = spring.force_on_self;
       obs.spring_energy = spring.elastic_energy;
+      obs.energy_transferred = energy;
       options.on_step(obs, imp);
       if (auto why = check_impedance(imp, nl); !why.empty()) {
         return fail(EpisodeStatus::invalid_input, "step " + std::to_string(k) + ": " + why);

@@ -81,6 +81,9 @@ struct StepObservation {
   const std::vector<double>* qd = nullptr;        ///< rad/s
   Eigen::Vector3d interaction_force = Eigen::Vector3d::Zero();  ///< N
   double spring_energy = 0.0;        ///< J
+  /// J, the partner's work on the arm since the episode started (online learners read
+  /// per-window energies from it)
+  double energy_transferred = 0.0;
 };
 
 /// Called before every control step; may change the impedance for that step (state-dependent
