@@ -27,6 +27,7 @@ done
 # Build and runtime dependencies (DESIGN.md). libmujoco-dev is for the benchmark only;
 # liburdfdom-dev reads URDF arms (imp scene-from-urdf), graphviz renders docs/images/*.dot;
 # clang and libclang-rt-14-dev (libFuzzer, -fsanitize=fuzzer) build tests/fuzz.
+# libzstd-dev compresses the logger's MCAP chunks.
 packages=(
   build-essential cmake pkg-config
   libbullet-dev libeigen3-dev libspdlog-dev nlohmann-json3-dev libcli11-dev
@@ -37,6 +38,7 @@ packages=(
   libwebsocketpp-dev libasio-dev chromium nodejs
   liburdfdom-dev graphviz
   clang libclang-rt-14-dev
+  libzstd-dev
 )
 
 missing=()
@@ -68,6 +70,16 @@ if [ -f "$viewer_node/package-lock.json" ] &&
      [ "$viewer_node/package-lock.json" -nt "$viewer_node/node_modules/.package-lock.json" ]; }; then
   echo "setup.sh: npm ci in tests/node-viewer"
   (cd "$viewer_node" && npm ci --no-audit --no-fund)
+fi
+
+# The third-party MCAP readers of the logger's tests (@mcap/core, @foxglove/omgidl-serialization),
+# pinned by tests/node/package-lock.json; reinstalled only when the lock file changed.
+mcap_node="$here/tests/node"
+if [ -f "$mcap_node/package-lock.json" ] &&
+   { [ ! -f "$mcap_node/node_modules/.package-lock.json" ] ||
+     [ "$mcap_node/package-lock.json" -nt "$mcap_node/node_modules/.package-lock.json" ]; }; then
+  echo "setup.sh: npm ci in tests/node"
+  (cd "$mcap_node" && npm ci --no-audit --no-fund)
 fi
 
 if [ "$do_build" -eq 1 ]; then

@@ -6,7 +6,9 @@
 // OMG IDL schema stored in the file. Prints one JSON object (counts per topic, what the
 // file's statistics say, decode failures, the EpisodeResult values) and, with
 // --evaluations CSV, checks each committed row's value against the recorded result.
-//   node read_mcap.js FILE [--evaluations evaluations.csv]
+//   node read_mcap.js FILE [--evaluations evaluations.csv [--only-recorded]]
+// --only-recorded: check only the committed rows whose candidate is in the recording (a
+// recording cut short by a kill -9 holds the run's first part).
 // Exit 0 when every message decoded (and every check passed), 1 otherwise, 2 on bad usage.
 "use strict";
 const fs = require("fs");
@@ -33,8 +35,10 @@ if (args.includes("--help") || args.includes("-h")) {
 }
 let file = null;
 let evaluations = null;
+let onlyRecorded = false;
 for (let i = 0; i < args.length; ++i) {
-  if (args[i] === "--evaluations") evaluations = args[++i] ?? usage("--evaluations needs a file");
+  if (args[i] === "--only-recorded") onlyRecorded = true;
+  else if (args[i] === "--evaluations") evaluations = args[++i] ?? usage("--evaluations needs a file");
   else if (file === null) file = args[i];
   else usage(`unexpected argument ${args[i]}`);
 }
@@ -164,6 +168,7 @@ async function main() {
       if (row.committed !== "1" || row.status !== "ok") continue;
       const want = Number(row.value);
       const got = out.results.filter((r) => r.candidate === Number(row.id) && r.status === 0);
+      if (onlyRecorded && got.length === 0) continue;
       if (!got.some((r) => r.value === want)) {
         failures.push(`evaluation ${row.evaluation} (candidate ${row.id}): csv value ${row.value}, recorded ${JSON.stringify(got.map((r) => r.value))}`);
       }

@@ -11,7 +11,9 @@ set(IMP_INTEGRATION_SCRIPTS
   paused_worker
   logger_first_request
   two_learners
-  no_leak_on_eth0)
+  no_leak_on_eth0
+  mcap_third_party_readers
+  mcap_kill9)
 
 foreach(script IN LISTS IMP_INTEGRATION_SCRIPTS)
   add_test(NAME integration.${script}

@@ -24,7 +24,7 @@ kill -TERM "$(service_pid logger)"
 rec=$(ls "$TMP"/rec/* | head -n1)
 [ -n "$rec" ] || fail "no recording in $TMP/rec"
 check "the recording holds the learner's request batches 1..N without a gap"
-batches=$(grep '"topic":"imp/episode/request"' "$rec" | grep -o '"batch":[0-9]*' | cut -d: -f2 | sort -n | uniq)
+batches=$("$CLI_BIN" log-read "$rec" --topic imp/episode/request | grep -o '"batch":[0-9]*' | cut -d: -f2 | sort -n | uniq)
 first=$(echo "$batches" | head -n1)
 count=$(echo "$batches" | wc -l)
 last=$(echo "$batches" | tail -n1)

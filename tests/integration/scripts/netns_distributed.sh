@@ -38,7 +38,7 @@ check "both remote workers did episodes"
 kill -TERM "$(service_pid logger-h1)" 2>/dev/null || true  # flush the recording
 wait "${PID_OF[logger-h1]}" 2>/dev/null || true
 for w in physics-h2 physics-h3; do
-  n=$(cat "$TMP/recording"/* 2>/dev/null | grep '"topic":"imp/episode/result"' | grep -c "\"worker_id\":\"$w\"" || true)
+  n=$(for f in "$TMP/recording"/*; do "$CLI_BIN" log-read "$f" --topic imp/episode/result; done 2>/dev/null | grep -c "\"worker_id\":\"$w\"" || true)
   [ "$n" -gt 0 ] || fail "the logger recorded no result from $w"
   say "  $w: $n results in the recording"
 done
