@@ -64,6 +64,11 @@ imp_add_test(logger_test
           unit/logger/status_table_test.cpp
   LIBS imp::logger)
 
+# The MCAP recording (docs/logger.md): writer, scanning reader, rotation, CDR of the types.
+imp_add_test(mcap_test
+  SOURCES unit/logger/mcap_test.cpp
+  LIBS imp::logger)
+
 imp_add_test(cli_test
   SOURCES unit/cli/episode_command_test.cpp
           unit/cli/learn_command_test.cpp

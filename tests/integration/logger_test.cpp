@@ -1,7 +1,8 @@
-// imp-logger for real, on loopback: it records a service's log records and status, `imp
-// log-read` prints them, `imp ps` lists the service and the logger, SIGTERM stops it with 0.
+// imp-logger for real, on loopback: it records (MCAP, its default) a service's log records and
+// status, `imp log-read` prints them, `imp ps` lists the service and the logger, SIGTERM stops it with 0.
 #include "imp/dds/service_runtime.hpp"
 #include "imp/logger/log_format.hpp"
+#include "imp/logger/mcap_recording.hpp"
 #include "imp/logger/msg_json.hpp"
 #include "imp/logger/recording.hpp"
 
@@ -87,9 +88,14 @@ std::vector<imp::logger::Record> recorded(const std::string& dir) {
   std::vector<imp::logger::Record> all;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    if (e.path().extension() != ".jsonl") continue;
-    auto part = imp::logger::read_recording({e.path().string()});
-    all.insert(all.end(), part.begin(), part.end());
+    if (e.path().extension() == ".jsonl") {
+      auto part = imp::logger::read_recording({e.path().string()});
+      all.insert(all.end(), part.begin(), part.end());
+    } else if (e.path().extension() == ".mcap") {
+      // Also while the logger writes it: read up to its last closed chunk.
+      imp::logger::McapRecordingReader reader({e.path().string()});
+      for (imp::logger::Record r; reader.next(r);) all.push_back(r);
+    }
   }
   return all;
 }
@@ -113,7 +119,7 @@ Seen inspect(const std::string& dir) {
   }
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    if (e.path().extension() == ".jsonl") seen.file = e.path().string();
+    if (e.path().extension() == ".mcap") seen.file = e.path().string();  // the default format
   }
   return seen;
 }
