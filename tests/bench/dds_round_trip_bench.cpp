@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -32,36 +33,52 @@ using RequestReader = imp::dds::Reader<msg::EpisodeRequestPubSubType, msg::Episo
 using ResultWriter = imp::dds::Writer<msg::EpisodeResultPubSubType, msg::EpisodeResult>;
 using ResultReader = imp::dds::Reader<msg::EpisodeResultPubSubType, msg::EpisodeResult>;
 
+volatile sig_atomic_t echo_stop = 0;
+void on_echo_term(int) { echo_stop = 1; }
+
 // The bare peer: answers every request with a result carrying the same ids, nothing else.
+// It leaves the domain cleanly on SIGTERM: a peer killed outright stays matched until its
+// lease runs out, and every later write would still go to its dead shared-memory port
+// (which cost ~250 us a write, and was most of the gap this benchmark once showed).
 [[noreturn]] void echo_main(int domain, const std::string& worker_id) {
-  imp::dds::DdsConfig c;
-  c.domain = domain;
-  c.name = "echo";
-  imp::dds::Node node(c);
-  RequestReader requests(node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream);
-  ResultWriter results(node, imp::dds::topic::episode_result, imp::dds::TopicKind::stream);
-  for (;;) {
-    for (const auto& r : requests.wait_take(std::chrono::milliseconds(100))) {
-      for (const auto& c : r.candidates()) {
-        msg::EpisodeResult out;
-        out.learner_id(r.learner_id());
-        out.incarnation(r.incarnation());
-        out.batch(r.batch());
-        out.worker_id(worker_id);
-        out.candidate(c.candidate());
-        out.attempt(c.attempt());
-        results.write(out);
+  std::signal(SIGTERM, on_echo_term);
+  {
+    imp::dds::DdsConfig c;
+    c.domain = domain;
+    c.name = "echo";
+    imp::dds::Node node(c);
+    RequestReader requests(node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream);
+    ResultWriter results(node, imp::dds::topic::episode_result, imp::dds::TopicKind::stream);
+    while (!echo_stop) {
+      for (const auto& r : requests.wait_take(std::chrono::milliseconds(100))) {
+        for (const auto& c : r.candidates()) {
+          msg::EpisodeResult out;
+          out.learner_id(r.learner_id());
+          out.incarnation(r.incarnation());
+          out.batch(r.batch());
+          out.worker_id(worker_id);
+          out.candidate(c.candidate());
+          out.attempt(c.attempt());
+          results.write(out);
+        }
       }
     }
   }
+  std::_Exit(0);
 }
 
 struct Stats {
   double median_us, p90_us;
+  double worker_run_us, worker_queue_us;  // medians of what the worker reports in its results
 };
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
 Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest request, int n) {
-  std::vector<double> rtt;
+  std::vector<double> rtt, run, queue;
   for (int i = 0; i < n + 20; ++i) {  // 20 warm-up pings
     request.batch(static_cast<std::uint64_t>(i));
     request.candidates()[0].candidate(static_cast<std::uint64_t>(i));
@@ -70,7 +87,12 @@ Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest requ
     bool got = false;
     while (!got) {
       for (const auto& r : reader.wait_take(std::chrono::milliseconds(1000))) {
-        got = got || r.batch() == request.batch();
+        if (r.batch() != request.batch()) continue;
+        got = true;
+        if (i >= 20) {
+          run.push_back(r.run_time_s() * 1e6);
+          queue.push_back(r.queue_s() * 1e6);
+        }
       }
       if (Clock::now() - t0 > std::chrono::seconds(10)) {
         std::fprintf(stderr, "dds_round_trip_bench: no answer within 10 s\n");
@@ -80,7 +102,7 @@ Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest requ
     if (i >= 20) rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
   std::sort(rtt.begin(), rtt.end());
-  return {rtt[rtt.size() / 2], rtt[rtt.size() * 9 / 10]};
+  return {rtt[rtt.size() / 2], rtt[rtt.size() * 9 / 10], median(run), median(queue)};
 }
 
 void wait_matched(RequestWriter& w, ResultReader& r) {
@@ -89,6 +111,17 @@ void wait_matched(RequestWriter& w, ResultReader& r) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
+}
+
+// Until the peer that left is no longer matched (bounded): see echo_main.
+void wait_unmatched(RequestWriter& w, ResultReader& r) {
+  const auto until = Clock::now() + std::chrono::seconds(10);
+  while ((w.matched() != 0 || r.matched() != 0) && Clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (w.matched() != 0 || r.matched() != 0) {
+    std::fprintf(stderr, "dds_round_trip_bench: the echo peer is still matched after 10 s\n");
+  }
 }
 
 }  // namespace
@@ -159,9 +192,9 @@ int main(int argc, char** argv) {
   request.worker_id("echo");
   wait_matched(writer, reader);
   const Stats bare = ping(writer, reader, request, pings);
-  kill(echo, SIGKILL);
+  kill(echo, SIGTERM);
   waitpid(echo, nullptr, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  wait_unmatched(writer, reader);
 
   // Ours: the real worker service.
   msg::Scene scene;
@@ -191,6 +224,8 @@ int main(int argc, char** argv) {
   std::printf("| path | median (us) | p90 (us) |\n|---|---|---|\n");
   std::printf("| bare Fast DDS ping-pong | %.1f | %.1f |\n", bare.median_us, bare.p90_us);
   std::printf("| imp-physics | %.1f | %.1f |\n", ours.median_us, ours.p90_us);
+  std::printf("\nimp-physics's own time per ping (median): episode %.1f us, queued %.1f us\n",
+              ours.worker_run_us, ours.worker_queue_us);
   std::printf("\nratio ours/bare (median) = %.2f (target <= 1.1)\n", ours.median_us / bare.median_us);
   return 0;
 }
