@@ -1,5 +1,6 @@
 #include "imp/policy/oscillation_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace imp::policy {
@@ -18,16 +19,30 @@ void OscillationEstimator::restart_on_axis(int axis) {
   frequency_ = 0.0;
 }
 
-void OscillationEstimator::observe(double time, const Eigen::Vector3d& force) {
+void OscillationEstimator::observe(double time, const Eigen::Vector3d& force,
+                                   const std::vector<double>& qd) {
   time_ = time;
-  int best = 0;
+  if (force_velocity_.size() < qd.size()) force_velocity_.resize(qd.size(), {0.0, 0.0, 0.0});
+  std::array<double, 3> work{0.0, 0.0, 0.0};
   for (int k = 0; k < 3; ++k) {
-    if (std::isfinite(force[k])) sum_squares_[k] += force[k] * force[k];
-    if (sum_squares_[k] > sum_squares_[best]) best = k;
+    if (!std::isfinite(force[k])) continue;
+    sum_squares_[k] += force[k] * force[k];
+    for (std::size_t j = 0; j < qd.size(); ++j) {
+      if (std::isfinite(qd[j])) force_velocity_[j][k] += force[k] * qd[j];
+    }
   }
-  if (sum_squares_[best] <= 0.0) return;  // no signal yet
+  for (const auto& fv : force_velocity_) {
+    for (int k = 0; k < 3; ++k) work[k] += std::fabs(fv[k]);
+  }
+  const bool moved = work[0] + work[1] + work[2] > 0.0;
+  const std::array<double, 3>& score = moved ? work : sum_squares_;
+  int best = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (score[k] > score[best]) best = k;
+  }
+  if (score[best] <= 0.0) return;  // no signal yet
   // Switch axes only for a clear winner, so that two equal components do not flip-flop.
-  if (axis_ < 0 || sum_squares_[best] > 2.0 * sum_squares_[axis_]) {
+  if (axis_ < 0 || score[best] > 2.0 * score[axis_]) {
     if (best != axis_) restart_on_axis(best);
   }
   const double v = force[axis_];

@@ -73,7 +73,7 @@ std::size_t Policy::input_size() const { return network_.input_count(); }
 
 std::vector<double> Policy::features(const physics::StepObservation& obs,
                                      FeatureState& state) const {
-  state.oscillation.observe(obs.time, obs.interaction_force);
+  state.oscillation.observe(obs.time, obs.interaction_force, *obs.qd);
   std::vector<double> in;
   in.reserve(input_size());
   for (Feature f : spec_.inputs) {

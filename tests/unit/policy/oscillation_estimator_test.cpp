@@ -20,7 +20,7 @@ TEST(OscillationEstimator, ConvergesToASinesFrequencyAndPhaseDespiteAnOffset) {
   EXPECT_EQ(e.frequency(), 0.0);
   for (int k = 0; k <= 300; ++k) {
     const double t = k * kDt;
-    e.observe(t, Eigen::Vector3d(0.0, 2.0 * std::sin(2 * kPi * f * t) + 0.5, 0.1));
+    e.observe(t, Eigen::Vector3d(0.0, 2.0 * std::sin(2 * kPi * f * t) + 0.5, 0.1), {});
     if (t > 2.0) {
       EXPECT_NEAR(e.frequency(), f, 0.01 * f) << "t = " << t;
     }
@@ -38,7 +38,7 @@ TEST(OscillationEstimator, FollowsAFrequencyStepWithinOnePeriod) {
   for (int k = 0; k <= 600; ++k) {
     const double t = k * kDt;
     const double f = t < 4.0 ? 1.0 : 2.0;
-    e.observe(t, Eigen::Vector3d(std::sin(phase), 0.0, 0.0));
+    e.observe(t, Eigen::Vector3d(std::sin(phase), 0.0, 0.0), {});
     phase += 2 * kPi * f * kDt;
     if (t > 3.5 && t < 4.0) {
       EXPECT_NEAR(e.frequency(), 1.0, 0.01);
@@ -56,15 +56,32 @@ TEST(OscillationEstimator, IgnoresChatterInsideTheHysteresisBand) {
     // A 0.5 Hz sine with +-0.02 alternating chatter: without hysteresis every sample near
     // the crossings would count.
     const double chatter = (k % 2 == 0 ? 0.02 : -0.02);
-    e.observe(t, Eigen::Vector3d(std::sin(2 * kPi * 0.5 * t) + chatter, 0.0, 0.0));
+    e.observe(t, Eigen::Vector3d(std::sin(2 * kPi * 0.5 * t) + chatter, 0.0, 0.0), {});
   }
   EXPECT_EQ(e.crossings(), 10);  // 10 s of 0.5 Hz
   EXPECT_NEAR(e.frequency(), 0.5, 0.01);
 }
 
+TEST(OscillationEstimator, PicksTheComponentThatMovesTheJointsNotTheLargest) {
+  // The Gerono partner: x at f drives the joint; y at 2 f, three times larger, moves nothing.
+  OscillationEstimator e;
+  for (int k = 0; k <= 300; ++k) {
+    const double t = k * kDt;
+    const Eigen::Vector3d force(std::sin(2 * kPi * t), 3.0 * std::sin(4 * kPi * t), 0.0);
+    e.observe(t, force, {0.2 * std::sin(2 * kPi * t + 0.3)});
+  }
+  EXPECT_NEAR(e.frequency(), 1.0, 0.01);
+  OscillationEstimator still;  // without joint motion the largest component wins
+  for (int k = 0; k <= 300; ++k) {
+    const double t = k * kDt;
+    still.observe(t, Eigen::Vector3d(std::sin(2 * kPi * t), 3.0 * std::sin(4 * kPi * t), 0.0), {0.0});
+  }
+  EXPECT_NEAR(still.frequency(), 2.0, 0.02);
+}
+
 TEST(OscillationEstimator, NoSignalMeansUnknown) {
   OscillationEstimator e;
-  for (int k = 0; k < 100; ++k) e.observe(k * kDt, Eigen::Vector3d::Zero());
+  for (int k = 0; k < 100; ++k) e.observe(k * kDt, Eigen::Vector3d::Zero(), {0.0});
   EXPECT_EQ(e.frequency(), 0.0);
   EXPECT_EQ(e.phase(), 0.0);
 }
