@@ -57,7 +57,7 @@ function near(png, x, y, rgb, radius, tol) {
     }
     const alongPx = await page.evaluate((p) => window.__impProject(p), along);
     const mirroredPx = await page.evaluate((p) => window.__impProject(p), mirrored);
-    const shot = await page.screenshot({ type: 'png' });
+    const shot = Buffer.from(await page.screenshot({ type: 'png' }));
     fs.writeFileSync(a.png, shot);
     const png = PNG.sync.read(shot);
     const misses = alongPx.filter(([x, y]) => !near(png, x, y, t.link_color, 1, 30));

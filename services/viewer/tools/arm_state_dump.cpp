@@ -1,6 +1,8 @@
 // imp-arm-state-dump: a plain DDS subscriber of imp/arm/state that prints each sample as one
 // JSON line (doubles at round-trip precision) until --count samples or --duration seconds.
 // A test helper: it is the reference the viewer's channels are compared with.
+#include "imp/common/version.hpp"
+#include "imp/dds/domain.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/topics.hpp"
 
@@ -16,7 +18,8 @@ int main(int argc, char** argv) {
   int domain = 0;
   std::size_t count = 100;
   double duration = 10.0;
-  app.add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
+  imp::dds::add_domain_option(app, domain);  // else $IMP_DOMAIN, else $ROS_DOMAIN_ID
+  app.set_version_flag("--version", imp::version_line("imp-arm-state-dump"));
   app.add_option("--count", count, "Stop after this many samples")->capture_default_str();
   app.add_option("--duration", duration, "Stop after this many seconds")
       ->check(CLI::Range(0.1, 3600.0))->capture_default_str();
@@ -37,7 +40,7 @@ int main(int argc, char** argv) {
                                     {"qd", m.qd()},
                                     {"effort", m.effort()}}
                          .dump()
-                  << "\n";
+                  << std::endl;  // flushed: the test may stop it with SIGTERM
         ++printed;
       }
     }

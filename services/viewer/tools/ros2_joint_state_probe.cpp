@@ -9,6 +9,8 @@
 // Every sample's names must be --names, and its positions exactly (bit for bit) the q of an
 // imp/arm/state sample this probe also received; typed and raw must decode alike.
 // Exit 0 when --count samples passed, 1 on a mismatch or when too few arrived in --duration.
+#include "imp/common/version.hpp"
+#include "imp/dds/domain.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/topics.hpp"
 #include "imp/ros2/joint_state.hpp"
@@ -143,7 +145,8 @@ int main(int argc, char** argv) {
   std::size_t count = 50;
   double duration = 20.0;
   std::string names_arg;
-  app.add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
+  imp::dds::add_domain_option(app, domain);  // else $IMP_DOMAIN, else $ROS_DOMAIN_ID
+  app.set_version_flag("--version", imp::version_line("imp-ros2-probe"));
   app.add_option("--count", count, "JointState samples to check")->capture_default_str();
   app.add_option("--duration", duration, "Give up after this many seconds")->capture_default_str();
   app.add_option("--names", names_arg, "Expected joint names, comma-separated")->required();

@@ -64,7 +64,7 @@ function homeCamera() {
   const base = arm ? new THREE.Vector3(...arm.base.position) : new THREE.Vector3();
   const target = base.clone().add(new THREE.Vector3(0, 0, (arm ? arm.base.height : 0) + reach * 0.3));
   // Looking along +y at the arm's x-z plane, a little from above: the paper's view.
-  camera.position.copy(target).add(new THREE.Vector3(reach * 0.35, -reach * 2.6, reach * 0.6));
+  camera.position.copy(target).add(new THREE.Vector3(reach * 0.3, -reach * 2.1, reach * 0.5));
   controls.target.copy(target);
   camera.near = reach / 1000;
   camera.far = reach * 100;
@@ -273,6 +273,7 @@ function finishTest() {
   controls.update();
   renderer.render(world, camera);
   drawStrips();
+  showStatus(connection);
   const pts = last.points;
   const mids = [];
   for (let i = 1; i + 1 < pts.length; ++i) mids.push(pts[i].map((v, k) => (v + pts[i + 1][k]) / 2));

@@ -11,10 +11,12 @@ need_node_packages @foxglove/ws-protocol ws @foxglove/omgidl-serialization @foxg
 start_live
 start_viewer --trajectory "$REPO_ROOT/deploy/trajectories/match-3link.json"
 say "imp-viewer on port $VIEWER_PORT, domain $DOMAIN"
-start_dump 600 12
-timeout 30 node "$NODE_DIR/foxglove_client.js" --url "ws://127.0.0.1:$VIEWER_PORT/" --count 150 \
-  --out "$TMP/client.json" --timeout 25 || fail "the Foxglove client failed"
-wait "$DUMP_PID" || fail "imp-arm-state-dump failed (no imp/arm/state samples?)"
+start_dump 10000 90
+timeout 40 node "$NODE_DIR/foxglove_client.js" --url "ws://127.0.0.1:$VIEWER_PORT/" --count 150 \
+  --out "$TMP/client.json" --timeout 35 || fail "the Foxglove client failed"
+kill -TERM "$DUMP_PID" 2>/dev/null || true
+wait "$DUMP_PID" 2>/dev/null || true
+[ -s "$TMP/dump.out" ] || fail "imp-arm-state-dump received no imp/arm/state samples"
 node "$NODE_DIR/compare_states.js" client "$TMP/client.json" "$TMP/dump.out" || fail "states differ"
 # HTTP: the page and three.js are served, nothing outside the roots.
 curl -sf "http://127.0.0.1:$VIEWER_PORT/" | grep -q "viewer.js" || fail "GET / is not the page"

@@ -11,12 +11,13 @@ SCRIPT_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 REPO_ROOT=$(cd "$SCRIPT_DIR/../../.." && pwd)
 IMP_BIN=${IMP_BIN:-$REPO_ROOT/build}
 NODE_DIR=$REPO_ROOT/tests/node-viewer
-PHYS_BIN=$IMP_BIN/services/physics/imp-physics
+PHYS_BIN=${IMP_PHYS_BIN:-$IMP_BIN/services/physics/imp-physics}
 VIEWER_BIN=$IMP_BIN/services/viewer/imp-viewer
 DUMP_BIN=$IMP_BIN/services/viewer/imp-arm-state-dump
 PROBE_BIN=$IMP_BIN/services/viewer/imp-ros2-probe
-# The OpenMANIPULATOR-X scene, starting bent (an upright arm would balance, torque off).
-SCENE=$NODE_DIR/omx-bent.json
+# The OpenMANIPULATOR-X scene started bent, without joint damping and with wide limits: torque
+# off, it swings as a triple pendulum for as long as the test runs (an upright arm would balance).
+SCENE=$NODE_DIR/omx-swinging.json
 ARM_CONFIG=$REPO_ROOT/services/arm_bridge/bridge/config/openmanipulator-x.json
 
 PIDS=()
@@ -71,13 +72,13 @@ start_bg() {
 # start_live [EXTRA ARGS...]: the simulated arm in real time, inactive (torque off) until
 # activated: it falls under gravity and swings, so its joint angles change from cycle to cycle.
 start_live() {
-  start_bg live 60 "$PHYS_BIN" --role live --scene "$SCENE" --arm-config "$ARM_CONFIG" \
+  start_bg live 100 "$PHYS_BIN" --role live --scene "$SCENE" --arm-config "$ARM_CONFIG" \
     --domain "$DOMAIN" --log-level info "$@"
 }
 
 # start_viewer [EXTRA ARGS...]: sets VIEWER_PORT once the viewer printed its URL.
 start_viewer() {
-  start_bg viewer 60 "$VIEWER_BIN" --scene "$SCENE" --port 0 --domain "$DOMAIN" --log-level info "$@"
+  start_bg viewer 100 "$VIEWER_BIN" --scene "$SCENE" --port 0 --domain "$DOMAIN" --log-level info "$@"
   local i
   for i in $(seq 100); do
     VIEWER_PORT=$(sed -n 's|^imp-viewer: http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$TMP/viewer.out" 2>/dev/null | head -n 1)
@@ -88,8 +89,9 @@ start_viewer() {
   fail "imp-viewer printed no URL in 10 s"
 }
 
-# dump_states COUNT SECONDS: a plain DDS subscriber's view of imp/arm/state, in $TMP/dump.out.
+# start_dump COUNT SECONDS: a plain DDS subscriber's view of imp/arm/state, in $TMP/dump.out
+# (one flushed line per sample, so stopping it early loses nothing).
 start_dump() {
-  start_bg dump 30 "$DUMP_BIN" --domain "$DOMAIN" --count "$1" --duration "$2"
+  start_bg dump $(($2 + 10)) "$DUMP_BIN" --domain "$DOMAIN" --count "$1" --duration "$2"
   DUMP_PID=$LAST_PID
 }

@@ -13,9 +13,7 @@ command -v chromium >/dev/null 2>&1 || skip "chromium is not installed (deploy/s
 start_live
 start_viewer --trajectory "$REPO_ROOT/deploy/trajectories/match-3link.json"
 say "imp-viewer on port $VIEWER_PORT, domain $DOMAIN"
-start_dump 3000 25
-# Let the arm fall and swing first, so that it is bent when drawn.
-sleep "${IMP_VIEWER_SETTLE_S:-1.5}"
+start_dump 10000 90
 timeout 70 node "$NODE_DIR/screenshot_test.js" --url "http://127.0.0.1:$VIEWER_PORT/?test=1&frames=20" \
   --png "$TMP/viewer.png" --out "$TMP/page.json" --timeout 60 || fail "the screenshot check failed"
 kill -TERM "$DUMP_PID" 2>/dev/null || true
