@@ -71,3 +71,20 @@ foreach(script IN ITEMS ps_lists_all stale_shm install_prefix)
     PROCESSORS 2
     ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
 endforeach()
+
+# The viewer and ROS 2 joint states (docs/viewer.md, docs/ros2.md): imp-physics --role live,
+# imp-viewer, Node clients and headless Chromium; each on its own domain (61-63). They skip
+# (exit 77, saying why) without the Node packages (npm ci in tests/node-viewer) or chromium.
+if(TARGET imp-viewer)
+  foreach(script IN ITEMS viewer_foxglove_client viewer_page_screenshot ros2_joint_states)
+    add_test(NAME integration.${script}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(integration.${script} PROPERTIES
+      TIMEOUT 120
+      LABELS "integration;viewer"
+      SKIP_RETURN_CODE 77
+      PROCESSORS 2
+      ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
+  endforeach()
+endif()
