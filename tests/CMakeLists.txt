@@ -54,6 +54,15 @@ imp_add_test(learner_test
           unit/learner/learning_run_test.cpp
   LIBS imp::learner)
 
+# The viewer (docs/viewer.md) and ROS 2 JointState (docs/ros2.md).
+if(TARGET imp::viewer)
+  imp_add_test(viewer_test
+    SOURCES unit/viewer/arm_kinematics_test.cpp
+            unit/viewer/foxglove_protocol_test.cpp
+            unit/viewer/ros2_joint_state_test.cpp
+    LIBS imp::viewer imp::physics imp::ros2)
+endif()
+
 imp_add_test(policy_test
   SOURCES unit/policy/network_test.cpp
           unit/policy/oscillation_estimator_test.cpp
