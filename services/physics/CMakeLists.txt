@@ -6,6 +6,7 @@ add_library(imp_physics
   src/interaction.cpp
   src/physics_world.cpp
   src/episode.cpp
+  src/episode_summary.cpp
   src/episode_io.cpp
 )
 add_library(imp::physics ALIAS imp_physics)
@@ -21,9 +22,16 @@ add_library(imp::physics_worker ALIAS imp_physics_worker)
 target_link_libraries(imp_physics_worker PUBLIC imp::physics imp::policy)
 imp_set_warnings(imp_physics_worker)
 
+# The episode worker's DDS side (requests in, results out, the handshake), shared by
+# imp-physics and imp-arm-bridge --worker so that a learner cannot tell them apart.
+add_library(imp_physics_worker_dds src/worker_node.cpp)
+add_library(imp::physics_worker_dds ALIAS imp_physics_worker_dds)
+target_link_libraries(imp_physics_worker_dds PUBLIC imp::physics_worker imp::dds imp::idl)
+imp_set_warnings(imp_physics_worker_dds)
+
 # imp-physics: the episode worker service (DDS glue only).
 add_executable(imp-physics src/main.cpp)
-target_link_libraries(imp-physics PRIVATE imp::physics_worker imp::dds imp::idl)
+target_link_libraries(imp-physics PRIVATE imp::physics_worker_dds)
 imp_set_warnings(imp-physics)
 
 # The live role (imp-physics --role live, src/live_role.cpp; docs/arm-bridge.md): the learner

@@ -21,7 +21,8 @@ imp_set_warnings(imp_arm_bridge_live)
 
 # imp-arm-bridge: the servos through imp::dynamixel (present when that layer is built).
 if(TARGET imp_dynamixel)
-  add_executable(imp-arm-bridge src/main.cpp)
-  target_link_libraries(imp-arm-bridge PRIVATE imp::arm_bridge_live imp::dynamixel)
+  add_executable(imp-arm-bridge src/main.cpp src/worker_mode.cpp)
+  target_link_libraries(imp-arm-bridge PRIVATE imp::arm_bridge_live imp::dynamixel
+                        imp::arm_bridge_worker imp::physics_worker_dds)
   imp_set_warnings(imp-arm-bridge)
 endif()

@@ -1,5 +1,6 @@
 #include "imp/physics/episode.hpp"
 
+#include "imp/physics/episode_summary.hpp"
 #include "imp/physics/interaction.hpp"
 #include "imp/physics/joint_servo.hpp"
 
@@ -84,7 +85,9 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
   const std::size_t nl = learner_arm.joints.size();
   sum.tracking_rmse.assign(nl, 0.0);
 
+  SummaryAccumulator acc(nl);
   auto fail = [&](EpisodeStatus status, std::string reason) {
+    acc.partial(sum);
     sum.status = status;
     sum.reason = std::move(reason);
     return result;
@@ -121,7 +124,7 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
   std::vector<double> obs_target(nl), obs_q(nl), obs_qd(nl);
   Impedance imp = impedance;
   SpringState spring;
-  double energy = 0.0;
+  double energy = 0.0;  // the partner's work so far (recorded per row)
   // The partner's own body (spring_to_path with a body): a point mass between the interaction
   // spring and the path, integrated like the arm (semi-implicit Euler, forces from the start
   // of the physics step). It starts on the path, moving with it.
@@ -132,7 +135,6 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
     body_p = traj.partner_position[0];
     body_v = traj.partner_velocity[0];
   }
-  std::vector<double> sq_error(nl, 0.0);
   if (options.record) result.record.steps.reserve(timing.steps);
 
   // Interaction at physics time step k + alpha: the force on the learner's end effector.
@@ -256,14 +258,13 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
                           " rad, qd = " + std::to_string(qd) + " rad/s");
         }
         if (a == learner) {
-          sum.peak_torque = std::max(sum.peak_torque, std::fabs(torque[i]));
+          acc.torque(torque[i]);
           limit_hit = limit_hit || world_->limit_active(a, j) ||
                       q <= js.lower + kLimitTolerance || q >= js.upper - kLimitTolerance;
         }
       }
     }
     energy += step_energy;
-    sum.limit_hits += limit_hit ? 1 : 0;
 
     // End-of-step state: the interaction at the next sample, the joints' virtual springs.
     const EndEffectorState ee = world_->end_effector(learner);
@@ -282,13 +283,10 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
     double joint_energy = 0.0;
     for (std::size_t i = 0, j = 0; i < nj; ++i) {
       if (arm_of[i] != learner) continue;
-      const double e = target[i] - world_->q(learner, j);
-      joint_energy += 0.5 * imp.joints[j].kp * e * e;
-      sq_error[j] += e * e;
+      joint_energy += acc.joint(j, target[i] - world_->q(learner, j), imp.joints[j].kp);
       ++j;
     }
-    sum.mean_spring_energy += spring.elastic_energy;
-    sum.mean_joint_spring_energy += joint_energy;
+    acc.end_step(joint_energy, spring.elastic_energy, step_energy, limit_hit);
 
     if (options.record) {
       StepRecord row;
@@ -312,12 +310,7 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
     sum.steps_completed = k + 1;
   }
 
-  const double n = static_cast<double>(std::max<std::size_t>(timing.steps, 1));
-  sum.mean_spring_energy /= n;
-  sum.mean_joint_spring_energy /= n;
-  sum.mean_elastic_energy = sum.mean_spring_energy + sum.mean_joint_spring_energy;
-  for (std::size_t j = 0; j < nl; ++j) sum.tracking_rmse[j] = std::sqrt(sq_error[j] / n);
-  sum.energy_transferred = energy;
+  acc.finish(timing.steps, sum);
   return result;
 }
 

@@ -101,7 +101,8 @@ EpisodeWorker::Setup& EpisodeWorker::setup_for(const WorkItem& item, const Scene
       policy::parse_policy(config::Node(entry.policy, origin), joints), joints);
   s->objective = entry.objective;
   s->base = scene_impedance(s->scene);
-  s->runner = std::make_unique<EpisodeRunner>(s->scene);
+  if (scene_check_) s->refused = scene_check_(s->scene);
+  if (!backend_) s->runner = std::make_unique<EpisodeRunner>(s->scene);
   if (setups_.size() > 16) setups_.clear();  // bounded cache: a few experiments at a time
   return *setups_.emplace(key, std::move(s)).first->second;
 }
@@ -142,6 +143,7 @@ WorkResult EpisodeWorker::run(const WorkItem& item) {
   } catch (const std::invalid_argument& e) {
     return fail(WorkStatus::bad_request, std::string("policy: ") + e.what());
   }
+  if (!setup->refused.empty()) return fail(WorkStatus::bad_request, setup->refused);
   if (item.weights.size() != setup->policy->weight_count()) {
     return fail(WorkStatus::bad_request,
                 "expected " + std::to_string(setup->policy->weight_count()) + " weights, got " +
@@ -155,9 +157,17 @@ WorkResult EpisodeWorker::run(const WorkItem& item) {
                   "a weight lies outside the policy's bound of " + std::to_string(bound));
     }
   }
-  const policy::PolicyEvaluation e =
-      policy::evaluate_policy(*setup->runner, *trajectory, *setup->policy, setup->base,
-                              setup->objective, item.weights, false);
+  policy::PolicyEvaluation e;
+  if (backend_) {
+    EpisodeOutcome o = backend_(EpisodeJob{item, setup->scene, *trajectory, *setup->policy,
+                                           setup->base, item.weights});
+    if (o.retry_later) return fail(WorkStatus::not_ready, o.summary.reason);
+    e.episode.summary = std::move(o.summary);
+    e.value = policy::objective_value(setup->objective, e.episode.summary);
+  } else {
+    e = policy::evaluate_policy(*setup->runner, *trajectory, *setup->policy, setup->base,
+                                setup->objective, item.weights, false);
+  }
   const EpisodeSummary& s = e.episode.summary;
   out.status = s.status == EpisodeStatus::ok              ? WorkStatus::ok
                : s.status == EpisodeStatus::invalid_input ? WorkStatus::invalid_input

@@ -86,95 +86,141 @@ msg::ArmStatus to_message(const StatusReport& s, const BridgeConfig& cfg, const 
 
 }  // namespace
 
+struct LiveNode::Endpoints {
+  explicit Endpoints(dds::Node& node)
+      : state(node, dds::topic::arm_state, dds::TopicKind::sample),
+        status(node, dds::topic::arm_status, dds::TopicKind::state),
+        commands(node, dds::topic::arm_command, dds::TopicKind::command),
+        setpoints(node, dds::topic::arm_setpoint, dds::TopicKind::command),
+        estops(node, dds::topic::arm_estop, dds::TopicKind::state) {}
+  StateWriter state;
+  StatusWriter status;
+  CommandReader commands;
+  SetpointReader setpoints;
+  EStopReader estops;
+};
+
+LiveNode::LiveNode(dds::ServiceRuntime& rt, ArmBridge& bridge, double status_period_s,
+                   bool service_heartbeat)
+    : rt_(rt),
+      bridge_(bridge),
+      status_period_s_(status_period_s),
+      service_heartbeat_(service_heartbeat),
+      endpoints_(std::make_unique<Endpoints>(rt.node())),
+      last_lifecycle_(bridge.lifecycle()),
+      last_error_(bridge.status().last_error) {
+  publish_status();
+}
+
+LiveNode::~LiveNode() = default;
+
+void LiveNode::publish_status() {
+  endpoints_->status.write(to_message(bridge_.status(), bridge_.config(), rt_.id()));
+}
+
+// Ignored commands are counted on ArmStatus; the log names the sender, at most once a second.
+void LiveNode::note_ignored(const Counters& before, const std::string& who, double now) {
+  const Counters after = bridge_.status().counters;
+  const char* why = after.commands_unknown > before.commands_unknown ? "unknown commander"
+                    : after.commands_stale > before.commands_stale   ? "stale sequence number"
+                    : after.commands_invalid > before.commands_invalid ? "invalid content"
+                                                                       : nullptr;
+  if (!why || now < next_ignored_log_s_) return;
+  next_ignored_log_s_ = now + 1.0;
+  rt_.log().warn("arm {}: ignored a command from '{}': {} (counted on imp/arm/status)",
+                 bridge_.config().arm_id, who.substr(0, 64), why);
+}
+
+void LiveNode::take_inputs(double now, bool accept_commands) {
+  const BridgeConfig& cfg = bridge_.config();
+  // E-stops first: an e-stop and a command in the same cycle leave the arm stopped.
+  for (const msg::EStop& e : endpoints_->estops.take()) {
+    if (e.arm_id().to_string() != cfg.arm_id && e.arm_id().to_string() != "*") continue;
+    if (e.engage()) {
+      rt_.log().warn("e-stop engaged by '{}': {}", e.operator_id().to_string(), e.reason().to_string());
+    } else {
+      rt_.log().info("e-stop released by '{}'", e.operator_id().to_string());
+    }
+    bridge_.estop({e.operator_id().to_string(), e.engage(), e.reason().to_string()});
+  }
+  for (const msg::ImpedanceCommand& c : endpoints_->commands.take()) {
+    if (c.arm_id().to_string() != cfg.arm_id) continue;
+    if (!accept_commands) {
+      if (++ignored_ == 1 || now >= next_ignored_log_s_) {
+        next_ignored_log_s_ = now + 1.0;
+        rt_.log().warn("arm {}: ignored a command from '{}': this bridge runs episodes for "
+                       "learners (--worker); only e-stops act", cfg.arm_id,
+                       c.commander_id().to_string().substr(0, 64));
+      }
+      continue;
+    }
+    const Counters before = bridge_.status().counters;
+    bridge_.command(from_message(c), now);
+    note_ignored(before, c.commander_id().to_string(), now);
+  }
+  for (const msg::Setpoint& s : endpoints_->setpoints.take()) {
+    if (s.arm_id().to_string() != cfg.arm_id) continue;
+    if (!accept_commands) {
+      ++ignored_;
+      continue;
+    }
+    const Counters before = bridge_.status().counters;
+    bridge_.setpoint({s.commander_id().to_string(), s.sequence_number(), s.time_ns(), s.q(), s.qd()},
+                     now);
+    note_ignored(before, s.commander_id().to_string(), now);
+  }
+}
+
+void LiveNode::published(const StateSample& sample, double now) {
+  const BridgeConfig& cfg = bridge_.config();
+  endpoints_->state.write(to_message(sample, cfg));
+  const StatusReport report = bridge_.status();
+  if (report.lifecycle != last_lifecycle_ || report.last_error != last_error_) {
+    if (report.lifecycle != last_lifecycle_) {
+      rt_.log().info("arm {}: {} -> {}{}", cfg.arm_id, to_string(last_lifecycle_),
+                     to_string(report.lifecycle),
+                     report.last_error.empty() ? "" : " (" + report.last_error + ")");
+    } else if (!report.last_error.empty()) {
+      rt_.log().warn("arm {}: {}", cfg.arm_id, report.last_error);
+    }
+    last_lifecycle_ = report.lifecycle;
+    last_error_ = report.last_error;
+    publish_status();
+    next_status_s_ = now + status_period_s_;
+  } else if (now >= next_status_s_) {
+    publish_status();
+    next_status_s_ = now + status_period_s_;
+  }
+  if (service_heartbeat_ && now >= next_service_s_) {  // imp/service/status: every service's
+    rt_.publish_status(report.lifecycle == Lifecycle::active ? "busy" : "idle");
+    next_service_s_ = now + 0.5;
+  }
+}
+
+void LiveNode::finish(bool stopped) {
+  if (stopped) {
+    bridge_.stop("stopped by SIGINT/SIGTERM: torque off");
+    rt_.log().info("arm {}: stopped, torque off", bridge_.config().arm_id);
+  }
+  publish_status();
+  endpoints_->status.wait_acknowledged(std::chrono::milliseconds(300));
+}
+
 LiveRunResult run_live(dds::ServiceRuntime& rt, ArmBridge& bridge, const std::atomic<bool>& stop,
                        const LiveRunOptions& options) {
-  const BridgeConfig& cfg = bridge.config();
-  StateWriter state(rt.node(), dds::topic::arm_state, dds::TopicKind::sample);
-  StatusWriter status(rt.node(), dds::topic::arm_status, dds::TopicKind::state);
-  CommandReader commands(rt.node(), dds::topic::arm_command, dds::TopicKind::command);
-  SetpointReader setpoints(rt.node(), dds::topic::arm_setpoint, dds::TopicKind::command);
-  EStopReader estops(rt.node(), dds::topic::arm_estop, dds::TopicKind::state);
-
-  FixedRateLoop loop(cfg.control_rate_hz);
-  Lifecycle last_lifecycle = bridge.lifecycle();
-  std::string last_error = bridge.status().last_error;
-  double next_status_s = 0.0, next_service_s = 0.0;
+  LiveNode node(rt, bridge, options.status_period_s);
+  FixedRateLoop loop(bridge.config().control_rate_hz);
   LiveRunResult result;
-  auto publish_status = [&] { status.write(to_message(bridge.status(), cfg, rt.id())); };
-  // Ignored commands are counted on ArmStatus; the log names the sender, at most once a second.
-  double next_ignored_log_s = 0.0;
-  auto note_ignored = [&](const Counters& before, const std::string& who, double now) {
-    const Counters after = bridge.status().counters;
-    const char* why = after.commands_unknown > before.commands_unknown ? "unknown commander"
-                      : after.commands_stale > before.commands_stale   ? "stale sequence number"
-                      : after.commands_invalid > before.commands_invalid ? "invalid content"
-                                                                         : nullptr;
-    if (!why || now < next_ignored_log_s) return;
-    next_ignored_log_s = now + 1.0;
-    rt.log().warn("arm {}: ignored a command from '{}': {} (counted on imp/arm/status)", cfg.arm_id,
-                  who.substr(0, 64), why);
-  };
-  publish_status();
-
   while (!stop.load() && (options.max_cycles == 0 || result.cycles < options.max_cycles)) {
     const double now = loop.now_s();
-    // E-stops first: an e-stop and a command in the same cycle leave the arm stopped.
-    for (const msg::EStop& e : estops.take()) {
-      if (e.arm_id().to_string() != cfg.arm_id && e.arm_id().to_string() != "*") continue;
-      if (e.engage()) {
-        rt.log().warn("e-stop engaged by '{}': {}", e.operator_id().to_string(), e.reason().to_string());
-      } else {
-        rt.log().info("e-stop released by '{}'", e.operator_id().to_string());
-      }
-      bridge.estop({e.operator_id().to_string(), e.engage(), e.reason().to_string()});
-    }
-    for (const msg::ImpedanceCommand& c : commands.take()) {
-      if (c.arm_id().to_string() != cfg.arm_id) continue;
-      const Counters before = bridge.status().counters;
-      bridge.command(from_message(c), now);
-      note_ignored(before, c.commander_id().to_string(), now);
-    }
-    for (const msg::Setpoint& s : setpoints.take()) {
-      if (s.arm_id().to_string() != cfg.arm_id) continue;
-      const Counters before = bridge.status().counters;
-      bridge.setpoint({s.commander_id().to_string(), s.sequence_number(), s.time_ns(), s.q(), s.qd()},
-                      now);
-      note_ignored(before, s.commander_id().to_string(), now);
-    }
+    node.take_inputs(now, true);
     const StateSample& sample = bridge.cycle(now);
-    state.write(to_message(sample, cfg));
+    node.published(sample, now);
     if (options.after_cycle) options.after_cycle(sample);
     ++result.cycles;
-
-    const StatusReport report = bridge.status();
-    if (report.lifecycle != last_lifecycle || report.last_error != last_error) {
-      if (report.lifecycle != last_lifecycle) {
-        rt.log().info("arm {}: {} -> {}{}", cfg.arm_id, to_string(last_lifecycle),
-                      to_string(report.lifecycle),
-                      report.last_error.empty() ? "" : " (" + report.last_error + ")");
-      } else if (!report.last_error.empty()) {
-        rt.log().warn("arm {}: {}", cfg.arm_id, report.last_error);
-      }
-      last_lifecycle = report.lifecycle;
-      last_error = report.last_error;
-      publish_status();
-      next_status_s = now + options.status_period_s;
-    } else if (now >= next_status_s) {
-      publish_status();
-      next_status_s = now + options.status_period_s;
-    }
-    if (now >= next_service_s) {  // imp/service/status: the heartbeat every service keeps
-      rt.publish_status(report.lifecycle == Lifecycle::active ? "busy" : "idle");
-      next_service_s = now + 0.5;
-    }
     bridge.add_overruns(loop.wait_next());
   }
-  if (stop.load()) {
-    bridge.stop("stopped by SIGINT/SIGTERM: torque off");
-    rt.log().info("arm {}: stopped, torque off", cfg.arm_id);
-  }
-  publish_status();
-  status.wait_acknowledged(std::chrono::milliseconds(300));
+  node.finish(stop.load());
   result.overruns = loop.overruns();
   return result;
 }

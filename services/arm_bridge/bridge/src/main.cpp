@@ -1,14 +1,18 @@
 // imp-arm-bridge: ROBOTIS X-series servos (DYNAMIXEL Protocol 2.0 on a serial port) behind the
 // live contract (idl/live.idl). Thin glue: the configuration file, a DynamixelArm, the
-// ArmBridge logic and the shared DDS loop (live_node). docs/arm-bridge.md has the whole story.
+// ArmBridge logic and the shared DDS loop (live_node); with --worker, an episode worker of kind
+// "hardware" for learners instead (worker_mode). docs/arm-bridge.md has the whole story.
 #include "imp/arm_bridge/arm_bridge.hpp"
 #include "imp/arm_bridge/bridge_config.hpp"
 #include "imp/arm_bridge/live_node.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dynamixel/dynamixel_arm.hpp"
+#include "imp/physics/scene_file.hpp"
+#include "worker_mode.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -25,6 +29,26 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--device", device, "Serial device, overriding serial.device (e.g. the emulator's pty)");
   app.add_option("--cycles", max_cycles, "Stop after this many control cycles (0: run until stopped)");
+  bool worker = false;
+  std::string scene_file;
+  imp::arm_bridge::HardwareEpisodeOptions episodes;
+  app.add_flag("--worker", worker,
+               "Be an episode worker (kind \"hardware\", 1 slot) for learners instead of taking "
+               "imp/arm/command: each candidate homes slowly, runs in real time, returns the "
+               "simulator's summary fields (docs/arm-bridge.md, \"Learning on the arm\")");
+  app.add_option("--scene", scene_file,
+                 "--worker: the scene this arm is (its dimensions); requests for other arms are "
+                 "refused")->check(CLI::ExistingFile);
+  app.add_option("--commander", episodes.commander_id,
+                 "--worker: the commander id of the episodes' commands (in allowed_commanders)")
+      ->capture_default_str();
+  app.add_option("--homing-speed", episodes.homing_speed, "--worker: rad/s towards the start posture")
+      ->check(CLI::Range(0.01, 3.0))->capture_default_str();
+  app.add_option("--settle", episodes.settle_s, "--worker: s held at the start posture, at least")
+      ->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  app.add_option("--idle-hold", episodes.idle_hold_s,
+                 "--worker: s the posture is held after the last episode, then torque off")
+      ->check(CLI::Range(0.0, 3600.0))->capture_default_str();
   if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
 
   imp::arm_bridge::BridgeConfig cfg;
@@ -35,9 +59,34 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!device.empty()) cfg.device = device;
+  imp::physics::Scene arm_scene;
+  if (worker) {
+    if (scene_file.empty()) {
+      std::cerr << "imp-arm-bridge: --worker needs --scene FILE (the scene this arm is)\n";
+      return 2;
+    }
+    const auto& allowed = cfg.allowed_commanders;
+    if (std::find(allowed.begin(), allowed.end(), episodes.commander_id) == allowed.end()) {
+      std::cerr << "imp-arm-bridge: " << arm_config << ": $.allowed_commanders: expected it to "
+                << "contain the worker's commander '" << episodes.commander_id << "'\n";
+      return 2;
+    }
+    try {
+      arm_scene = imp::physics::load_scene(scene_file);
+    } catch (const imp::config::ConfigError& e) {
+      std::cerr << "imp-arm-bridge: " << e.what() << "\n";
+      return 2;
+    }
+    if (arm_scene.learner().joints.size() != cfg.joints.size()) {
+      std::cerr << "imp-arm-bridge: " << arm_config << ": $.joints: expected "
+                << arm_scene.learner().joints.size() << " joints (the learner arm of "
+                << scene_file << "), got " << cfg.joints.size() << "\n";
+      return 2;
+    }
+  }
 
   try {
-    imp::dds::ServiceRuntime rt("arm-bridge", options);
+    imp::dds::ServiceRuntime rt(worker ? "hardware" : "arm-bridge", options);
     imp::dynamixel::DynamixelArmConfig dc;
     dc.device = cfg.device;
     dc.baud = cfg.baud;
@@ -62,6 +111,11 @@ int main(int argc, char** argv) {
                   "activated", cfg.arm_id, cfg.joints.size(), cfg.device, cfg.baud,
                   cfg.mode == imp::arm_bridge::DriveMode::servo_pd ? "servo_pd" : "host_torque",
                   cfg.control_rate_hz);
+    if (worker) {
+      rt.log().info("episode worker (kind hardware, 1 slot) for scene {}, commander '{}'",
+                    arm_scene.name, episodes.commander_id);
+      return imp::arm_bridge::run_worker(rt, bridge, arm_scene, episodes);
+    }
     imp::arm_bridge::LiveRunOptions run;
     run.max_cycles = max_cycles;
     const auto result = imp::arm_bridge::run_live(rt, bridge, *rt.stop_flag(), run);

@@ -46,3 +46,13 @@ if(TARGET imp_physics_live)
   imp_set_warnings(arm_bridge_live_arm_test)
   gtest_discover_tests(arm_bridge_live_arm_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+# Episodes on the arm (imp-arm-bridge --worker's logic) against the live arm, in real time.
+if(TARGET imp_physics_live AND TARGET imp_arm_bridge_worker)
+  add_executable(arm_bridge_worker_test ../worker/hardware_episodes_test.cpp)
+  target_link_libraries(arm_bridge_worker_test PRIVATE imp::arm_bridge_worker imp::physics_live
+                        imp_test_support GTest::gtest_main)
+  imp_set_warnings(arm_bridge_worker_test)
+  gtest_discover_tests(arm_bridge_worker_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES TIMEOUT 60)
+endif()

@@ -19,6 +19,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -96,10 +97,37 @@ class WorkerCatalog {
   std::map<std::string, std::shared_ptr<const gen::SampledTrajectory>> trajectories_;
 };
 
+/// One checked candidate, handed to an episode backend: the scene (timing.steps set to the
+/// item's steps), its trajectory, the parsed policy, the scene's impedance, the weights.
+struct EpisodeJob {
+  const WorkItem& item;
+  const Scene& scene;
+  const gen::SampledTrajectory& trajectory;
+  const policy::Policy& policy;
+  const Impedance& base;
+  const std::vector<double>& weights;
+};
+
+/// What a backend other than the simulator returns: the summary (the value follows from it
+/// through the policy's objective, as in the simulator) or, with `retry_later`, why the episode
+/// could not run now through no fault of the candidate (e-stop, the arm in fault): answered
+/// not_ready, so the learner sends it again without counting an attempt.
+struct EpisodeOutcome {
+  EpisodeSummary summary;
+  bool retry_later = false;
+};
+
 /// Runs work items; one per slot thread (it keeps an episode runner per scene and policy).
+/// By default episodes run in the Bullet simulator; a worker given a `backend` (the arm
+/// bridge's hardware episodes) runs them there instead, after the same checks, and a
+/// `scene_check` refuses scenes that backend cannot run (bad_request with its reason).
 class EpisodeWorker {
  public:
+  using Backend = std::function<EpisodeOutcome(const EpisodeJob&)>;
+  using SceneCheck = std::function<std::string(const Scene&)>;
   explicit EpisodeWorker(const WorkerCatalog& catalog) : catalog_(catalog) {}
+  EpisodeWorker(const WorkerCatalog& catalog, Backend backend, SceneCheck scene_check)
+      : catalog_(catalog), backend_(std::move(backend)), scene_check_(std::move(scene_check)) {}
   WorkResult run(const WorkItem& item);
 
  private:
@@ -108,11 +136,14 @@ class EpisodeWorker {
     std::unique_ptr<policy::Policy> policy;
     policy::ObjectiveSpec objective;
     Impedance base;
-    std::unique_ptr<EpisodeRunner> runner;
+    std::unique_ptr<EpisodeRunner> runner;  // the simulator's (none with a backend)
+    std::string refused;                    // why scene_check refused the scene, or ""
   };
   Setup& setup_for(const WorkItem& item, const Scene& scene, const PolicyEntry& policy);
 
   const WorkerCatalog& catalog_;
+  Backend backend_;
+  SceneCheck scene_check_;
   std::map<std::string, std::unique_ptr<Setup>> setups_;
 };
 

@@ -8,6 +8,7 @@
 #include "imp/arm_bridge/fixed_rate_loop.hpp"
 
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,11 @@ struct TrajectoryRequest {
   std::vector<double> kp, kd, torque_limit;  // per joint, N m/rad, N m s/rad, N m
   std::size_t steps = 0;            // control cycles to run
   std::uint64_t first_sequence = 1; // the commands' sequence numbers start here
+  /// Optional: the gains of cycle k (replacing kp, kd), given the last sample before it (a
+  /// state-dependent impedance; it sees the state one cycle old). Empty: kp, kd throughout.
+  std::function<void(std::size_t k, const StateSample& last, std::vector<double>& kp,
+                     std::vector<double>& kd)>
+      gains_at;
 };
 
 struct TrajectoryRecord {

@@ -29,6 +29,7 @@ TrajectoryRecord run_trajectory(ArmBridge& bridge, FixedRateLoop& loop, const Tr
     c.request = bridge.lifecycle() == Lifecycle::inactive ? Request::activate : Request::none;
     c.kp = req.kp;
     c.kd = req.kd;
+    if (req.gains_at) req.gains_at(k, bridge.state(), c.kp, c.kd);
     c.torque_limit = req.torque_limit;
     c.q_target.assign(req.q_reference.begin() + static_cast<long>(row * n),
                       req.q_reference.begin() + static_cast<long>((row + 1) * n));

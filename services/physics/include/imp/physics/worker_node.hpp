@@ -1,0 +1,58 @@
+#pragma once
+// The episode worker's DDS side, shared by imp-physics and imp-arm-bridge --worker (kind
+// "hardware"), so that a learner cannot tell them apart: the scene, policy and trajectory
+// readers that fill a WorkerCatalog, the request reader that splits requests addressed to this
+// worker into WorkItems for a WorkQueue (newest learner incarnation only, at most 256
+// candidates a request), the result writer, and the imp/service/status heartbeat every 0.5 s
+// and at once when the set of matched request writers changes (the handshake,
+// docs/services.md "Episode protocol"). What runs the items is the owner's business.
+
+#include "imp/dds/service_runtime.hpp"
+#include "imp/physics/episode_worker.hpp"
+#include "imp/physics/work_queue.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace imp::physics {
+
+/// A result that refuses an item without running it (status and message say why).
+WorkResult refusal(const WorkItem& item, WorkStatus status, std::string why);
+
+class WorkerNode {
+ public:
+  WorkerNode(dds::ServiceRuntime& rt, WorkerCatalog& catalog, WorkQueue& queue);
+  ~WorkerNode();
+  WorkerNode(const WorkerNode&) = delete;
+  WorkerNode& operator=(const WorkerNode&) = delete;
+
+  /// Takes new scenes, policies and trajectories into the catalog and requests into the queue
+  /// (waiting up to `wait` for requests), and answers parked items past their grace not_ready.
+  void poll(std::chrono::milliseconds wait);
+  /// Sends one result (thread-safe: slot threads call it).
+  void send(const WorkResult& result);
+  /// imp/service/status every 0.5 s, or at once when the matched request writers changed.
+  void heartbeat(const std::string& state, std::uint32_t slots, std::uint32_t in_flight,
+                 std::uint64_t completed);
+  /// The last "stopping" status, with the real slot count (learners hand queued work over).
+  void announce_stopping(std::uint32_t slots, std::uint32_t in_flight, std::uint64_t completed);
+  void wait_results_acknowledged(std::chrono::milliseconds timeout);
+
+ private:
+  struct Endpoints;
+  dds::ServiceRuntime& rt_;
+  WorkerCatalog& catalog_;
+  WorkQueue& queue_;
+  std::unique_ptr<Endpoints> endpoints_;
+  std::mutex results_mutex_;
+  std::map<std::string, std::uint64_t> incarnations_;  // newest seen per learner id
+  std::chrono::steady_clock::time_point last_status_;
+  std::vector<std::string> announced_;
+};
+
+}  // namespace imp::physics

@@ -1,0 +1,175 @@
+#include "imp/physics/worker_node.hpp"
+
+#include "imp/dds/endpoints.hpp"
+#include "imp/dds/topics.hpp"
+#include "imp/generator/trajectory_message.hpp"
+#include "imp/physics/summary_message.hpp"
+
+#include <imp/msg/impPubSubTypes.h>
+
+#include <limits>
+#include <stdexcept>
+
+namespace imp::physics {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::size_t max_candidates_per_request = 256;
+
+WorkItem item_from(const msg::EpisodeRequest& m, const msg::CandidateRequest& c) {
+  WorkItem i;
+  i.learner_id = m.learner_id();
+  i.incarnation = m.incarnation();
+  i.batch = m.batch();
+  i.scene_hash = m.scene_hash();
+  i.trajectory_id = m.trajectory_id();
+  i.policy_hash = m.policy_hash();
+  i.steps = m.steps();
+  i.candidate = c.candidate();
+  i.attempt = c.attempt();
+  i.weights = c.weights();
+  i.received = Clock::now();
+  return i;
+}
+
+msg::EpisodeResult to_message(const WorkResult& r, const std::string& worker_id) {
+  msg::EpisodeResult m;
+  m.learner_id(r.learner_id);
+  m.incarnation(r.incarnation);
+  m.batch(r.batch);
+  m.worker_id(worker_id);
+  m.candidate(r.candidate);
+  m.attempt(r.attempt);
+  m.status(static_cast<std::int32_t>(r.status));
+  m.message(r.message.substr(0, 4096));  // the contract's bound (idl/imp.idl)
+  m.value(r.value);
+  m.summary(physics::to_message(r.summary));
+  m.run_time_s(r.run_time_s);
+  m.queue_s(r.queue_s);
+  return m;
+}
+
+}  // namespace
+
+WorkResult refusal(const WorkItem& i, WorkStatus status, std::string why) {
+  WorkResult r;
+  r.learner_id = i.learner_id;
+  r.incarnation = i.incarnation;
+  r.batch = i.batch;
+  r.candidate = i.candidate;
+  r.attempt = i.attempt;
+  r.status = status;
+  r.message = std::move(why);
+  r.value = std::numeric_limits<double>::quiet_NaN();
+  r.summary.status = EpisodeStatus::invalid_input;
+  r.summary.reason = r.message;
+  return r;
+}
+
+struct WorkerNode::Endpoints {
+  using SceneReader = dds::Reader<msg::ScenePubSubType, msg::Scene>;
+  using PolicyReader = dds::Reader<msg::PolicyPubSubType, msg::Policy>;
+  using TrajectoryReader = dds::Reader<msg::TrajectoryPubSubType, msg::Trajectory>;
+  using RequestReader = dds::Reader<msg::EpisodeRequestPubSubType, msg::EpisodeRequest>;
+  using ResultWriter = dds::Writer<msg::EpisodeResultPubSubType, msg::EpisodeResult>;
+  explicit Endpoints(dds::Node& node)
+      : scenes(node, dds::topic::scene, dds::TopicKind::state),
+        policies(node, dds::topic::policy, dds::TopicKind::state),
+        trajectories(node, dds::topic::trajectory, dds::TopicKind::state),
+        requests(node, dds::topic::episode_request, dds::TopicKind::stream),
+        results(node, dds::topic::episode_result, dds::TopicKind::stream) {}
+  SceneReader scenes;
+  PolicyReader policies;
+  TrajectoryReader trajectories;
+  RequestReader requests;
+  ResultWriter results;
+};
+
+WorkerNode::WorkerNode(dds::ServiceRuntime& rt, WorkerCatalog& catalog, WorkQueue& queue)
+    : rt_(rt),
+      catalog_(catalog),
+      queue_(queue),
+      endpoints_(std::make_unique<Endpoints>(rt.node())),
+      last_status_(Clock::now() - std::chrono::seconds(1)) {}
+
+WorkerNode::~WorkerNode() = default;
+
+void WorkerNode::send(const WorkResult& r) {
+  std::lock_guard<std::mutex> lock(results_mutex_);
+  if (!endpoints_->results.write(to_message(r, rt_.id()))) {
+    rt_.log().error("could not send the result of {} candidate {}", r.learner_id, r.candidate);
+  }
+}
+
+void WorkerNode::poll(std::chrono::milliseconds wait) {
+  Endpoints& e = *endpoints_;
+  for (const auto& s : e.scenes.take()) {
+    const std::string why = catalog_.add_scene(s.scene_hash(), s.json());
+    if (!why.empty()) rt_.log().error("rejected scene: {}", why);
+  }
+  for (const auto& p : e.policies.take()) {
+    const std::string why = catalog_.add_policy(p.policy_hash(), p.json());
+    if (!why.empty()) rt_.log().error("rejected policy: {}", why);
+  }
+  for (const auto& t : e.trajectories.take()) {
+    if (!t.error().empty()) continue;
+    try {
+      catalog_.add_trajectory(t.trajectory_id(), gen::from_message(t));
+    } catch (const std::invalid_argument& ex) {
+      rt_.log().error("rejected trajectory {}: {}", t.trajectory_id(), ex.what());
+    }
+  }
+  auto ready = [&](const WorkItem& i) { return catalog_.missing(i).empty(); };
+  for (const auto& m : e.requests.wait_take(wait)) {
+    if (m.worker_id() != rt_.id()) continue;
+    auto& newest = incarnations_[m.learner_id()];
+    if (m.incarnation() < newest) continue;  // a dead incarnation's late request
+    if (m.incarnation() > newest) {
+      if (newest != 0) {
+        const std::size_t n = queue_.drop_learner(m.learner_id(), m.incarnation());
+        rt_.log().info("learner {} restarted: dropped {} item(s) of its old run", m.learner_id(), n);
+      }
+      newest = m.incarnation();
+    }
+    rt_.log().debug("request {}/{} from {}: {} candidate(s)", m.incarnation(), m.batch(),
+                    m.learner_id(), m.candidates().size());
+    std::size_t index = 0;
+    for (const auto& c : m.candidates()) {
+      WorkItem item = item_from(m, c);
+      if (++index > max_candidates_per_request) {
+        send(refusal(item, WorkStatus::bad_request,
+                     "more than " + std::to_string(max_candidates_per_request) +
+                         " candidates in one request"));
+        continue;
+      }
+      const bool is_ready = ready(item);
+      if (!queue_.push(item, is_ready)) send(refusal(item, WorkStatus::not_ready, "worker queue full"));
+    }
+  }
+  for (const auto& item : queue_.recheck(ready)) {
+    send(refusal(item, WorkStatus::not_ready, catalog_.missing(item)));
+  }
+}
+
+void WorkerNode::heartbeat(const std::string& state, std::uint32_t slots, std::uint32_t in_flight,
+                           std::uint64_t completed) {
+  // A newly matched learner is told at once (the handshake), not at the next tick.
+  auto matched = endpoints_->requests.matched_writers();
+  if (Clock::now() - last_status_ >= std::chrono::milliseconds(500) || matched != announced_) {
+    rt_.publish_status(state, slots, in_flight, completed, matched);
+    announced_ = std::move(matched);
+    last_status_ = Clock::now();
+  }
+}
+
+void WorkerNode::announce_stopping(std::uint32_t slots, std::uint32_t in_flight,
+                                   std::uint64_t completed) {
+  rt_.publish_status("stopping", slots, in_flight, completed,
+                     endpoints_->requests.matched_writers());
+}
+
+void WorkerNode::wait_results_acknowledged(std::chrono::milliseconds timeout) {
+  endpoints_->results.wait_acknowledged(timeout);
+}
+
+}  // namespace imp::physics
