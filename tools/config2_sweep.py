@@ -112,7 +112,7 @@ def main():
         os.rmdir(tmp)
     if args.csv:
         with open(args.csv, "w") as f:
-            f.write("substeps,j0_max_impulse,energy_transferred,limit_hits\n")
+            f.write("substeps,j0_max_impulse_Nms,energy_transferred_J,limit_hits\n")
             for r in rows:
                 f.write(f"{r[0]},{r[1]!r},{r[2]!r},{r[3]}\n")
     return 0

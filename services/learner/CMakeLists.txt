@@ -34,7 +34,7 @@ imp_set_warnings(imp_learner_dds)
 
 # imp-study: held-out and online-learning studies (docs/non-stationary.md), no DDS.
 add_executable(imp-study src/study_main.cpp)
-target_link_libraries(imp-study PRIVATE imp::learner CLI11::CLI11)
+target_link_libraries(imp-study PRIVATE imp::learner imp::version CLI11::CLI11)
 imp_set_warnings(imp-study)
 
 add_executable(imp-learner dds/main.cpp)

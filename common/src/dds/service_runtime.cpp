@@ -1,5 +1,7 @@
 #include "imp/dds/service_runtime.hpp"
 
+#include "imp/common/version.hpp"
+#include "imp/dds/domain.hpp"
 #include "imp/dds/log_sink.hpp"
 #include "imp/dds/topics.hpp"
 
@@ -24,7 +26,8 @@ void add_service_options(CLI::App& app, ServiceOptions& o) {
                  "Fast DDS XML profile (deploy/profiles/); default: loopback only, or "
                  "$IMP_DDS_PROFILE")
       ->check(CLI::ExistingFile);
-  app.add_option("--domain", o.dds.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  add_domain_option(app, o.dds.domain);  // --domain, else $IMP_DOMAIN, else $ROS_DOMAIN_ID
+  add_version_flag(app);
   // Network settings of the DDS layer (participant.hpp; each also an environment variable).
   app.add_option("--dds-interface", o.dds.interface,
                  "The one interface UDP may use: name, address or subnet (default: "
@@ -36,6 +39,15 @@ void add_service_options(CLI::App& app, ServiceOptions& o) {
   app.add_option("--id", o.id, "Service id (default: <kind>-<host>-<pid>)");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error or critical")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical"}));
+}
+
+void add_version_flag(CLI::App& app) {
+  // The program's name is known only once parse() has taken it from argv[0].
+  app.set_version_flag("--version", [&app] {
+    const std::string path = app.get_name();
+    const auto slash = path.find_last_of('/');
+    return imp::version_line(slash == std::string::npos ? path : path.substr(slash + 1));
+  });
 }
 
 std::optional<int> parse_service_command_line(CLI::App& app, int argc, char** argv) {
@@ -53,7 +65,7 @@ std::string host_name() {
   return buf;
 }
 
-std::string build_id() { return std::string("imp-") + __DATE__ + "-" + __TIME__; }
+std::string build_id() { return std::string(imp::version()) + "+" + imp::build_id(); }
 
 ServiceRuntime::ServiceRuntime(std::string kind, const ServiceOptions& options)
     : kind_(std::move(kind)) {

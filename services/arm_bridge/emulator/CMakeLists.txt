@@ -14,6 +14,6 @@ target_link_libraries(imp_arm_emulator PUBLIC imp::dynamixel imp::physics Thread
 imp_set_warnings(imp_arm_emulator)
 
 add_executable(imp-arm-emulator src/main.cpp)
-target_link_libraries(imp-arm-emulator PRIVATE imp::arm_emulator imp::common CLI11::CLI11)
+target_link_libraries(imp-arm-emulator PRIVATE imp::arm_emulator imp::common imp::version CLI11::CLI11)
 target_compile_definitions(imp-arm-emulator PRIVATE IMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 imp_set_warnings(imp-arm-emulator)

@@ -1,11 +1,14 @@
 #include "imp/cli/episode_command.hpp"
 
+#include "episode_plot.hpp"
+#include "gnuplot.hpp"
 #include "imp/common/json_config.hpp"
 #include "imp/generator/trajectory_spec.hpp"
 #include "imp/physics/episode.hpp"
 #include "imp/physics/episode_io.hpp"
 #include "imp/physics/scene_file.hpp"
 
+#include <cerrno>
 #include <fstream>
 #include <iostream>
 
@@ -54,6 +57,9 @@ CLI::App* add_episode_command(CLI::App& app, EpisodeArgs& a) {
       ->delimiter(',');
   cmd->add_option("--seed", a.seed, "Seed for the trajectory (replaces the spec's seeds)");
   cmd->add_option("--csv", a.csv_file, "Write the per-step record to this CSV file");
+  cmd->add_option("--plot", a.plot_file,
+                  "Write the joint tracking (target and actual, per joint) and the energies to "
+                  "this PNG (gnuplot)");
   return cmd;
 }
 
@@ -93,7 +99,7 @@ int run_episode_command(const EpisodeArgs& a) {
 
   physics::EpisodeRunner runner(scene);
   physics::EpisodeOptions options;
-  options.record = !a.csv_file.empty();
+  options.record = !a.csv_file.empty() || !a.plot_file.empty();
   const physics::EpisodeResult result = runner.run(trajectory, imp, options);
 
   if (result.summary.status == physics::EpisodeStatus::invalid_input) {
@@ -107,6 +113,25 @@ int run_episode_command(const EpisodeArgs& a) {
       return 1;
     }
     physics::write_record_csv(csv, result.record);
+  }
+  if (!a.plot_file.empty()) {
+    std::string script;
+    try {
+      script = episode_plot_script(result.record, a.plot_file, scene.name);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "imp episode: --plot: cannot write a gnuplot script: " << e.what() << "\n";
+      return 2;
+    }
+    const int rc = run_gnuplot(script);
+    if (rc == ENOENT) {
+      std::cerr << "imp episode: --plot: gnuplot not found (deploy/setup.sh installs "
+                   "gnuplot-nox)\n";
+      return 1;
+    }
+    if (rc != 0) {
+      std::cerr << "imp episode: --plot: gnuplot failed to write " << a.plot_file << "\n";
+      return 1;
+    }
   }
   nlohmann::json out = physics::summary_to_json(result.summary);
   out["scene"] = scene.name;

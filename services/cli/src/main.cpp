@@ -1,8 +1,12 @@
-// imp: the user's command. Subcommands: episode, learn, plot, ps, tail, log-read, live.
+// imp: the user's command. Subcommands: episode, learn, plot, ps, tail, log-read, live,
+// scene-from-urdf.
 #include "imp/cli/episode_command.hpp"
 #include "imp/cli/learn_command.hpp"
 #include "imp/cli/live_command.hpp"
 #include "imp/cli/observe_commands.hpp"
+#include "imp/cli/urdf_command.hpp"
+#include "imp/common/version.hpp"
+#include "imp/dds/domain.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -11,6 +15,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"imp: learning robot joint impedance (Bullet arm, DHC learner)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", imp::version_line("imp"));
   imp::cli::EpisodeArgs episode;
   CLI::App* episode_cmd = imp::cli::add_episode_command(app, episode);
   imp::cli::LearnArgs learn;
@@ -25,6 +30,15 @@ int main(int argc, char** argv) {
   CLI::App* log_read_cmd = imp::cli::add_log_read_command(app, log_read);
   imp::cli::LiveArgs live;
   CLI::App* live_cmd = imp::cli::add_live_command(app, live);
+  imp::cli::UrdfArgs urdf;
+  CLI::App* urdf_cmd = imp::cli::add_urdf_command(app, urdf);
+  // Every subcommand on DDS joins the domain of --domain, else $IMP_DOMAIN, else
+  // $ROS_DOMAIN_ID (imp/dds/domain.hpp), as every service does.
+  for (CLI::App* cmd : app.get_subcommands([](CLI::App*) { return true; })) {
+    if (CLI::Option* domain = cmd->get_option_no_throw("--domain")) {
+      imp::dds::take_domain_from_environment(*cmd, *domain);
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -39,5 +53,6 @@ int main(int argc, char** argv) {
   if (ps_cmd->parsed()) return imp::cli::run_ps_command(ps);
   if (log_read_cmd->parsed()) return imp::cli::run_log_read_command(log_read);
   if (live_cmd->parsed()) return imp::cli::run_live_command(live);
+  if (urdf_cmd->parsed()) return imp::cli::run_urdf_command(urdf);
   return 2;
 }

@@ -1,21 +1,14 @@
 #include "imp/cli/learn_command.hpp"
 
+#include "gnuplot.hpp"
 #include "imp/learner/experiment.hpp"
 #include "imp/physics/episode_io.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cerrno>
-#include <csignal>
-#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
-
-extern char** environ;
 
 namespace imp::cli {
 namespace {
@@ -37,66 +30,7 @@ std::string first_line(const std::string& path) {
   return line;
 }
 
-// A gnuplot string literal: single-quoted, a quote doubled (gnuplot's own escape), so a path
-// can hold any character. Control characters cannot be written in one: refused.
-std::string gp(const std::string& text) {
-  for (const char c : text) {
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-      throw std::invalid_argument("'" + text + "' holds a control character");
-    }
-  }
-  std::string out = "'";
-  for (const char c : text) {
-    out += c;
-    if (c == '\'') out += '\'';
-  }
-  return out + "'";
-}
-
-// Runs gnuplot without a shell (posix_spawnp, the script on its stdin), so no character of a
-// path reaches a shell. The script is also kept in `script_path` for the user. Returns 0 when
-// gnuplot exited 0, ENOENT when it is not installed, -1 on any other failure.
-int run_gnuplot(const std::string& script_path, const std::string& script) {
-  std::ofstream(script_path) << script;
-  int pipe_fd[2];
-  if (::pipe(pipe_fd) != 0) return -1;
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, pipe_fd[0], 0);
-  posix_spawn_file_actions_addclose(&actions, pipe_fd[0]);
-  posix_spawn_file_actions_addclose(&actions, pipe_fd[1]);
-  char arg0[] = "gnuplot";
-  char* argv[] = {arg0, nullptr};
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(pipe_fd[0]);
-  if (rc != 0) {
-    ::close(pipe_fd[1]);
-    return rc == ENOENT ? ENOENT : -1;
-  }
-  // gnuplot reads the whole script before it exits; a broken pipe means it died early.
-  auto* old = std::signal(SIGPIPE, SIG_IGN);
-  const char* p = script.data();
-  std::size_t left = script.size();
-  bool written = true;
-  while (left > 0) {
-    const ssize_t n = ::write(pipe_fd[1], p, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      written = false;
-      break;
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  ::close(pipe_fd[1]);
-  std::signal(SIGPIPE, old);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return written && WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
-}
+std::string gp(const std::string& text) { return gnuplot_literal(text); }
 
 }  // namespace
 
@@ -166,9 +100,9 @@ int run_plot_command(const PlotArgs& a) {
       const std::string name = arm.name + "." + joint.name;
       tracking << "set ylabel " << gp(joint.name + " (rad)") << "\n"
                << "plot " << gp(episode_csv) << " using 1:"
-               << column_of(header, "q_target." + name)
+               << column_of(header, "q_target." + name + "_rad")
                << " skip 1 with lines lw 2 title 'target', '' using 1:"
-               << column_of(header, "q." + name) << " skip 1 with lines lw 1 title 'actual'\n";
+               << column_of(header, "q." + name + "_rad") << " skip 1 with lines lw 1 title 'actual'\n";
     }
     tracking << "unset multiplot\n";
     tracking_script = tracking.str();
@@ -179,9 +113,9 @@ int run_plot_command(const PlotArgs& a) {
            << "set datafile separator ','\nset grid\n"
            << "set title 'best policy: elastic energy over the episode'\n"
            << "set xlabel 'time (s)'\nset ylabel 'energy (J)'\n"
-           << "plot " << gp(episode_csv) << " using 1:" << column_of(header, "spring_energy")
+           << "plot " << gp(episode_csv) << " using 1:" << column_of(header, "spring_energy_J")
            << " skip 1 with lines title 'interaction spring', '' using 1:"
-           << column_of(header, "joint_spring_energy")
+           << column_of(header, "joint_spring_energy_J")
            << " skip 1 with lines title 'joint virtual springs (0.5 kp e^2)'\n";
     energy_script = energy.str();
   } catch (const std::invalid_argument& e) {
@@ -194,7 +128,7 @@ int run_plot_command(const PlotArgs& a) {
        {std::pair{dir + "/learning_curve.gp", curve_script},
         std::pair{dir + "/best_tracking.gp", tracking_script},
         std::pair{dir + "/best_energy.gp", energy_script}}) {
-    const int rc = run_gnuplot(gp_file, script);
+    const int rc = run_gnuplot(script, gp_file);
     if (rc == ENOENT) {
       std::cerr << "imp plot: gnuplot not found (deploy/setup.sh installs gnuplot-nox)\n";
       return 1;

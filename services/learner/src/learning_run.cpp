@@ -100,9 +100,11 @@ class EvaluationLog {
  private:
   void write_header(const ExperimentSetup& setup) {
     std::string h =
-        "evaluation,id,value,status,mean_elastic_energy,mean_spring_energy,"
-        "mean_joint_spring_energy,energy_transferred,tracking_rmse,peak_torque,limit_hits,"
-        "best_value,committed";
+        // Units end the names (docs/conventions.md); value and best_value are in the
+        // objective's unit, the impedance columns in their parameter's.
+        "evaluation,id,value,status,mean_elastic_energy_J,mean_spring_energy_J,"
+        "mean_joint_spring_energy_J,energy_transferred_J,tracking_rmse_rad,peak_torque_Nm,"
+        "limit_hits,best_value,committed";
     const auto& joints = setup.scene().learner().joints;
     for (const OutputMapping& o : setup.policy().spec().outputs) {
       h += std::string(",") + to_string(o.param) + "." + joints[o.joint].name;

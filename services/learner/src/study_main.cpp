@@ -8,6 +8,7 @@
 //       window) and the best constant impedance of a grid over the same run
 // Both print a table and, with --json FILE, write every number (docs/non-stationary.md).
 
+#include "imp/common/version.hpp"
 #include "imp/learner/online_learning.hpp"
 #include "imp/learner/seed_set.hpp"
 
@@ -278,6 +279,7 @@ int main(int argc, char** argv) {
   CLI::App app{"imp-study: held-out comparison of state-dependent and constant impedance, "
                "online against episodic learning (docs/non-stationary.md)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", imp::version_line("imp-study"));
   std::string network, constant, train = "1-4", test = "101-110", json;
   std::size_t grid = 25;
   auto* heldout = app.add_subcommand("heldout", "network policy vs the grid's best constant, held-out seeds");

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
 
 namespace imp::physics {
 namespace {
@@ -68,12 +69,14 @@ EpisodeSummary summary_from_json(const nlohmann::json& j) {
 }
 
 void write_record_csv(std::ostream& out, const EpisodeRecord& record) {
-  out << "time";
-  for (const char* field : {"q_target", "q", "qd", "torque"}) {
-    for (const auto& name : record.joint_names) out << ',' << field << '.' << name;
+  // Each column's unit ends its name (docs/conventions.md): "q.arm.J0_rad", "power_W".
+  out << "time_s";
+  for (const auto& [field, unit] : {std::pair{"q_target", "rad"}, std::pair{"q", "rad"},
+                                    std::pair{"qd", "rad_per_s"}, std::pair{"torque", "Nm"}}) {
+    for (const auto& name : record.joint_names) out << ',' << field << '.' << name << '_' << unit;
   }
-  out << ",force_x,force_y,force_z,spring_elongation,spring_energy,joint_spring_energy,power,"
-         "energy_transferred\n";
+  out << ",force_x_N,force_y_N,force_z_N,spring_elongation_m,spring_energy_J,"
+         "joint_spring_energy_J,power_W,energy_transferred_J\n";
   for (const StepRecord& r : record.steps) {
     out << exact(r.time);
     for (const auto* column : {&r.q_target, &r.q, &r.qd, &r.torque}) {

@@ -27,9 +27,13 @@ struct ServiceOptions {
   std::string log_level = "info";
 };
 
-/// Adds --dds-profile, --domain, --id, --log-level and --config (an INI/TOML file whose keys
-/// are the long option names) to `app`.
+/// Adds --dds-profile, --domain (imp/dds/domain.hpp: else $IMP_DOMAIN, else $ROS_DOMAIN_ID),
+/// --id, --log-level, --version and --config (an INI/TOML file whose keys are the long option
+/// names) to `app`. Sets the app's final callback (add_domain_option).
 void add_service_options(CLI::App& app, ServiceOptions& options);
+
+/// Adds --version to `app`: "<program> <version> (build <git describe>)", exit 0.
+void add_version_flag(CLI::App& app);
 
 /// Parses the command line; on --help or bad usage returns the exit code to leave with
 /// (0 or 2, CLI11 having printed the help or the error), otherwise nothing.
@@ -38,7 +42,9 @@ std::optional<int> parse_service_command_line(CLI::App& app, int argc, char** ar
 std::string host_name();
 
 
-/// The build identity: workers with the same one give bit-identical results.
+/// The build identity published in every status ("0.1.0+f057f67-dirty", imp/common/version.hpp):
+/// workers built from the same commit give bit-identical results. "-dirty" says the tree had
+/// uncommitted changes, which the id cannot tell apart.
 std::string build_id();
 
 class ServiceRuntime {

@@ -5,6 +5,7 @@
 // configuration, 1 on a runtime failure.
 #include "imp/arm_emulator/emulator_server.hpp"
 #include "imp/common/json_config.hpp"
+#include "imp/common/version.hpp"
 #include "imp/physics/scene_file.hpp"
 
 #include <CLI/CLI.hpp>
@@ -71,6 +72,7 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration, "Stop after this many seconds (0: run until a signal)")->check(CLI::NonNegativeNumber);
   app.add_option("--print-state", print_every, "Print joint angles (rad) to stderr every this many seconds (0: never)")
       ->check(CLI::NonNegativeNumber);
+  app.set_version_flag("--version", imp::version_line("imp-arm-emulator"));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -18,6 +18,7 @@ struct EpisodeArgs {
   std::vector<double> kp, ki, kd, max_impulse;  ///< per learner joint; override the file
   std::optional<std::uint64_t> seed;
   std::string csv_file;
+  std::string plot_file;  ///< PNG of the joint tracking and the energies (gnuplot)
 };
 
 /// Adds the subcommand and its options to `app`; `args` receives the values.

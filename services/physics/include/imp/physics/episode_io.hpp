@@ -25,7 +25,9 @@ nlohmann::json summary_to_json(const EpisodeSummary& summary);
 EpisodeSummary summary_from_json(const nlohmann::json& j);
 
 /// Header row then one row per control step; columns named after the record's fields and
-/// joints ("q.arm.J0"), SI units, full double precision (round-trips exactly).
+/// joints, each ending in its SI unit ("time_s", "q.arm.J0_rad", "qd.arm.J0_rad_per_s",
+/// "torque.arm.J0_Nm", "spring_energy_J"; docs/conventions.md), full double precision
+/// (round-trips exactly).
 void write_record_csv(std::ostream& out, const EpisodeRecord& record);
 
 }  // namespace imp::physics
