@@ -13,6 +13,7 @@ add_library(imp_cli
   src/tail_command.cpp
   src/ps_command.cpp
   src/live_command.cpp
+  src/replay_command.cpp
   src/gnuplot.cpp
   src/episode_plot.cpp
   src/urdf_command.cpp

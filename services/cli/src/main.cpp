@@ -1,9 +1,10 @@
-// imp: the user's command. Subcommands: episode, learn, plot, ps, tail, log-read, live,
+// imp: the user's command. Subcommands: episode, learn, plot, ps, tail, log-read, replay, live,
 // scene-from-urdf.
 #include "imp/cli/episode_command.hpp"
 #include "imp/cli/learn_command.hpp"
 #include "imp/cli/live_command.hpp"
 #include "imp/cli/observe_commands.hpp"
+#include "imp/cli/replay_command.hpp"
 #include "imp/cli/urdf_command.hpp"
 #include "imp/common/version.hpp"
 #include "imp/dds/domain.hpp"
@@ -28,6 +29,8 @@ int main(int argc, char** argv) {
   CLI::App* ps_cmd = imp::cli::add_ps_command(app, ps);
   imp::cli::LogReadArgs log_read;
   CLI::App* log_read_cmd = imp::cli::add_log_read_command(app, log_read);
+  imp::cli::ReplayArgs replay;
+  CLI::App* replay_cmd = imp::cli::add_replay_command(app, replay);
   imp::cli::LiveArgs live;
   CLI::App* live_cmd = imp::cli::add_live_command(app, live);
   imp::cli::UrdfArgs urdf;
@@ -52,6 +55,7 @@ int main(int argc, char** argv) {
   if (tail_cmd->parsed()) return imp::cli::run_tail_command(tail);
   if (ps_cmd->parsed()) return imp::cli::run_ps_command(ps);
   if (log_read_cmd->parsed()) return imp::cli::run_log_read_command(log_read);
+  if (replay_cmd->parsed()) return imp::cli::run_replay_command(replay);
   if (live_cmd->parsed()) return imp::cli::run_live_command(live);
   if (urdf_cmd->parsed()) return imp::cli::run_urdf_command(urdf);
   return 2;

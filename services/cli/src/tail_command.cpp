@@ -7,7 +7,9 @@
 #include "imp/dds/topics.hpp"
 #include "imp/logger/log_format.hpp"
 #include "imp/logger/msg_json.hpp"
+#include "imp/logger/mcap_recording.hpp"
 #include "imp/logger/recording.hpp"
+#include "imp/common/printable.hpp"
 
 #include <imp/msg/impPubSubTypes.h>
 #include <unistd.h>
@@ -158,7 +160,7 @@ CLI::App* add_log_read_command(CLI::App& app, LogReadArgs& a) {
       "log-read",
       "Print a recording of imp-logger: log records as log lines, other samples as "
       "'<time> <topic> <json>'");
-  cmd->add_option("FILE", a.file, "A recording (.jsonl) of imp-logger")
+  cmd->add_option("FILE", a.file, "A recording (.mcap, or the older .jsonl) of imp-logger")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--topic", a.topics,
@@ -168,6 +170,44 @@ CLI::App* add_log_read_command(CLI::App& app, LogReadArgs& a) {
   cmd->add_flag("--set", a.whole_set,
                 "Read every rotated part of FILE's recording (.N ... .1, then the active file)");
   return cmd;
+}
+
+/// Prints every record of `reader` (a RecordingReader or McapRecordingReader) as log-read
+/// does; the reader's warnings go to stderr as they come.
+template <class Reader>
+void print_recording(Reader& reader, const std::vector<std::string>& topics,
+                     const logger::LogFilter& filter, logger::TimeZone tz) {
+  std::size_t warned = 0;
+  auto warn = [&] {
+    for (; warned < reader.warnings().size(); ++warned) {
+      std::cout.flush();
+      std::cerr << "imp log-read: warning: " << text::printable(reader.warnings()[warned]) << '\n';
+    }
+  };
+  logger::Record r;
+  while (reader.next(r)) {
+    warn();
+    if (!topics.empty() && std::find(topics.begin(), topics.end(), r.topic) == topics.end()) {
+      continue;
+    }
+    if (r.topic == dds::topic::log) {
+      try {
+        const logger::LogEntry e = logger::log_entry_from_json(r.sample);
+        // The message is outside input: escaped, so that it cannot move the cursor or fake
+        // a line.
+        if (filter.matches(e)) std::cout << text::printable(logger::format_log_line(e, tz)) << '\n';
+        continue;
+      } catch (const std::invalid_argument&) {
+        // Not a well-formed log record: printed like any other sample below.
+      }
+    }
+    // JSON escapes every C0 control character itself; ensure_ascii escapes the rest (C1
+    // controls, bidirectional overrides) as \uXXXX.
+    std::cout << logger::format_clock(r.t, tz) << ' ' << text::printable(r.topic) << ' '
+              << r.sample.dump(-1, ' ', true, nlohmann::json::error_handler_t::replace) << '\n';
+  }
+  warn();
+  std::cout.flush();
 }
 
 int run_log_read_command(const LogReadArgs& a) {
@@ -186,35 +226,16 @@ int run_log_read_command(const LogReadArgs& a) {
   if (topics.empty() && any_filter(a.filter)) topics.push_back(dds::topic::log);
   const auto tz = a.filter.utc ? logger::TimeZone::utc : logger::TimeZone::local;
 
-  logger::RecordingReader reader(a.whole_set ? logger::recording_set(a.file)
-                                             : std::vector<std::string>{a.file});
-  std::size_t warned = 0;
-  auto warn = [&] {
-    for (; warned < reader.warnings().size(); ++warned) {
-      std::cout.flush();
-      std::cerr << "imp log-read: warning: " << reader.warnings()[warned] << '\n';
-    }
-  };
-  logger::Record r;
-  while (reader.next(r)) {
-    warn();
-    if (!topics.empty() && std::find(topics.begin(), topics.end(), r.topic) == topics.end()) {
-      continue;
-    }
-    if (r.topic == dds::topic::log) {
-      try {
-        const logger::LogEntry e = logger::log_entry_from_json(r.sample);
-        if (filter.matches(e)) std::cout << logger::format_log_line(e, tz) << '\n';
-        continue;
-      } catch (const std::invalid_argument&) {
-        // Not a well-formed log record: printed like any other sample below.
-      }
-    }
-    std::cout << logger::format_clock(r.t, tz) << ' ' << r.topic << ' '
-              << r.sample.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+  // MCAP (imp-logger's default) or the older JSON lines, told apart by the file's magic.
+  if (logger::is_mcap_file(a.file)) {
+    logger::McapRecordingReader reader(a.whole_set ? logger::mcap_recording_set(a.file)
+                                                   : std::vector<std::string>{a.file});
+    print_recording(reader, topics, filter, tz);
+  } else {
+    logger::RecordingReader reader(a.whole_set ? logger::recording_set(a.file)
+                                               : std::vector<std::string>{a.file});
+    print_recording(reader, topics, filter, tz);
   }
-  warn();
-  std::cout.flush();
   return 0;
 }
 

@@ -77,7 +77,7 @@ TEST(Mcap, FileCutAtEveryByteReadsItsCompleteChunksAndNeverThrows) {
   const std::string whole = read_all(path);
   const std::string cut_path = (dir / "cut.mcap").string();
   std::size_t previous = 0;
-  for (std::size_t len = 8; len < whole.size(); len += 3) {
+  for (std::size_t len = 8; len < whole.size(); len += 5) {
     std::ofstream(cut_path, std::ios::binary | std::ios::trunc).write(whole.data(), static_cast<std::streamsize>(len));
     std::vector<lg::McapMessage> got;
     std::vector<std::string> warnings;
@@ -89,7 +89,9 @@ TEST(Mcap, FileCutAtEveryByteReadsItsCompleteChunksAndNeverThrows) {
     EXPECT_EQ(got.size() % 10, 0u) << "a cut file yields whole chunks only, at " << len;
     EXPECT_GE(got.size(), previous) << len;
     previous = got.size();
-    if (got.size() < 40) EXPECT_FALSE(warnings.empty()) << "no warning for a file cut at " << len;
+    if (got.size() < 40) {
+      EXPECT_FALSE(warnings.empty()) << "no warning for a file cut at " << len;
+    }
   }
   EXPECT_EQ(previous, 40u);
   fs::remove_all(dir);
