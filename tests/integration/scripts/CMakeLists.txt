@@ -29,6 +29,17 @@ foreach(script IN LISTS IMP_INTEGRATION_SCRIPTS)
     ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
 endforeach()
 
+# The swap of issue 8 item 5: one experiment learnt on imp-physics, then on imp-arm-bridge
+# --worker + imp-arm-emulator on a pty (real time: about a minute).
+if(TARGET imp-arm-bridge AND TARGET imp-arm-emulator)
+  add_test(NAME integration.hardware_swap
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardware_swap.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(integration.hardware_swap PROPERTIES
+    TIMEOUT 120 LABELS integration SKIP_RETURN_CODE 77 PROCESSORS 2
+    ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
+endif()
+
 # Across hosts (docs/integration-tests.md): network namespaces on a private bridge, UDP only.
 # Root only (they skip with exit 77 and the reason otherwise). Each makes a cluster of its own
 # (namespace prefix imp<pid>t), so they may run concurrently.
