@@ -11,10 +11,12 @@ add_library(imp_learner
   src/experiment.cpp
   src/evaluator.cpp
   src/dispatcher.cpp
+  src/best_verifier.cpp
   src/run_files.cpp
   src/learning_run.cpp
   src/seed_set.cpp
   src/online_learning.cpp
+  src/blockwise.cpp
 )
 add_library(imp::learner ALIAS imp_learner)
 target_include_directories(imp_learner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -9,6 +9,7 @@
 // Both print a table and, with --json FILE, write every number (docs/non-stationary.md).
 
 #include "imp/common/version.hpp"
+#include "imp/learner/blockwise.hpp"
 #include "imp/learner/online_learning.hpp"
 #include "imp/learner/seed_set.hpp"
 
@@ -100,7 +101,7 @@ void write_json(const std::string& path, const nlohmann::json& j) {
 
 int run_heldout(const std::string& network_path, const std::string& constant_path,
                 const std::string& train_text, const std::string& test_text, std::size_t grid,
-                const std::string& json_path) {
+                const std::string& json_path, bool warm_start) {
   const std::vector<std::uint64_t> train = parse_seeds(train_text);
   const std::vector<std::uint64_t> test = parse_seeds(test_text);
   for (std::uint64_t s : test) {
@@ -135,6 +136,17 @@ int run_heldout(const std::string& network_path, const std::string& constant_pat
   // The network: the experiment's optimizer on the mean over the training seeds.
   SeedSet net_train(net_spec, train), net_test(net_spec, test);
   auto settings = net_train.setup(0).optimizer_settings();
+  if (warm_start) {
+    // The network starts as the grid's constant: each output's bias weight (the last of its
+    // row when there is no hidden layer) set to the constant's, every input weight 0.
+    if (!net_spec.policy.hidden.empty() || net_spec.policy.outputs.size() != best_const.size()) {
+      throw std::invalid_argument("--warm-start needs a network without hidden layers and one "
+                                  "output per weight of the constant policy");
+    }
+    const std::size_t row = settings.lower.size() / best_const.size();
+    settings.start.assign(settings.lower.size(), 0.0);
+    for (std::size_t k = 0; k < best_const.size(); ++k) settings.start[k * row + row - 1] = best_const[k];
+  }
   auto optimizer = imp::learn::make_optimizer(net_spec.algorithm, settings);
   imp::learn::run_sequential(*optimizer, [&](const std::vector<double>& w) { return net_train.mean(w); });
   const std::vector<double> net_w = optimizer->best_x();
@@ -167,7 +179,7 @@ int run_heldout(const std::string& network_path, const std::string& constant_pat
               impedance_json(const_train.setup(0), best_const).dump().c_str());
   write_json(json_path,
              {{"network_experiment", network_path}, {"constant_experiment", constant_path},
-              {"train_seeds", train}, {"test_seeds", test}, {"grid", grid},
+              {"train_seeds", train}, {"test_seeds", test}, {"grid", grid}, {"warm_start", warm_start},
               {"network_weights", net_w}, {"network_train_mean", optimizer->best_value()},
               {"network_evaluations", optimizer->progress().evaluations},
               {"constant_weights", best_const}, {"constant_train_mean", sgn * best_const_value},
@@ -180,8 +192,13 @@ int run_heldout(const std::string& network_path, const std::string& constant_pat
 }
 
 int run_online_study(const std::string& path, imp::learn::OnlineSettings s, double episode_s,
-                     std::size_t grid, const std::string& start_text, const std::string& json_path) {
-  const ExperimentSpec spec = imp::learn::load_experiment(path);
+                     std::size_t grid, const std::string& start_text, const std::string& json_path,
+                     long long trajectory_seed) {
+  const ExperimentSpec spec =
+      trajectory_seed < 0
+          ? imp::learn::load_experiment(path)
+          : imp::learn::with_trajectory_seed(imp::learn::load_experiment(path),
+                                             static_cast<std::uint64_t>(trajectory_seed));
   ExperimentSpec long_spec = spec;
   const double period = spec.scene.at("timing").value("control_period", 1.0 / 60.0);
   long_spec.scene["timing"]["steps"] = static_cast<std::size_t>(std::llround(s.duration_s / period));
@@ -259,7 +276,7 @@ int run_online_study(const std::string& path, imp::learn::OnlineSettings s, doub
                           {"impedance", impedance_json(long_setup, w.weights)}});
   }
   write_json(json_path,
-             {{"experiment", path}, {"duration_s", s.duration_s}, {"window_s", s.window_s},
+             {{"experiment", path}, {"trajectory_seed", trajectory_seed}, {"duration_s", s.duration_s}, {"window_s", s.window_s},
               {"settle_s", s.settle_s}, {"episode_s", episode_s}, {"seed", s.seed},
               {"start_power", p_start}, {"online_power", p_online},
               {"online_last_quarter_power", tail_power(on)}, {"episodic_power", p_episodic},
@@ -270,6 +287,74 @@ int run_online_study(const std::string& path, imp::learn::OnlineSettings s, doub
               {"online_final_impedance", impedance_json(long_setup, on.final_weights)},
               {"episodic_final_impedance", impedance_json(long_setup, ep.final_weights)},
               {"online_windows", windows}, {"episodic_windows", ep_windows}});
+  return 0;
+}
+
+/// "0,1;2,3" -> {{0,1},{2,3}}.
+std::vector<std::vector<std::size_t>> parse_blocks(const std::string& text) {
+  std::vector<std::vector<std::size_t>> out;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t semi = std::min(text.find(';', pos), text.size());
+    std::vector<std::size_t> block;
+    for (std::uint64_t i : parse_seeds(text.substr(pos, semi - pos))) block.push_back(i);
+    out.push_back(block);
+    pos = semi + 1;
+  }
+  return out;
+}
+
+int run_blockwise_study(const std::string& path, const std::string& blocks_text, std::size_t budget,
+                        std::size_t per_block, const std::string& seeds_text, double tolerance,
+                        const std::string& json_path) {
+  const ExperimentSpec spec = imp::learn::load_experiment(path);
+  imp::learn::ExperimentSetup setup(spec);
+  imp::learn::BlockwiseSettings b;
+  b.blocks = parse_blocks(blocks_text);
+  b.budget_per_block = per_block;
+  auto f = [&](const std::vector<double>& w) { return setup.evaluate(w).value; };
+  struct Run {
+    std::uint64_t seed;
+    imp::learn::LearningTrace all, blocks;
+  };
+  std::vector<Run> runs;
+  double best = NAN;
+  const auto base = setup.optimizer_settings();
+  const double sgn = base.goal == imp::policy::Goal::maximize ? 1.0 : -1.0;
+  for (std::uint64_t seed : parse_seeds(seeds_text)) {
+    auto s = base;
+    s.budget = budget;
+    s.seed = seed;
+    s.target.reset();
+    s.start.assign(s.lower.size(), 0.0);
+    for (std::size_t i = 0; i < s.start.size(); ++i) s.start[i] = 0.5 * (s.lower[i] + s.upper[i]);
+    Run r{seed, imp::learn::learn_all_at_once(spec.algorithm, s, f),
+          imp::learn::learn_blockwise(spec.algorithm, s, b, f)};
+    for (double v : {r.all.best_value, r.blocks.best_value}) {
+      if (std::isfinite(v) && (!std::isfinite(best) || sgn * v > sgn * best)) best = v;
+    }
+    runs.push_back(r);
+  }
+  const double target = best - sgn * std::fabs(best) * tolerance / 100.0;
+  std::printf("target: within %.3g%% of the best value any run found (%.6g): %.6g\n", tolerance,
+              best, target);
+  std::printf("%6s %16s %16s %14s %14s\n", "seed", "all at once", "block by block", "best (all)",
+              "best (blocks)");
+  nlohmann::json rows = nlohmann::json::array();
+  for (const Run& r : runs) {
+    const std::size_t ea = imp::learn::evaluations_to_reach(r.all, target, base.goal);
+    const std::size_t eb = imp::learn::evaluations_to_reach(r.blocks, target, base.goal);
+    auto shown = [](std::size_t e) { return e == 0 ? std::string("not reached") : std::to_string(e); };
+    std::printf("%6llu %16s %16s %14.6g %14.6g\n", static_cast<unsigned long long>(r.seed),
+                shown(ea).c_str(), shown(eb).c_str(), r.all.best_value, r.blocks.best_value);
+    rows.push_back({{"seed", r.seed}, {"all_evaluations", ea}, {"blocks_evaluations", eb},
+                    {"all_best", r.all.best_value}, {"blocks_best", r.blocks.best_value},
+                    {"all_best_impedance", impedance_json(setup, r.all.best_x)},
+                    {"blocks_best_impedance", impedance_json(setup, r.blocks.best_x)}});
+  }
+  write_json(json_path, {{"experiment", path}, {"blocks", blocks_text}, {"budget", budget},
+                         {"budget_per_block", per_block}, {"tolerance_percent", tolerance},
+                         {"best", best}, {"target", target}, {"rows", rows}});
   return 0;
 }
 
@@ -289,6 +374,8 @@ int main(int argc, char** argv) {
   heldout->add_option("--test", test, "held-out seeds, e.g. 101-110")->capture_default_str();
   heldout->add_option("--grid", grid, "grid nodes per weight")->capture_default_str()->check(CLI::Range(2, 200));
   heldout->add_option("--json", json, "write the numbers here");
+  bool warm_start = false;
+  heldout->add_flag("--warm-start", warm_start, "start the network's search at the grid's constant (input weights 0)");
 
   std::string experiment, start;
   imp::learn::OnlineSettings os;
@@ -304,10 +391,26 @@ int main(int argc, char** argv) {
   online->add_option("--start", start, "start weights, comma-separated (default: the box centre)");
   online->add_option("--grid", grid, "grid nodes per weight for the best constant (0: none)")->capture_default_str()->check(CLI::Range(0, 200));
   online->add_option("--json", json, "write the numbers here");
+  long long trajectory_seed = -1;
+  online->add_option("--trajectory-seed", trajectory_seed, "replaces the trajectory's seeds")->check(CLI::Range(0LL, 1LL << 62));
+  std::string blocks = "0,1;2,3;4,5", seeds = "1-5";
+  std::size_t budget = 600, per_block = 50;
+  double tolerance = 1.0;
+  auto* blockwise = app.add_subcommand("blockwise", "joints one after another (others frozen) vs all at once");
+  blockwise->add_option("experiment", experiment, "experiment file")->required()->check(CLI::ExistingFile);
+  blockwise->add_option("--blocks", blocks, "weight indices per block, e.g. 0,1;2,3")->capture_default_str();
+  blockwise->add_option("--budget", budget, "evaluations per run")->capture_default_str()->check(CLI::Range(2, 1000000));
+  blockwise->add_option("--per-block", per_block, "evaluations per block visit")->capture_default_str()->check(CLI::Range(2, 1000000));
+  blockwise->add_option("--seeds", seeds, "optimizer seeds")->capture_default_str();
+  blockwise->add_option("--tolerance", tolerance, "target: within this % of the best value found")->capture_default_str()->check(CLI::Range(0.0, 100.0));
+  blockwise->add_option("--json", json, "write the numbers here");
   CLI11_PARSE(app, argc, argv);
   try {
-    if (heldout->parsed()) return run_heldout(network, constant, train, test, grid, json);
-    return run_online_study(experiment, os, episode_s, grid, start, json);
+    if (blockwise->parsed()) {
+      return run_blockwise_study(experiment, blocks, budget, per_block, seeds, tolerance, json);
+    }
+    if (heldout->parsed()) return run_heldout(network, constant, train, test, grid, json, warm_start);
+    return run_online_study(experiment, os, episode_s, grid, start, json, trajectory_seed);
   } catch (const std::exception& e) {
     std::cerr << "imp-study: " << e.what() << "\n";
     return 2;
