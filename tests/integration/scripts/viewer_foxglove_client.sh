@@ -9,7 +9,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/viewer_lib.sh"
 need_node_packages @foxglove/ws-protocol ws @foxglove/omgidl-serialization @foxglove/omgidl-parser
 
 start_live
-start_viewer --trajectory "$REPO_ROOT/deploy/trajectories/match-3link.json"
+start_viewer --trajectory "$REPO_ROOT/tests/node-viewer/omx-lemniscate.json"
 say "imp-viewer on port $VIEWER_PORT, domain $DOMAIN"
 start_dump 10000 90
 timeout 40 node "$NODE_DIR/foxglove_client.js" --url "ws://127.0.0.1:$VIEWER_PORT/" --count 150 \

@@ -11,10 +11,10 @@ need_node_packages puppeteer-core pngjs three
 command -v chromium >/dev/null 2>&1 || skip "chromium is not installed (deploy/setup.sh installs it)"
 
 start_live
-start_viewer --trajectory "$REPO_ROOT/deploy/trajectories/match-3link.json"
+start_viewer --trajectory "$REPO_ROOT/tests/node-viewer/omx-lemniscate.json"
 say "imp-viewer on port $VIEWER_PORT, domain $DOMAIN"
 start_dump 10000 90
-timeout 70 node "$NODE_DIR/screenshot_test.js" --url "http://127.0.0.1:$VIEWER_PORT/?test=1&frames=20" \
+timeout 70 node "$NODE_DIR/screenshot_test.js" --url "http://127.0.0.1:$VIEWER_PORT/?test=1&frames=${IMP_VIEWER_FRAMES:-20}" \
   --png "$TMP/viewer.png" --out "$TMP/page.json" --timeout 60 || fail "the screenshot check failed"
 kill -TERM "$DUMP_PID" 2>/dev/null || true
 wait "$DUMP_PID" 2>/dev/null || true
