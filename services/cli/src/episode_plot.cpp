@@ -28,7 +28,9 @@ std::string episode_plot_script(const physics::EpisodeRecord& record, const std:
     << "set datafile separator ','\n"
     << "$episode << EOD\n"
     << data << "EOD\n"
-    << "set grid\nset key outside right top\nset xlabel 'time (s)'\n"
+    // Fixed margins so that every panel has the same time axis, the keys to its right.
+    << "set grid\nset key outside right top\nset lmargin 10\nset rmargin 38\n"
+    << "set xlabel 'time (s)'\n"
     << "set multiplot layout " << n + 1 << ",1 title "
     << gnuplot_literal(title + ": joint tracking and energies") << "\n";
   for (std::size_t i = 0; i < n; ++i) {

@@ -219,8 +219,12 @@ TEST(UrdfImport, EpisodeOfTheImportedSceneEqualsTheOriginalBitForBit) {
   struct Pair {
     std::string urdf, scene, trajectory;
   };
-  for (const Pair& p : {Pair{"paper-arm.urdf", "paper-config1.json", "paper-config1.json"},
-                        Pair{"openmanipulator-x.urdf", "openmanipulator-x.json", ""}}) {
+  // The real-arm scene has no shipped trajectory: a small lemniscate at its tip (test asset).
+  for (const Pair& p :
+       {Pair{"paper-arm.urdf", "paper-config1.json",
+             source_path("deploy/trajectories/paper-config1.json")},
+        Pair{"openmanipulator-x.urdf", "openmanipulator-x.json",
+             asset_path("urdf/openmanipulator-x-trajectory.json")}}) {
     const std::string scene = source_path("deploy/scenes/" + p.scene);
     const std::string imported = (dir / ("imported-" + p.scene)).string();
     ASSERT_EQ(run_child(IMP_CLI_PATH,
@@ -229,11 +233,7 @@ TEST(UrdfImport, EpisodeOfTheImportedSceneEqualsTheOriginalBitForBit) {
                         (dir / "import.log").string()),
               0)
         << read_text((dir / "import.log").string());
-    std::vector<std::string> run{"episode", "--seed", "3"};
-    if (!p.trajectory.empty()) {
-      run.insert(run.end(),
-                 {"--trajectory", source_path("deploy/trajectories/" + p.trajectory)});
-    }
+    const std::vector<std::string> run{"episode", "--seed", "3", "--trajectory", p.trajectory};
     const auto episode = [&](const std::string& scene_file, const std::string& tag) {
       std::vector<std::string> args = run;
       args.insert(args.end(), {"--scene", scene_file, "--csv", (dir / (tag + ".csv")).string()});
