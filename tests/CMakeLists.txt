@@ -20,8 +20,6 @@ imp_add_test(common_test
   SOURCES unit/common/json_config_test.cpp
           unit/common/json_limits_test.cpp
           unit/common/printable_test.cpp
-          unit/common/json_limits_test.cpp
-          unit/common/printable_test.cpp
   LIBS imp::common)
 
 # Mutated project files through every JSON reader: only ConfigError, never a crash.
@@ -71,6 +69,7 @@ imp_add_test(policy_test
 imp_add_test(logger_test
   SOURCES unit/logger/recording_test.cpp
           unit/logger/status_table_test.cpp
+          unit/logger/status_board_clock_test.cpp
   LIBS imp::logger)
 
 # The MCAP recording (docs/logger.md): writer, scanning reader, rotation, CDR of the types.
@@ -81,6 +80,7 @@ imp_add_test(mcap_test
 imp_add_test(cli_test
   SOURCES unit/cli/episode_command_test.cpp
           unit/cli/learn_command_test.cpp
+          unit/cli/input_limits_cli_test.cpp
   LIBS imp::physics)
 target_compile_definitions(cli_test PRIVATE IMP_CLI_PATH="$<TARGET_FILE:imp>")
 add_dependencies(cli_test imp)
@@ -101,6 +101,16 @@ imp_add_test(plot_command_test
   LIBS imp::common)
 target_compile_definitions(plot_command_test PRIVATE IMP_CLI_PATH="$<TARGET_FILE:imp>")
 add_dependencies(plot_command_test imp)
+
+# libFuzzer targets (tests/fuzz, a clang project of its own): 10 s per target after the build
+# into <build>/fuzz; skipped with the reason (exit 77) when clang or libFuzzer is missing.
+option(IMP_FUZZ_TESTS "Build and run the libFuzzer targets for 10 s each in ctest" ON)
+if(IMP_FUZZ_TESTS)
+  add_test(NAME fuzz_bounded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 10)
+  set_tests_properties(fuzz_bounded PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 2400 LABELS fuzz
+    ENVIRONMENT "IMP_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz")
+endif()
 
 # Suites owned by their own folders (each has a CMakeLists.txt of its own).
 foreach(suite unit/arm_bridge/dynamixel unit/arm_bridge/bridge unit/science)

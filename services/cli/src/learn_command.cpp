@@ -1,5 +1,9 @@
 #include "imp/cli/learn_command.hpp"
 
+#include "regular_file_option.hpp"
+
+#include "imp/common/input_limits.hpp"
+#include "imp/common/regular_file.hpp"
 #include "imp/learner/evaluator.hpp"
 #include "imp/learner/experiment.hpp"
 #include "imp/learner/learning_run.hpp"
@@ -17,7 +21,27 @@ std::atomic<bool> g_stop{false};
 
 extern "C" void on_stop_signal(int) { g_stop.store(true); }
 
-bool file_exists(const std::string& path) { return std::ifstream(path).good(); }
+bool file_exists(const std::string& path) { return files::not_regular_reason(path) != "missing"; }
+
+// --budget and --seed are held to the same ranges as the file's keys.
+void apply_overrides(const LearnArgs& a, learn::ExperimentSpec& spec) {
+  if (a.budget) {
+    if (*a.budget < 1 || *a.budget > static_cast<std::size_t>(limits::kMaxBudget)) {
+      throw config::ConfigError("--budget: expected an integer in [1, " +
+                                std::to_string(limits::kMaxBudget) + "], got " +
+                                std::to_string(*a.budget));
+    }
+    spec.budget = *a.budget;
+  }
+  if (a.seed) {
+    if (*a.seed > static_cast<std::uint64_t>(limits::kMaxSeed)) {
+      throw config::ConfigError("--seed: expected an integer in [0, " +
+                                std::to_string(limits::kMaxSeed) + "], got " +
+                                std::to_string(*a.seed));
+    }
+    spec.seed = *a.seed;
+  }
+}
 
 }  // namespace
 
@@ -26,7 +50,7 @@ CLI::App* add_learn_command(CLI::App& app, LearnArgs& a) {
       "learn",
       "Learn an impedance policy in-process (no DDS); results go to runs/<experiment>-<time>/");
   cmd->add_option("experiment", a.experiment_file, "Experiment file (JSON)")
-      ->check(CLI::ExistingFile);
+      ->check(kRegularFile);
   cmd->add_option("--resume", a.resume_dir,
                   "Continue the run in this directory from its checkpoint")
       ->check(CLI::ExistingDirectory);
@@ -65,8 +89,7 @@ int run_learn_command(const LearnArgs& a) {
       }
     } else {
       spec = learn::load_experiment(a.experiment_file);
-      if (a.budget) spec.budget = *a.budget;
-      if (a.seed) spec.seed = *a.seed;
+      apply_overrides(a, spec);
       if (!a.algorithm.empty() && a.algorithm != spec.algorithm) {
         spec.algorithm = a.algorithm;
         spec.optimizer_parameters = nlohmann::json::object();
@@ -77,16 +100,32 @@ int run_learn_command(const LearnArgs& a) {
     return 2;
   }
 
+  std::unique_ptr<learn::ExperimentSetup> setup_ptr;
   try {
-    learn::ExperimentSetup setup(spec);
+    setup_ptr = std::make_unique<learn::ExperimentSetup>(spec);
+  } catch (const config::ConfigError& e) {
+    std::cerr << "imp learn: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    // The optimizer's parameters are checked before a run directory exists: a bad one is a
+    // usage error (exit 2) that leaves nothing behind.
+    learn::make_optimizer(spec.algorithm, setup_ptr->optimizer_settings());
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "imp learn: " << (a.resume_dir.empty() ? a.experiment_file : run_dir + "/experiment.json")
+              << ": $.optimizer: " << e.what() << "\n";
+    return 2;
+  }
+
+  try {
+    learn::ExperimentSetup& setup = *setup_ptr;
     if (run_dir.empty()) {
       run_dir = learn::new_run_directory(a.out_dir.empty() ? spec.output_dir : a.out_dir,
                                          spec.name);
       learn::write_json_atomically(run_dir + "/experiment.json", learn::experiment_to_json(spec));
     } else if (file_exists(run_dir + "/summary.json")) {
-      std::ifstream in(run_dir + "/summary.json");
-      const auto summary = nlohmann::json::parse(in);
-      if (summary.value("status", "") == "completed") {
+      const auto summary = config::load_json_file(run_dir + "/summary.json");
+      if (summary.is_object() && summary.value("status", "") == "completed") {
         std::cerr << "imp learn: " << run_dir << " is already complete\n";
         std::cout << summary.dump(2) << "\n";
         return 0;
@@ -112,11 +151,16 @@ int run_learn_command(const LearnArgs& a) {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
 
-    std::ifstream in(run_dir + "/summary.json");
-    std::cout << nlohmann::json::parse(in).dump(2) << "\n";
+    std::cout << config::load_json_file(run_dir + "/summary.json").dump(2) << "\n";
     if (result.interrupted) {
       std::cerr << "imp learn: interrupted; checkpoint written. Continue with: imp learn --resume "
                 << run_dir << "\n";
+    }
+    if (result.no_valid_evaluation) {
+      std::cerr << "imp learn: warning: completed with no valid evaluation: every episode failed ("
+                << "first: " << result.first_failure << "); best is null. Check the scene, "
+                << "the trajectory and the policy's output ranges\n";
+      return 3;
     }
     return 0;
   } catch (const config::ConfigError& e) {

@@ -2,6 +2,7 @@
 //   HH:MM:SS.mmm <arm> #<seq> <mode> <lifecycle> torque=on|off q=[..] qd=[..] effort=[..] faults=0x..
 // and a "status" line whenever the arm's state, faults or last error change.
 #include "imp/cli/live_command.hpp"
+#include "imp/common/printable.hpp"
 
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/participant.hpp"
@@ -137,7 +138,8 @@ int send_estop(dds::Node& node, const LiveArgs& a) {
   }
   w.write(e);
   w.wait_acknowledged(std::chrono::milliseconds(2000));
-  std::cout << (a.estop ? "e-stop engaged for " : "e-stop released for ") << e.arm_id().to_string()
+  std::cout << (a.estop ? "e-stop engaged for " : "e-stop released for ")
+            << text::printable(e.arm_id().to_string())
             << std::endl;
   return 0;
 }
@@ -224,7 +226,7 @@ int run_live_command(const LiveArgs& a) {
                                   std::to_string(s.faults().size()) + "|" + s.service_id().to_string();
           if (last_status[arm] == key) continue;
           last_status[arm] = key;
-          std::cout << status_line(s, a.utc) << std::endl;
+          std::cout << text::printable(status_line(s, a.utc)) << std::endl;
         }
       }
       for (const auto& m : states.wait_take(std::chrono::milliseconds(50))) {
@@ -241,7 +243,7 @@ int run_live_command(const LiveArgs& a) {
           last_joints = m.q().size();
         }
         if (received[arm]++ % a.every != 0) continue;
-        std::cout << state_line(m, a.utc) << std::endl;
+        std::cout << text::printable(state_line(m, a.utc)) << std::endl;
         if (a.count > 0 && ++printed >= a.count) g_stop.store(true);
         if (g_stop.load()) break;
       }

@@ -5,6 +5,8 @@
 #include "imp/physics/episode_io.hpp"
 
 #include <cerrno>
+#include <cmath>
+#include <memory>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -47,17 +49,27 @@ int run_plot_command(const PlotArgs& a) {
   const std::string dir = a.run_dir;
   learn::ExperimentSpec spec;
   nlohmann::json best;
+  std::unique_ptr<learn::ExperimentSetup> setup_ptr;
+  std::vector<double> weights;
   try {
     spec = learn::load_experiment(dir + "/experiment.json");
     best = config::load_json_file(dir + "/best.json");
+    setup_ptr = std::make_unique<learn::ExperimentSetup>(spec);
+    // best.json is outside input: one weight per policy weight, inside the bound.
+    const config::Node b(best, dir + "/best.json");
+    weights = b.at("weights").as_numbers(setup_ptr->policy().weight_count());
+    for (std::size_t i = 0; i < weights.size(); ++i) {
+      if (std::fabs(weights[i]) > spec.policy.weight_bound) {
+        b.at("weights")[i].fail("a weight in [-weight_bound, weight_bound]");
+      }
+    }
   } catch (const config::ConfigError& e) {
     std::cerr << "imp plot: " << e.what() << "\n";
     return 2;
   }
 
   // The best policy's episode, recorded (the run itself records summaries only).
-  learn::ExperimentSetup setup(spec);
-  const auto weights = best.at("weights").get<std::vector<double>>();
+  learn::ExperimentSetup& setup = *setup_ptr;
   const learn::PolicyEvaluation eval = setup.evaluate(weights, true);
   const std::string episode_csv = dir + "/best_episode.csv";
   {

@@ -10,21 +10,27 @@ namespace {
 
 using config::Node;
 
-/// An optional number that must be > 0.
+// Every number of a spec has an upper bound too (docs/input-limits.md): 1e9 is far above any
+// amplitude, frequency, period or velocity a trajectory can use, and keeps products finite.
+constexpr double kMaxValue = 1e9;
+
+/// An optional number that must be in (0, 1e9].
 double positive_or(const Node& node, std::string_view key, double fallback) {
   if (!node.has(key)) return fallback;
   const Node n = node.at(key);
   const double v = n.as_number();
   if (!(v > 0.0)) n.fail("a positive number");
+  if (v > kMaxValue) n.fail("a number <= 1e9");
   return v;
 }
 
-/// An optional number that must be >= 0.
+/// An optional number that must be in [0, 1e9].
 double non_negative_or(const Node& node, std::string_view key, double fallback) {
   if (!node.has(key)) return fallback;
   const Node n = node.at(key);
   const double v = n.as_number();
   if (!(v >= 0.0)) n.fail("a number >= 0");
+  if (v > kMaxValue) n.fail("a number <= 1e9");
   return v;
 }
 

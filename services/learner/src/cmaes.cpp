@@ -241,24 +241,47 @@ class Cmaes final : public Optimizer {
     if (j.value("algorithm", "") != "cmaes" || j.value("dimension", std::size_t{0}) != n_) {
       throw std::invalid_argument("cmaes: the saved state is not a CMA-ES state of this dimension");
     }
+    // A saved state is outside input (a checkpoint file): sizes checked before use.
+    const auto sized = [&](const char* key, std::size_t expected) {
+      auto v = j.at(key).get<std::vector<double>>();
+      if (v.size() != expected) {
+        throw std::invalid_argument(std::string("cmaes: saved state: ") + key + " has " +
+                                    std::to_string(v.size()) + " numbers, expected " +
+                                    std::to_string(expected));
+      }
+      return v;
+    };
     lambda_ = j.at("lambda").get<std::size_t>();
+    if (lambda_ < 2 || lambda_ > 100000) {
+      throw std::invalid_argument("cmaes: saved state: lambda " + std::to_string(lambda_) +
+                                  " is not in [2, 100000]");
+    }
     strategy_ = Strategy(n_, lambda_);
-    mean_ = from_std(j.at("mean").get<std::vector<double>>());
+    mean_ = from_std(sized("mean", n_));
     sigma_ = j.at("sigma").get<double>();
     const auto c = j.at("cov").get<std::vector<std::vector<double>>>();
+    if (c.size() != n_) throw std::invalid_argument("cmaes: saved state: cov is not n x n");
     cov_.resize(static_cast<Eigen::Index>(n_), static_cast<Eigen::Index>(n_));
     for (std::size_t r = 0; r < n_; ++r) {
       for (std::size_t k = 0; k < n_; ++k) cov_(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k)) = c.at(r).at(k);
     }
     decompose();  // the decomposition is a function of C: the same B and D as when saved
-    pc_ = from_std(j.at("pc").get<std::vector<double>>());
-    ps_ = from_std(j.at("ps").get<std::vector<double>>());
+    pc_ = from_std(sized("pc", n_));
+    ps_ = from_std(sized("ps", n_));
     generation_ = j.at("generation").get<std::size_t>();
     history_.clear();
     for (const auto& h : j.at("history")) history_.push_back(cost_from_json(h));
     const auto samples = j.at("samples").get<std::vector<std::vector<double>>>();
     const auto& costs = j.at("sample_costs");
     const auto& told = j.at("sample_told");
+    if (samples.size() > lambda_ || costs.size() != samples.size() ||
+        told.size() != samples.size()) {
+      throw std::invalid_argument("cmaes: saved state: samples, sample_costs and sample_told "
+                                  "differ in length or exceed lambda");
+    }
+    for (const auto& u : samples) {
+      if (u.size() != n_) throw std::invalid_argument("cmaes: saved state: a sample is not of size n");
+    }
     population_.assign(samples.size(), Sample{});
     for (std::size_t k = 0; k < samples.size(); ++k) {
       population_[k].u = from_std(samples[k]);
@@ -276,6 +299,13 @@ class Cmaes final : public Optimizer {
     best_id_ = j.at("best_id").get<std::uint64_t>();
     have_best_ = j.at("have_best").get<bool>();
     last_generation_best_ = cost_from_json(j.at("last_generation_best"));
+    if (have_best_ && static_cast<std::size_t>(best_u_.size()) != n_) {
+      throw std::invalid_argument("cmaes: saved state: best_u is not of size n");
+    }
+    if (evaluations_ > settings_.budget || asked_ < evaluations_) {
+      throw std::invalid_argument("cmaes: saved state: evaluations " +
+                                  std::to_string(evaluations_) + " exceed the budget or asked");
+    }
   }
 
  private:

@@ -227,7 +227,12 @@ class Dhc final : public Optimizer {
       throw std::invalid_argument("dhc: the saved state is not a DHC state of this dimension");
     }
     State s;
-    s.phase = static_cast<State::Phase>(j.at("phase").get<int>());
+    const int phase = j.at("phase").get<int>();
+    if (phase < State::need_start || phase > State::searching) {
+      throw std::invalid_argument("dhc: saved state: phase " + std::to_string(phase) +
+                                  " is not one of 0, 1, 2");
+    }
+    s.phase = static_cast<State::Phase>(phase);
     s.x = j.at("x").get<Vec>();
     s.fx = cost_from_json(j.at("fx"));
     s.vectors = j.at("vectors").get<std::vector<Vec>>();
@@ -241,15 +246,53 @@ class Dhc final : public Optimizer {
     s.rng = j.at("rng").get<Xoshiro256::State>();
     s.evaluations = j.at("evaluations").get<std::size_t>();
     s.restarts = j.at("restarts").get<std::size_t>();
+    check_restored(s);
     committed_ = s;
     next_id_ = j.at("next_id").get<std::uint64_t>();
     asked_ = j.at("asked").get<std::size_t>();
+    if (asked_ < s.evaluations) {
+      throw std::invalid_argument("dhc: saved state: asked " + std::to_string(asked_) +
+                                  " is below evaluations " + std::to_string(s.evaluations));
+    }
     issued_.clear();
     results_.clear();
     resolved_.clear();
   }
 
  private:
+  // A saved state is outside input (a checkpoint file): every size and index is checked
+  // against the problem before the algorithm indexes with it (an empty x with last_success
+  // 1e6 crashed the climb).
+  void check_restored(const State& s) const {
+    const std::size_t n = settings_.lower.size();
+    const auto fail = [](const std::string& what) {
+      throw std::invalid_argument("dhc: saved state: " + what);
+    };
+    const auto point = [&](const Vec& v, const char* name, bool may_be_empty) {
+      if (v.empty() && may_be_empty) return;
+      if (v.size() != n) {
+        fail(std::string(name) + " has " + std::to_string(v.size()) + " coordinates, expected " +
+             std::to_string(n));
+      }
+    };
+    point(s.x, "x", s.phase != State::searching);
+    point(s.start_u, "start_u", s.phase != State::awaiting_start);
+    point(s.best_u, "best_u", !s.have_best);
+    if (s.vectors.size() > 2 * n + 2) fail("more than 2n + 2 search vectors");
+    if (s.phase == State::searching && s.vectors.size() < 2 * n) fail("fewer than 2n search vectors");
+    for (const Vec& v : s.vectors) point(v, "a search vector", false);
+    if (s.last_success < -1 || s.last_success >= static_cast<int>(s.vectors.size())) {
+      fail("last_success " + std::to_string(s.last_success) + " is not -1 or a vector index");
+    }
+    for (const Vec& v : s.optima) point(v, "an optimum", false);
+    if (s.optima_cost.size() != s.optima.size()) fail("optima and optima_cost differ in length");
+    if (s.evaluations > settings_.budget) {
+      fail("evaluations " + std::to_string(s.evaluations) + " exceed the budget " +
+           std::to_string(settings_.budget));
+    }
+    if (s.restarts > s.evaluations) fail("more restarts than evaluations");
+  }
+
   struct Issued {
     std::uint64_t id;
     Proposal proposal;

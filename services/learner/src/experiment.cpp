@@ -1,5 +1,7 @@
 #include "imp/learner/experiment.hpp"
 
+#include "imp/common/input_limits.hpp"
+
 #include "imp/generator/trajectory_spec.hpp"
 #include "imp/policy/policy_file.hpp"
 #include "imp/physics/episode_io.hpp"
@@ -48,6 +50,12 @@ ExperimentSpec parse_experiment(const Node& n, const std::string& base_dir) {
   gen::parse_trajectory_spec(Node(e.trajectory, trajectory.origin, trajectory.path));
 
   e.policy = parse_policy(n.at("policy"), parsed.learner().joints.size());
+  // The optimizers hold O(n^2) state in the weights: bounded before any of it is allocated.
+  const std::size_t weights = Policy(e.policy, parsed.learner().joints.size()).weight_count();
+  if (weights > limits::kMaxPolicyWeights) {
+    n.at("policy").fail_message("has " + std::to_string(weights) + " weights, at most " +
+                                std::to_string(limits::kMaxPolicyWeights));
+  }
   if (auto o = n.find("objective")) e.objective = parse_objective(*o);
   if (auto opt = n.find("optimizer")) {
     opt->expect_keys({"algorithm", "parameters"});
@@ -57,9 +65,9 @@ ExperimentSpec parse_experiment(const Node& n, const std::string& base_dir) {
       e.optimizer_parameters = p->json();
     }
   }
-  e.budget = static_cast<std::size_t>(n.integer_in_or("budget", 1, 100000000, 300));
+  e.budget = static_cast<std::size_t>(n.integer_in_or("budget", 1, limits::kMaxBudget, 300));
   if (n.has("target")) e.target = n.number("target");
-  e.seed = static_cast<std::uint64_t>(n.integer_in_or("seed", 0, 1LL << 53, 1));
+  e.seed = static_cast<std::uint64_t>(n.integer_in_or("seed", 0, limits::kMaxSeed, 1));
   e.output_dir = n.string_or("output_dir", "runs");
   return e;
 }

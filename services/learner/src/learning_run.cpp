@@ -1,8 +1,10 @@
 #include "imp/learner/learning_run.hpp"
 
 #include "imp/learner/run_files.hpp"
+#include "imp/common/regular_file.hpp"
 #include "imp/physics/episode_io.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -137,15 +139,74 @@ struct Best {
             {"state_dependent", setup.policy().state_dependent()},
             {"summary", summary}};
   }
-  void from_json(const nlohmann::json& j) {
-    known = !j.is_null();
-    if (!known) return;
-    value = j.at("value").get<double>();
-    evaluation = j.at("evaluation").get<std::size_t>();
-    weights = j.at("weights").get<std::vector<double>>();
-    summary = j.at("summary");
-  }
 };
+
+struct Checkpoint {
+  Best best;
+  long csv_bytes = 0;
+  double elapsed_s = 0.0;
+};
+
+// checkpoint.json is outside input when a run is resumed (a user may edit or corrupt it):
+// read through the bounded JSON reader and checked against the problem before anything is
+// restored; every error names the file and the field.
+Checkpoint read_checkpoint(const std::string& path, const std::string& csv_path,
+                           const ExperimentSetup& setup, Optimizer& optimizer) {
+  const nlohmann::json doc = config::load_json_file(path);
+  const config::Node cp(doc, path);
+  cp.expect_keys({"optimizer", "best", "evaluations_csv_bytes", "elapsed_s"});
+  Checkpoint out;
+  const config::Node state = cp.at("optimizer");
+  if (!state.is_object()) state.fail("an object (the optimizer's saved state)");
+  try {
+    optimizer.restore(state.json());
+  } catch (const nlohmann::json::exception& e) {
+    state.fail_message("not a saved state of this optimizer: " +
+                       config::library_message(e.what()));
+  } catch (const std::invalid_argument& e) {
+    state.fail_message(e.what());
+  } catch (const std::runtime_error& e) {
+    state.fail_message(e.what());
+  }
+  const std::size_t evaluations = optimizer.progress().evaluations;
+  if (evaluations > setup.spec().budget) {
+    state.fail_message("holds " + std::to_string(evaluations) + " evaluations, more than the " +
+                       "budget " + std::to_string(setup.spec().budget));
+  }
+
+  const config::Node b = cp.at("best");
+  if (!b.json().is_null()) {
+    b.expect_keys({"value", "evaluation", "weights", "impedance", "state_dependent", "summary"});
+    out.best.known = true;
+    out.best.value = b.at("value").as_number();
+    out.best.evaluation = static_cast<std::size_t>(
+        b.integer_in("evaluation", 1, static_cast<long long>(std::max<std::size_t>(evaluations, 1))));
+    out.best.weights = b.at("weights").as_numbers(setup.policy().weight_count());
+    const double bound = setup.spec().policy.weight_bound;
+    for (std::size_t i = 0; i < out.best.weights.size(); ++i) {
+      if (std::fabs(out.best.weights[i]) > bound) {
+        b.at("weights")[i].fail("a weight in [-weight_bound, weight_bound]");
+      }
+    }
+    const config::Node summary = b.at("summary");
+    if (!summary.is_object()) summary.fail("an object");
+    out.best.summary = summary.json();
+  }
+
+  // The byte count cuts evaluations.csv back to the checkpoint: it must lie inside the file
+  // that is there (1e12 extended it to 1 TB).
+  struct stat st {};
+  const long long csv_size = ::stat(csv_path.c_str(), &st) == 0 && S_ISREG(st.st_mode)
+                                 ? static_cast<long long>(st.st_size)
+                                 : -1;
+  if (csv_size < 0) {
+    throw config::ConfigError(csv_path + ": missing or not a regular file (needed to resume " +
+                              path + ")");
+  }
+  out.csv_bytes = static_cast<long>(cp.integer_in("evaluations_csv_bytes", 1, csv_size));
+  out.elapsed_s = cp.number_in("elapsed_s", 0.0, 1e9);
+  return out;
+}
 
 }  // namespace
 
@@ -158,16 +219,13 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   double elapsed_before = 0.0;
   long csv_bytes = 0;
   bool resumed = false;
-  if (options.resume) {
-    std::ifstream in(checkpoint_path);
-    if (in) {
-      const nlohmann::json cp = nlohmann::json::parse(in);
-      optimizer->restore(cp.at("optimizer"));
-      best.from_json(cp.at("best"));
-      csv_bytes = cp.at("evaluations_csv_bytes").get<long>();
-      elapsed_before = cp.at("elapsed_s").get<double>();
-      resumed = true;
-    }
+  if (options.resume && files::not_regular_reason(checkpoint_path) != "missing") {
+    const Checkpoint cp = read_checkpoint(checkpoint_path, dir + "/evaluations.csv", setup,
+                                          *optimizer);
+    best = cp.best;
+    csv_bytes = cp.csv_bytes;
+    elapsed_before = cp.elapsed_s;
+    resumed = true;
   }
   EvaluationLog log(dir + "/evaluations.csv", setup, resumed, csv_bytes);
 
@@ -223,6 +281,10 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   };
 
   bool interrupted = false;
+  std::size_t results_seen = 0;
+  std::size_t valid_results = 0;
+  std::string first_failure;
+  bool gave_up = false;
   while (!optimizer->done()) {
     if (options.stop && options.stop->load()) {
       interrupted = true;
@@ -244,6 +306,13 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
     auto result = evaluator.next_result(std::chrono::milliseconds(100));
     if (result) {
       --in_flight;
+      ++results_seen;
+      if (result->summary.status == physics::EpisodeStatus::ok && std::isfinite(result->value)) {
+        ++valid_results;
+      } else if (first_failure.empty()) {
+        first_failure = to_string(result->summary.status) +
+                        (result->summary.reason.empty() ? "" : ": " + result->summary.reason);
+      }
       optimizer->tell(result->id, result->value);
       const OptimizerProgress p = optimizer->progress();
       // A row is written once the optimizer says whether it used the value (a speculative
@@ -282,6 +351,10 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
         }
       }
     }
+    if (!best.known && valid_results == 0 && results_seen >= kStopAfterInvalidResults) {
+      gave_up = true;
+      break;
+    }
     if (seconds_since(last_checkpoint) >= options.checkpoint_interval_s) checkpoint();
     if (seconds_since(last_progress) >= options.progress_interval_s) report();
   }
@@ -293,22 +366,31 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
 
   LearnResult out;
   out.interrupted = interrupted;
+  out.no_valid_evaluation = !interrupted && !best.known && valid_results == 0;
+  out.first_failure = first_failure;
+  const char* status = interrupted ? "interrupted"
+                       : out.no_valid_evaluation ? "no_valid_evaluation"
+                                                 : "completed";
   out.evaluations = optimizer->progress().evaluations;
   out.best_value = optimizer->best_value();
   out.best_weights = optimizer->best_x();
   out.elapsed_s = seconds_since(start);
   out.evaluations_per_s = static_cast<double>(committed_here()) / std::max(out.elapsed_s, 1e-9);
-  write_json_atomically(dir + "/summary.json",
-                        {{"experiment", setup.spec().name},
+  nlohmann::json summary = {{"experiment", setup.spec().name},
                          {"algorithm", setup.spec().algorithm},
                          {"objective", to_string(setup.spec().objective.kind)},
-                         {"status", interrupted ? "interrupted" : "completed"},
+                         {"status", status},
+                         {"stopped_early", gave_up},
                          {"evaluations", out.evaluations},
                          {"budget", budget},
                          {"best_value", out.best_value},
                          {"best", best.to_json(setup)},
                          {"elapsed_s", elapsed_before + out.elapsed_s},
-                         {"evaluations_per_s_last_process", out.evaluations_per_s}});
+                         {"evaluations_per_s_last_process", out.evaluations_per_s}};
+  if (out.no_valid_evaluation) {
+    summary["warning"] = "no valid evaluation: every episode failed (first: " + first_failure + ")";
+  }
+  write_json_atomically(dir + "/summary.json", summary);
   return out;
 }
 

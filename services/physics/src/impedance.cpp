@@ -1,8 +1,20 @@
 #include "imp/physics/impedance.hpp"
 
+#include "imp/common/input_limits.hpp"
+
 #include <cmath>
+#include <cstdio>
 
 namespace imp::physics {
+namespace {
+
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
 
 Impedance scene_impedance(const Scene& scene) {
   Impedance imp;
@@ -22,9 +34,10 @@ std::string check_impedance(const Impedance& imp, std::size_t joints) {
     const double values[4] = {j.kp, j.ki, j.kd, j.max_impulse};
     const char* names[4] = {"kp", "ki", "kd", "max_impulse"};
     for (int k = 0; k < 4; ++k) {
-      if (!std::isfinite(values[k]) || values[k] < 0.0) {
+      // Bounded above too: kp 1e308 gave status ok with NaN energies.
+      if (!std::isfinite(values[k]) || values[k] < 0.0 || values[k] > limits::kMaxGain) {
         return std::string(names[k]) + " of joint " + std::to_string(i) +
-               " must be finite and >= 0, got " + std::to_string(values[k]);
+               " must be in [0, 1e9], got " + short_number(values[k]);
       }
     }
   }
@@ -40,7 +53,7 @@ Impedance parse_impedance(const config::Node& node, const Impedance& base) {
     if (!entry) return;
     const std::vector<double> values = entry->as_numbers(n);
     for (std::size_t i = 0; i < n; ++i) {
-      if (values[i] < 0.0) (*entry)[i].fail("a value >= 0");
+      if (values[i] < 0.0 || values[i] > limits::kMaxGain) (*entry)[i].fail("a value in [0, 1e9]");
       imp.joints[i].*field = values[i];
     }
   };

@@ -1,5 +1,7 @@
 #include "imp/physics/scene_file.hpp"
 
+#include "imp/common/input_limits.hpp"
+
 #include <cmath>
 #include <set>
 
@@ -8,7 +10,18 @@ namespace {
 
 using config::Node;
 
-constexpr double kMaxGain = 1e9;
+using limits::kMaxGain;
+
+// A vector whose every component lies in [-bound, bound].
+Eigen::Vector3d bounded_vector3(const Node& n, double bound, const char* bound_text) {
+  const Eigen::Vector3d v = n.as_vector3();
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (std::fabs(v[static_cast<int>(i)]) > bound) {
+      n[i].fail(std::string("a number in [-") + bound_text + ", " + bound_text + "]");
+    }
+  }
+  return v;
+}
 
 ActuationMode parse_mode(const std::string& text) {
   if (text == "none") return ActuationMode::none;
@@ -70,7 +83,7 @@ JointSpec parse_joint(const Node& n, const JointSpec& fallback) {
     n.at(n.has("upper") ? "upper" : "lower")
         .fail("upper > lower (lower " + std::to_string(j.lower) + ")");
   }
-  j.initial = n.number_or("initial", j.initial);
+  j.initial = n.number_in_or("initial", -M_PI, M_PI, j.initial);
   if (j.initial < j.lower || j.initial > j.upper) {
     n.at("initial").fail("an angle inside [lower, upper] = [" + std::to_string(j.lower) + ", " +
                          std::to_string(j.upper) + "]");
@@ -93,7 +106,7 @@ ArmSpec parse_arm(const Node& n) {
                     : TargetSource::trajectory;
   if (auto base = n.find("base")) {
     base->expect_keys({"position", "yaw", "height"});
-    if (auto p = base->find("position")) arm.base_position = p->as_vector3();
+    if (auto p = base->find("position")) arm.base_position = bounded_vector3(*p, 1e6, "1e6");
     arm.base_yaw = base->number_in_or("yaw", -2 * M_PI, 2 * M_PI, arm.base_yaw);
     arm.base_height = base->number_in_or("height", 0.0, 1e6, arm.base_height);
   }
@@ -162,15 +175,24 @@ Scene parse_scene(const Node& n) {
   n.expect_keys({"name", "gravity", "timing", "arms", "partner"});
   Scene scene = default_scene();
   scene.name = n.string_or("name", scene.name);
-  if (auto g = n.find("gravity")) scene.gravity = g->as_vector3();
+  if (auto g = n.find("gravity")) scene.gravity = bounded_vector3(*g, 1e4, "1e4");
   if (auto t = n.find("timing")) {
     t->expect_keys({"control_period", "steps", "substeps"});
     scene.timing.control_period = t->number_in_or("control_period", 1e-6, 10.0,
                                                   scene.timing.control_period);
-    scene.timing.steps = static_cast<std::size_t>(
-        t->integer_in_or("steps", 0, 100000000, static_cast<long long>(scene.timing.steps)));
-    scene.timing.substeps = static_cast<std::size_t>(
-        t->integer_in_or("substeps", 1, 1000, static_cast<long long>(scene.timing.substeps)));
+    scene.timing.steps = static_cast<std::size_t>(t->integer_in_or(
+        "steps", 0, limits::kMaxEpisodeSteps, static_cast<long long>(scene.timing.steps)));
+    scene.timing.substeps = static_cast<std::size_t>(t->integer_in_or(
+        "substeps", 1, limits::kMaxSubsteps, static_cast<long long>(scene.timing.substeps)));
+    // The cost of one episode is the product: bounded so that no scene makes a worker spend
+    // hours on one episode (docs/input-limits.md).
+    const unsigned long long physics_steps =
+        static_cast<unsigned long long>(scene.timing.steps) * scene.timing.substeps;
+    if (physics_steps > static_cast<unsigned long long>(limits::kMaxPhysicsStepsPerEpisode)) {
+      t->fail_message("steps x substeps = " + std::to_string(physics_steps) +
+                      " physics steps, at most " +
+                      std::to_string(limits::kMaxPhysicsStepsPerEpisode) + " per episode");
+    }
   }
   if (auto arms = n.find("arms")) {
     if (arms->size() == 0 || arms->size() > 2) arms->fail("an array of 1 or 2 arms");

@@ -87,12 +87,13 @@ TEST(DiscoveryWait, GivesUpAtTheBoundAndSaysWhy) {
   EXPECT_EQ(busy.state(3.0), State::timed_out);
 }
 
-TEST(Printable, ControlCharactersAndInvalidUtf8BecomeQuestionMarks) {
+TEST(Printable, ControlCharactersAndInvalidUtf8AreEscaped) {
   EXPECT_EQ(printable("physics-1"), "physics-1");
-  EXPECT_EQ(printable("a\x1b[2Jb\nc\x7f"), "a?[2Jb?c?");
+  // The one terminal escaping of the project (imp::text::printable): visible escapes.
+  EXPECT_EQ(printable("a\x1b[2Jb\nc\x7f"), "a\\x1b[2Jb\\nc\\x7f");
   EXPECT_EQ(printable("caf\xc3\xa9"), "caf\xc3\xa9");  // valid UTF-8 stays
-  EXPECT_EQ(printable("x\xff\xc3y"), "x??y");
-  EXPECT_EQ(printable("\xed\xa0\x80"), "???");  // a UTF-16 surrogate is not UTF-8
+  EXPECT_EQ(printable("x\xff\xc3y"), "x\\xff\\xc3y");
+  EXPECT_EQ(printable("\xed\xa0\x80"), "\\xed\\xa0\\x80");  // a UTF-16 surrogate is not UTF-8
   EXPECT_EQ(printable(std::string(200, 'a'), 10), "aaaaaaaaaa...");
 }
 

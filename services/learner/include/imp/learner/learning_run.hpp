@@ -32,8 +32,17 @@ struct LearnOptions {
   const std::atomic<bool>* stop = nullptr;           ///< set by a signal handler
 };
 
+/// A run whose first this-many results are all failed episodes (invalid input or diverged)
+/// stops early with status "no_valid_evaluation": spending the rest of the budget on a scene
+/// or policy that cannot produce a valid episode only hides the problem.
+constexpr std::size_t kStopAfterInvalidResults = 50;
+
 struct LearnResult {
   bool interrupted = false;
+  /// No episode of the run (including before a resume) was valid: the run stopped early or
+  /// ran its budget without one; best is null. The CLI exits 3 with a warning.
+  bool no_valid_evaluation = false;
+  std::string first_failure;  ///< the first failed episode's status and reason
   std::size_t evaluations = 0;
   double best_value = 0.0;
   std::vector<double> best_weights;
