@@ -10,6 +10,7 @@ Runs build/services/learner/imp-study (or --study PATH):
 Prints Markdown tables; every run's numbers go to OUT_DIR/*.json.
 
   tools/non_stationary_study.py [--study build/services/learner/imp-study] [--out runs/non-stationary]
+      [--only heldout|online] [--reuse]
 """
 import argparse
 import json
@@ -28,7 +29,13 @@ NETWORKS = [
 ]
 
 
-def run(cmd):
+REUSE = False
+
+
+def run(cmd, path):
+    if REUSE and os.path.exists(path):
+        print("reusing " + path, file=sys.stderr)
+        return ""
     print("+ " + " ".join(cmd), file=sys.stderr)
     done = subprocess.run(cmd, capture_output=True, text=True, timeout=3600)
     if done.returncode != 0:
@@ -44,7 +51,7 @@ def heldout(study, out, partner, network, warm):
            "--train", "1-4", "--test", "101-110", "--grid", "25", "--json", path]
     if warm:
         cmd.append("--warm-start")
-    run(cmd)
+    run(cmd, path)
     with open(path) as f:
         return json.load(f)
 
@@ -53,7 +60,7 @@ def online(study, out, seed):
     path = os.path.join(out, f"online-steps-slow-{seed}.json")
     run([study, "online", os.path.join(EXP, "online-steps-slow.json"), "--duration", "240",
          "--window", "1", "--settle", "0.25", "--episode", "12", "--grid", "15",
-         "--trajectory-seed", str(seed), "--seed", str(seed), "--json", path])
+         "--trajectory-seed", str(seed), "--seed", str(seed), "--json", path], path)
     with open(path) as f:
         return json.load(f)
 
@@ -63,7 +70,10 @@ def main():
     ap.add_argument("--study", default=os.path.join(ROOT, "build", "services", "learner", "imp-study"))
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "non-stationary"))
     ap.add_argument("--only", choices=["heldout", "online"], help="run one of the two studies")
+    ap.add_argument("--reuse", action="store_true", help="keep the JSON files already in --out")
     args = ap.parse_args()
+    global REUSE
+    REUSE = args.reuse
     os.makedirs(args.out, exist_ok=True)
 
     if args.only in (None, "heldout"):
