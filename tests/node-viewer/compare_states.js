@@ -10,11 +10,19 @@ const [mode, file, dumpFile] = process.argv.slice(2);
 const fail = (m) => { console.error(`compare_states: FAIL: ${m}`); process.exit(1); };
 if (!mode || !file || !dumpFile) fail('usage: compare_states.js client|page FILE DUMP');
 const dump = new Map();
-for (const line of fs.readFileSync(dumpFile, 'utf8').split('\n')) {
-  if (!line.trim()) continue;
-  const s = JSON.parse(line);
+const lines = fs.readFileSync(dumpFile, 'utf8').split('\n');
+lines.forEach((line, i) => {
+  if (!line.trim()) return;
+  let s;
+  try {
+    s = JSON.parse(line);
+  } catch (e) {
+    // The dump is stopped with SIGTERM: only its last line may be cut short.
+    if (i >= lines.length - 2) return;
+    fail(`${dumpFile}:${i + 1}: ${e.message}`);
+  }
   dump.set(s.sequence_number, s);
-}
+});
 if (dump.size === 0) fail(`${dumpFile}: no DDS samples`);
 const same = (a, b) => a.length === b.length && a.every((v, i) => Object.is(v, b[i]));
 const got = JSON.parse(fs.readFileSync(file, 'utf8'));

@@ -60,16 +60,20 @@ function near(png, x, y, rgb, radius, tol) {
     const shot = Buffer.from(await page.screenshot({ type: 'png' }));
     fs.writeFileSync(a.png, shot);
     const png = PNG.sync.read(shot);
-    const misses = alongPx.filter(([x, y]) => !near(png, x, y, t.link_color, 1, 30));
+    // Only points inside the 3-D view count (a swinging arm may leave it), and most must be.
+    const inView = ([x, y]) => x >= t.view[0] + 2 && y >= t.view[1] + 2 && x < t.view[2] - 2 && y < t.view[3] - 2;
+    const visible = alongPx.filter(inView);
+    if (visible.length < alongPx.length * 2 / 3) fail(`only ${visible.length} of ${alongPx.length} link points in view`);
+    const misses = visible.filter(([x, y]) => !near(png, x, y, t.link_color, 1, 30));
     if (misses.length) fail(`${misses.length} of ${alongPx.length} points on the links are not link-coloured: ${JSON.stringify(misses)}`);
     // Mirrored points far from every drawn link point must show no link colour.
-    const far = mirroredPx.filter(([x, y]) => alongPx.every(([u, v]) => Math.hypot(x - u, y - v) > 25));
+    const far = mirroredPx.filter(inView).filter(([x, y]) => alongPx.every(([u, v]) => Math.hypot(x - u, y - v) > 25));
     const hits = far.filter(([x, y]) => near(png, x, y, t.link_color, 1, 30));
     if (far.length < 2) fail(`the arm is too symmetric for the check (${far.length} mirrored points away from it)`);
     if (hits.length) fail(`${hits.length} points where no link is drawn have the link colour`);
     if (errors.length) fail(`page errors: ${errors.join(' | ')}`);
-    fs.writeFileSync(a.out, JSON.stringify({ sequence_number: t.sequence_number, q: t.q, points: t.points, on_link: alongPx.length, off_link: far.length }));
-    console.log(`screenshot_test: state #${t.sequence_number} drawn: ${alongPx.length} link points link-coloured, ${far.length} off-link points not; ${a.png}`);
+    fs.writeFileSync(a.out, JSON.stringify({ sequence_number: t.sequence_number, q: t.q, points: t.points, on_link: visible.length, off_link: far.length }));
+    console.log(`screenshot_test: state #${t.sequence_number} drawn: ${visible.length} link points link-coloured, ${far.length} off-link points not; ${a.png}`);
   } finally {
     await browser.close();
   }

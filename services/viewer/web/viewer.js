@@ -62,9 +62,12 @@ world.add(spring);
 function homeCamera() {
   const arm = sceneInfo ? sceneInfo.arms[sceneInfo.learner] : null;
   const base = arm ? new THREE.Vector3(...arm.base.position) : new THREE.Vector3();
-  const target = base.clone().add(new THREE.Vector3(0, 0, (arm ? arm.base.height : 0) + reach * 0.3));
-  // Looking along +y at the arm's x-z plane, a little from above: the paper's view.
-  camera.position.copy(target).add(new THREE.Vector3(reach * 0.3, -reach * 2.1, reach * 0.5));
+  // Centred on the first joint, far enough that every posture (a sphere of the links' length
+  // around it) is in view; looking along +y at the arm's x-z plane, a little from above.
+  const target = base.clone().add(new THREE.Vector3(0, 0, arm ? arm.base.height : 0));
+  const links = arm ? arm.links.reduce((s, l) => s + l.length, 0) : reach;
+  const distance = 1.1 * links / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2));
+  camera.position.copy(target).add(new THREE.Vector3(0.2, -1, 0.3).normalize().multiplyScalar(distance));
   controls.target.copy(target);
   camera.near = reach / 1000;
   camera.far = reach * 100;
@@ -282,6 +285,7 @@ function finishTest() {
     joints_px: project(pts), link_midpoints_px: project(mids),
     link_color: [(LINK_COLOR >> 16) & 255, (LINK_COLOR >> 8) & 255, LINK_COLOR & 255],
     base: sceneInfo.arms[sceneInfo.learner].base.position, received,
+    view: (() => { const r = renderer.domElement.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; })(),
   };
   document.title = 'imp viewer: test ready';
 }
