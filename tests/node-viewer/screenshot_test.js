@@ -3,7 +3,7 @@
 // opens imp-viewer's page in test mode (?test=1: fixed camera; the view pauses after ?frames=N
 // states and says what it drew in window.__impTest), takes a screenshot and checks it: the
 // pixels at points along each drawn link, projected by the page's own camera, have the link
-// colour, and the same points mirrored about the arm's base (where no link is) do not.
+// colour, and points beside the links (where nothing is drawn) do not.
 //   node screenshot_test.js --url http://127.0.0.1:PORT/?test=1 --png OUT.png --out OUT.json
 'use strict';
 const fs = require('fs');
@@ -46,17 +46,28 @@ function near(png, x, y, rgb, radius, tol) {
       fail(`the page drew nothing in time; page errors: ${errors.join(' | ') || 'none'}`);
     });
     const t = await page.evaluate(() => window.__impTest);
-    // Points at 1/4, 1/2, 3/4 of each link, and their mirrors about the base's vertical axis.
-    const along = [], mirrored = [];
+    // Points at 1/4, 1/2, 3/4 of each link, projected by the page's camera.
+    const along = [];
     for (let i = 1; i + 1 < t.points.length; ++i) {
-      for (const f of [0.25, 0.5, 0.75]) {
-        const p = t.points[i].map((v, k) => v + f * (t.points[i + 1][k] - v));
-        along.push(p);
-        mirrored.push([2 * t.base[0] - p[0], 2 * t.base[1] - p[1], p[2]]);
-      }
+      for (const f of [0.25, 0.5, 0.75]) along.push(t.points[i].map((v, k) => v + f * (t.points[i + 1][k] - v)));
     }
     const alongPx = await page.evaluate((p) => window.__impProject(p), along);
-    const mirroredPx = await page.evaluate((p) => window.__impProject(p), mirrored);
+    const jointsPx = t.joints_px;
+    // Off the arm: each of those points moved 45 px sideways (perpendicular to its link on the
+    // screen, both sides), kept only where no drawn link or joint is within 30 px.
+    const segDist = ([x, y], [ax, ay], [bx, by]) => {
+      const dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy;
+      const u = l2 > 0 ? Math.max(0, Math.min(1, ((x - ax) * dx + (y - ay) * dy) / l2)) : 0;
+      return Math.hypot(x - ax - u * dx, y - ay - u * dy);
+    };
+    const offPx = [];
+    alongPx.forEach(([x, y], k) => {
+      const link = 1 + Math.floor(k / 3);
+      const [ax, ay] = jointsPx[link], [bx, by] = jointsPx[link + 1];
+      const len = Math.hypot(bx - ax, by - ay) || 1;
+      for (const side of [1, -1]) offPx.push([x - side * 45 * (by - ay) / len, y + side * 45 * (bx - ax) / len]);
+    });
+    const offArmPx = offPx.filter((p) => jointsPx.slice(0, -1).every((a, i) => segDist(p, a, jointsPx[i + 1]) > 30));
     const shot = Buffer.from(await page.screenshot({ type: 'png' }));
     fs.writeFileSync(a.png, shot);
     const png = PNG.sync.read(shot);
@@ -66,10 +77,10 @@ function near(png, x, y, rgb, radius, tol) {
     if (visible.length < alongPx.length * 2 / 3) fail(`only ${visible.length} of ${alongPx.length} link points in view`);
     const misses = visible.filter(([x, y]) => !near(png, x, y, t.link_color, 1, 30));
     if (misses.length) fail(`${misses.length} of ${alongPx.length} points on the links are not link-coloured: ${JSON.stringify(misses)}`);
-    // Mirrored points far from every drawn link point must show no link colour.
-    const far = mirroredPx.filter(inView).filter(([x, y]) => alongPx.every(([u, v]) => Math.hypot(x - u, y - v) > 25));
+    // Points beside the arm must show no link colour.
+    const far = offArmPx.filter(inView);
     const hits = far.filter(([x, y]) => near(png, x, y, t.link_color, 1, 30));
-    if (far.length < 2) fail(`the arm is too symmetric for the check (${far.length} mirrored points away from it)`);
+    if (far.length < 4) fail(`only ${far.length} points off the arm inside the view`);
     if (hits.length) fail(`${hits.length} points where no link is drawn have the link colour`);
     if (errors.length) fail(`page errors: ${errors.join(' | ')}`);
     fs.writeFileSync(a.out, JSON.stringify({ sequence_number: t.sequence_number, q: t.q, points: t.points, on_link: visible.length, off_link: far.length }));

@@ -231,12 +231,15 @@ int main(int argc, char** argv) {
       fail(std::to_string(pending_typed.size()) + " typed and " + std::to_string(pending_raw.size()) +
            " raw positions match no imp/arm/state q (allowed " + std::to_string(allowed) + ")");
     }
-    const std::size_t n = std::min(typed_positions.size(), raw_positions.size());
-    for (std::size_t i = 0; i < n; ++i) {
-      if (typed_positions[i] != raw_positions[i]) {
-        fail("sample " + std::to_string(i) + ": typed and raw decodings differ");
-        break;
-      }
+    // The two readers match the writer at slightly different times, so their first samples may
+    // differ; past that they get the same samples (reliable): the sets must overlap but for a few.
+    const std::set<std::vector<double>> typed_set(typed_positions.begin(), typed_positions.end());
+    std::size_t common = 0;
+    for (const auto& p : raw_positions) common += typed_set.count(p);
+    const std::size_t smaller = std::min(typed_positions.size(), raw_positions.size());
+    if (common + allowed < smaller) {
+      fail("typed and raw readers share only " + std::to_string(common) + " of " +
+           std::to_string(smaller) + " positions");
     }
     std::cout << "imp-ros2-probe: " << typed_positions.size() << " typed and " << raw_positions.size()
               << " raw JointState samples equal to imp/arm/state (" << seen_q.size()
