@@ -25,15 +25,27 @@ add_compile_options(-g -O1 ${SANITIZE} -fsanitize=fuzzer-no-link)
 add_link_options(${SANITIZE})
 
 # --- the JSON readers: common, generator, physics, policy, learner (no DDS) -------------
-set(lib_dirs common/src services/generator/src services/physics/src policy/src
-             services/learner/src)
+# The source lists are read from the main build's add_library() calls, so that a file added
+# there is compiled here too.
+function(imp_library_sources dir library out)
+  file(READ ${IMP_ROOT}/${dir}/CMakeLists.txt text)
+  string(REGEX MATCH "add_library\\(${library}[ \t\r\n]+([^)]*)\\)" found "${text}")
+  if(NOT found)
+    message(FATAL_ERROR "no add_library(${library} ...) in ${dir}/CMakeLists.txt")
+  endif()
+  string(REGEX MATCHALL "[A-Za-z0-9_/.-]+\\.cpp" files "${CMAKE_MATCH_1}")
+  set(result)
+  foreach(f ${files})
+    list(APPEND result ${IMP_ROOT}/${dir}/${f})
+  endforeach()
+  set(${out} ${${out}} ${result} PARENT_SCOPE)
+endfunction()
 set(json_sources)
-foreach(dir ${lib_dirs})
-  file(GLOB found ${IMP_ROOT}/${dir}/*.cpp)
-  list(APPEND json_sources ${found})
-endforeach()
-# Programs and the DDS-side parts of these folders are not part of the libraries.
-list(FILTER json_sources EXCLUDE REGEX "/main\\.cpp$|/worker_node\\.cpp$|/episode_worker\\.cpp$|/work_queue\\.cpp$")
+imp_library_sources(common imp_common json_sources)
+imp_library_sources(services/generator imp_generator json_sources)
+imp_library_sources(services/physics imp_physics json_sources)
+imp_library_sources(policy imp_policy json_sources)
+imp_library_sources(services/learner imp_learner json_sources)
 add_library(imp_fuzz_libs STATIC ${json_sources})
 target_include_directories(imp_fuzz_libs PUBLIC
   ${IMP_ROOT}/common/include ${IMP_ROOT}/services/generator/include

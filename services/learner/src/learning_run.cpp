@@ -176,7 +176,7 @@ Checkpoint read_checkpoint(const std::string& path, const std::string& csv_path,
 
   const config::Node b = cp.at("best");
   if (!b.json().is_null()) {
-    b.expect_keys({"value", "evaluation", "weights", "impedance", "state_dependent", "summary"});
+    if (!b.is_object()) b.fail("an object or null");
     out.best.known = true;
     out.best.value = b.at("value").as_number();
     out.best.evaluation = static_cast<std::size_t>(
@@ -281,6 +281,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   };
 
   bool interrupted = false;
+  const bool valid_before = best.known;  // a resumed run that had a valid result
   std::size_t results_seen = 0;
   std::size_t valid_results = 0;
   std::string first_failure;
@@ -338,7 +339,10 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       }
       recent.push_back(std::move(*result));
       if (recent.size() > recent_limit) recent.pop_front();
-      if (p.evaluations > 0 && (!best.known || optimizer->best_value() != best.value)) {
+      // Only a finite best is a best: an optimizer whose every value was NaN still names a
+      // point (-inf), which is no result to report.
+      if (p.evaluations > 0 && std::isfinite(optimizer->best_value()) &&
+          (!best.known || optimizer->best_value() != best.value)) {
         const std::vector<double> best_x = optimizer->best_x();
         for (auto r = recent.rbegin(); r != recent.rend(); ++r) {
           if (r->weights != best_x) continue;
@@ -351,7 +355,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
         }
       }
     }
-    if (!best.known && valid_results == 0 && results_seen >= kStopAfterInvalidResults) {
+    if (!valid_before && valid_results == 0 && results_seen >= kStopAfterInvalidResults) {
       gave_up = true;
       break;
     }
@@ -366,7 +370,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
 
   LearnResult out;
   out.interrupted = interrupted;
-  out.no_valid_evaluation = !interrupted && !best.known && valid_results == 0;
+  out.no_valid_evaluation = !interrupted && !valid_before && valid_results == 0;
   out.first_failure = first_failure;
   const char* status = interrupted ? "interrupted"
                        : out.no_valid_evaluation ? "no_valid_evaluation"

@@ -177,7 +177,7 @@ TEST_F(InputLimits, OverridesGoThroughTheFileRanges) {
   r = imp({"learn", e.string(), "--out", root_.string(), "--seed", "18446744073709551615"});
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(contains(r.out, "--seed: expected an integer in [0, 9007199254740992]")) << r.out;
-  EXPECT_EQ(entries(root_), 3u);  // ok.json, imp.log, and no run directory
+  EXPECT_EQ(entries(root_), 2u);  // ok.json and imp.log: no run directory
 }
 
 TEST_F(InputLimits, BadOptimizerParametersExit2AndLeaveNoRunDirectory) {
