@@ -24,7 +24,8 @@ constexpr std::size_t kMaxRecordingLineBytes = 8u << 20;
 
 /// Episode cost. 10^6 control steps is 4.6 hours at the paper's 60 Hz; the product with the
 /// substeps bounds the physics steps of one episode (2 x 10^7 physics steps of the 3-link arm
-/// take about a minute of one core, against 1440 for the paper's episode), so that no scene
+/// take about 30 s of one core at the 1.5 us per step measured with `imp episode`, against
+/// 1440 steps for the paper's episode), so that no scene
 /// can make a worker spend hours or allocate the recorded steps of a day.
 constexpr long long kMaxEpisodeSteps = 1000000;
 constexpr long long kMaxSubsteps = 1000;
