@@ -62,3 +62,9 @@ imp_set_warnings(dds_round_trip_bench)
 add_executable(stub_worker stub_worker.cpp)
 target_link_libraries(stub_worker PRIVATE imp::dds imp::idl)
 imp_set_warnings(stub_worker)
+
+# Recording formats (docs/benchmarks.md, "Recording"): MCAP vs JSON lines on a real
+# recording's samples, bytes per episode and writer CPU per message.
+add_executable(recording_bench recording_bench.cpp)
+target_link_libraries(recording_bench PRIVATE imp::logger CLI11::CLI11)
+imp_set_warnings(recording_bench)

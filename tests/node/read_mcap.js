@@ -175,7 +175,7 @@ async function main() {
       ++checked;
     }
     out.evaluations_checked = checked;
-    if (checked === 0) failures.push(`${evaluations}: no committed rows to check`);
+    if (checked === 0 && !onlyRecorded) failures.push(`${evaluations}: no committed rows to check`);
   }
   out.failures = failures;
   delete out.results;

@@ -4,7 +4,7 @@
 # log-read` exits 0, warns that the file was not finished, and prints exactly as many
 # messages as Node's @mcap/core stream reader finds (each decoded by
 # @foxglove/omgidl-serialization); every recorded result has its evaluations.csv value; the
-# file cut short inside a chunk is still read up to the chunk before.
+# file cut in the middle (inside a chunk) is still read up to the chunk before.
 set -euo pipefail
 # shellcheck disable=SC2034,SC1091  # TEST_NAME/DOMAIN are read by common.sh
 TEST_NAME=mcap_kill9
@@ -51,15 +51,16 @@ read_both() {
   [ "$ours" = "$theirs" ] || fail "$label: imp log-read printed $ours messages, @mcap/core read $theirs"
   results=$(grep -c ' imp/episode/result {' "$TMP/$label.out" || true)
   say "  $label: $ours messages, $results results" >&2
-  echo "$results"
+  echo "$ours $results"
 }
 check "the killed recording is read by imp log-read and by @mcap/core alike"
-n_full=$(read_both "$rec" killed | tail -n1)
+read -r m_full n_full < <(read_both "$rec" killed | tail -n1)
 [ "$n_full" -ge 1 ] || fail "no result in the killed recording"
 
-check "the same file cut inside its last chunk loses that chunk only"
+check "the same file cut in the middle (inside a chunk) is read up to the chunk before"
 size=$(stat -c %s "$rec")
-head -c $((size - 7)) "$rec" >"$TMP/cut.mcap"
-n_cut=$(read_both "$TMP/cut.mcap" cut | tail -n1)
-[ "$n_cut" -le "$n_full" ] || fail "the cut file has more results ($n_cut) than the whole ($n_full)"
-say "PASS (killed: $n_full results readable; cut: $n_cut)"
+head -c $((size / 2)) "$rec" >"$TMP/cut.mcap"
+read -r m_cut n_cut < <(read_both "$TMP/cut.mcap" cut | tail -n1)
+[ "$m_cut" -ge 1 ] && [ "$m_cut" -lt "$m_full" ] || fail "the half file has $m_cut messages (whole: $m_full)"
+[ "$n_cut" -le "$n_full" ] || fail "the half file has more results ($n_cut) than the whole ($n_full)"
+say "PASS (killed: $m_full messages, $n_full results readable; cut in half: $m_cut messages)"

@@ -5,12 +5,13 @@
 # decodes each against the IDL schema in the file. Checks: counts per topic equal what the
 # logger says it recorded and the file's statistics; every committed row of the run's
 # evaluations.csv has its value in a recorded EpisodeResult; `imp log-read` prints the same
-# number of results, and its log lines and the readers' agree on the imp/log count.
+# number of results; `imp replay` of the file on another domain is recorded again with every
+# result (domain DOMAIN+2).
 set -euo pipefail
 # shellcheck disable=SC2034,SC1091  # TEST_NAME/DOMAIN are read by common.sh
 TEST_NAME=mcap_third_party_readers
 DOMAIN=${IMP_TEST_DOMAIN:-31}
-BUDGET=60
+BUDGET=${MCAP_TEST_BUDGET:-60}  # a longer run for the benchmark: MCAP_TEST_BUDGET=400 IMP_TEST_KEEP=1
 source "$(dirname "$0")/common.sh"
 LOGGER_BIN=$IMP_BIN/services/logger/imp-logger
 NODE_DIR=$REPO_ROOT/tests/node
@@ -63,4 +64,16 @@ check "imp log-read decodes the same file"
 want=$(node -e 'console.log(JSON.parse(require("fs").readFileSync(process.argv[1])).counts["imp/episode/result"])' "$TMP/node.json")
 got=$(grep -c ' imp/episode/result {' "$TMP/log-read.out" || true)
 [ "$got" = "$want" ] || fail "imp log-read printed $got results, the readers $want"
-say "PASS ($want results, $(wc -l <"$TMP/log-read.out") lines from imp log-read)"
+
+check "imp replay republishes every result: a second logger on another domain records them all"
+REPLAY_DOMAIN=$((DOMAIN + 2))
+start_bg logger2 60 "$LOGGER_BIN" --id logger2 --domain "$REPLAY_DOMAIN" --dir "$TMP/rec2" --log-level info
+timeout 60 "$CLI_BIN" replay "$rec" --domain "$REPLAY_DOMAIN" --speed 0 --discovery-wait 2 \
+  >"$TMP/replay.out" 2>"$TMP/replay.log" || fail "imp replay failed: $(tail -3 "$TMP/replay.log")"
+sleep 1
+kill -TERM "$(service_pid logger2)"
+rc=0; wait "${PID_OF[logger2]}" || rc=$?
+[ "$rc" = 0 ] || fail "the second imp-logger exited $rc"
+again=$("$CLI_BIN" log-read "$(ls "$TMP"/rec2/*.mcap | head -n1)" --topic imp/episode/result | grep -c ' imp/episode/result {' || true)
+[ "$again" = "$want" ] || fail "replayed $want results, the second logger recorded $again"
+say "PASS ($want results, $(wc -l <"$TMP/log-read.out") lines from imp log-read, $again results replayed)"
