@@ -29,13 +29,13 @@ std::string read_file(const fs::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), {});
 }
 
-struct Run {
+struct ImpRun {
   int code = -1;
   std::string out;  // stdout and stderr together
 };
 
 // Runs `imp args...`; killed after 60 s (a hang fails the test instead of blocking it).
-Run run_imp(const std::vector<std::string>& args, const fs::path& log) {
+ImpRun run_imp(const std::vector<std::string>& args, const fs::path& log) {
   const pid_t pid = fork();
   if (pid == 0) {
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -78,7 +78,7 @@ class InputLimits : public ::testing::Test {
     std::ofstream(p) << text;
     return p;
   }
-  Run imp(const std::vector<std::string>& args) { return run_imp(args, root_ / "imp.log"); }
+  ImpRun imp(const std::vector<std::string>& args) { return run_imp(args, root_ / "imp.log"); }
 
   // The tiny experiment of the test assets with `edit` applied, written as root_/name.
   fs::path experiment(const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
@@ -101,7 +101,7 @@ class InputLimits : public ::testing::Test {
 
 TEST_F(InputLimits, NumberOutOfDoubleRangeIsAnErrorNamingFileAndField) {
   const fs::path scene = write("huge.json", R"({"timing": {"control_period": 1e309}})");
-  const Run r = imp({"episode", "--scene", scene.string()});
+  const ImpRun r = imp({"episode", "--scene", scene.string()});
   EXPECT_EQ(r.code, 2) << r.out;  // was SIGABRT (uncaught out_of_range)
   EXPECT_TRUE(contains(r.out, scene.string() + ": $.timing.control_period: number overflow"))
       << r.out;
@@ -110,7 +110,7 @@ TEST_F(InputLimits, NumberOutOfDoubleRangeIsAnErrorNamingFileAndField) {
 TEST_F(InputLimits, DeepNestingIsAnError) {
   const std::string deep = "{\"scene\": " + std::string(200000, '[') + std::string(200000, ']') + "}";
   const fs::path file = write("deep.json", deep);
-  const Run r = imp({"learn", file.string(), "--out", root_.string()});
+  const ImpRun r = imp({"learn", file.string(), "--out", root_.string()});
   EXPECT_EQ(r.code, 2) << r.out.substr(0, 400);  // was SIGSEGV (stack overflow)
   EXPECT_TRUE(contains(r.out, "nested deeper than 64 levels")) << r.out.substr(0, 400);
 }
@@ -118,7 +118,7 @@ TEST_F(InputLimits, DeepNestingIsAnError) {
 TEST_F(InputLimits, FifoAndDeviceRefusedWithoutHanging) {
   const fs::path fifo = root_ / "scene.fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  Run r = imp({"episode", "--scene", fifo.string()});
+  ImpRun r = imp({"episode", "--scene", fifo.string()});
   EXPECT_EQ(r.code, 2) << r.out;  // was a hang (no writer ever comes)
   EXPECT_TRUE(contains(r.out, "not a regular file (a FIFO)")) << r.out;
   r = imp({"learn", "/dev/zero"});
@@ -130,7 +130,7 @@ TEST_F(InputLimits, FifoAndDeviceRefusedWithoutHanging) {
 
 TEST_F(InputLimits, EpisodeCostIsBounded) {
   // timing.steps 1e8 was inside the documented range and allocated until bad_alloc.
-  Run r = imp({"episode", "--scene", write("long.json", R"({"timing": {"steps": 100000000}})").string()});
+  ImpRun r = imp({"episode", "--scene", write("long.json", R"({"timing": {"steps": 100000000}})").string()});
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(contains(r.out, "$.timing.steps: expected an integer in [0, 1000000]")) << r.out;
   r = imp({"episode", "--scene",
@@ -143,7 +143,7 @@ TEST_F(InputLimits, EpisodeCostIsBounded) {
 
 TEST_F(InputLimits, GainsHaveAnUpperBound) {
   // kp 1e308 gave status ok, exit 0 and NaN energies.
-  Run r = imp({"episode", "--kp", "1e308,1e308,1e308"});
+  ImpRun r = imp({"episode", "--kp", "1e308,1e308,1e308"});
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(contains(r.out, "kp of joint 0 must be in [0, 1e9], got 1e+308")) << r.out;
   r = imp({"episode", "--impedance", write("imp.json", R"({"kp": [1, 2, 1e12]})").string()});
@@ -160,7 +160,7 @@ TEST_F(InputLimits, GainsHaveAnUpperBound) {
 }
 
 TEST_F(InputLimits, DuplicateKeysAndNulKeysRejected) {
-  Run r = imp({"episode", "--scene",
+  ImpRun r = imp({"episode", "--scene",
                write("dup.json", R"({"timing": {"steps": 10, "steps": 20}})").string()});
   EXPECT_EQ(r.code, 2) << r.out;  // was: the last one silently won
   EXPECT_TRUE(contains(r.out, "$.timing.steps: duplicate key 'steps'")) << r.out;
@@ -171,7 +171,7 @@ TEST_F(InputLimits, DuplicateKeysAndNulKeysRejected) {
 
 TEST_F(InputLimits, OverridesGoThroughTheFileRanges) {
   const fs::path e = experiment("ok.json", [](nlohmann::json&) {});
-  Run r = imp({"learn", e.string(), "--out", root_.string(), "--budget", "1000000000"});
+  ImpRun r = imp({"learn", e.string(), "--out", root_.string(), "--budget", "1000000000"});
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(contains(r.out, "--budget: expected an integer in [1, 100000000]")) << r.out;
   r = imp({"learn", e.string(), "--out", root_.string(), "--seed", "18446744073709551615"});
@@ -186,7 +186,7 @@ TEST_F(InputLimits, BadOptimizerParametersExit2AndLeaveNoRunDirectory) {
   const fs::path e = experiment("badopt.json", [](nlohmann::json& j) {
     j["optimizer"]["parameters"] = {{"initial_step", -5}};
   });
-  const Run r = imp({"learn", e.string(), "--out", out.string()});
+  const ImpRun r = imp({"learn", e.string(), "--out", out.string()});
   EXPECT_EQ(r.code, 2) << r.out;  // was 1, with a run directory left behind
   EXPECT_TRUE(contains(r.out, "badopt.json: $.optimizer: dhc: parameter 'initial_step'")) << r.out;
   EXPECT_EQ(entries(out), 0u);
@@ -202,7 +202,7 @@ TEST_F(InputLimits, RunWithNoValidEpisodeStopsEarlyAndSaysSo) {
     j["policy"]["outputs"][0]["range"] = {5e8, 1e9};
     j["budget"] = 1000;
   });
-  const Run r = imp({"learn", e.string(), "--out", out.string(), "--quiet"});
+  const ImpRun r = imp({"learn", e.string(), "--out", out.string(), "--quiet"});
   ASSERT_EQ(r.code, 3) << r.out;  // was: exit 0, "completed", best null, no warning
   EXPECT_TRUE(contains(r.out, "warning: completed with no valid evaluation")) << r.out;
   fs::path run;
@@ -223,7 +223,7 @@ class ResumeCheckpoint : public InputLimits {
     fs::create_directories(out);
     const fs::path e = experiment("short.json", [](nlohmann::json& j) { j["budget"] = 30; });
     // An interrupted-looking run: the checkpoint of a finished one, its summary removed.
-    const Run r = imp({"learn", e.string(), "--out", out.string(), "--quiet"});
+    const ImpRun r = imp({"learn", e.string(), "--out", out.string(), "--quiet"});
     ASSERT_EQ(r.code, 0) << r.out;
     for (const auto& d : fs::directory_iterator(out)) run_ = d.path();
     fs::remove(run_ / "summary.json");
@@ -231,13 +231,13 @@ class ResumeCheckpoint : public InputLimits {
     csv_size_ = fs::file_size(run_ / "evaluations.csv");
     n_ = std::to_string(checkpoint_.at("optimizer").at("dimension").get<std::size_t>());
   }
-  Run resume_with(const std::function<void(nlohmann::json&)>& edit) {
+  ImpRun resume_with(const std::function<void(nlohmann::json&)>& edit) {
     nlohmann::json cp = checkpoint_;
     edit(cp);
     std::ofstream(run_ / "checkpoint.json") << cp.dump();
     return imp({"learn", "--resume", run_.string(), "--quiet"});
   }
-  void expect_rejected(const Run& r, const std::string& field_message) {
+  void expect_rejected(const ImpRun& r, const std::string& field_message) {
     EXPECT_EQ(r.code, 2) << r.out;
     EXPECT_TRUE(contains(r.out, (run_ / "checkpoint.json").string() + ": " + field_message))
         << r.out;
@@ -276,14 +276,14 @@ TEST_F(ResumeCheckpoint, BestWithWrongWeightsAndHugeNumbersRejected) {
                   "$.best.weights: expected an array of " + n_ + " numbers");
   // Text that is not even parseable JSON in range.
   std::ofstream(run_ / "checkpoint.json") << R"({"optimizer": {}, "elapsed_s": 1e999})";
-  const Run r = imp({"learn", "--resume", run_.string(), "--quiet"});
+  const ImpRun r = imp({"learn", "--resume", run_.string(), "--quiet"});
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(contains(r.out, "checkpoint.json: $.elapsed_s: number overflow")) << r.out;
 }
 
 TEST_F(ResumeCheckpoint, PlotRefusesBestWithoutOrWithShortWeights) {
   std::ofstream(run_ / "best.json") << R"({"value": 1})";
-  Run r = imp({"plot", run_.string()});
+  ImpRun r = imp({"plot", run_.string()});
   EXPECT_EQ(r.code, 2) << r.out;  // was SIGABRT
   EXPECT_TRUE(contains(r.out, "best.json: $: expected key 'weights'")) << r.out;
   std::ofstream(run_ / "best.json") << R"({"weights": [0.5]})";
@@ -300,7 +300,7 @@ TEST_F(InputLimits, LogReadEscapesAndSurvivesHostileRecordings) {
       R"({"t": 1, "topic": "imp/log", "sample": {"time_ns": 1, "level": "info", "service": "x", "service_id": "x-1", "host": "h", "pid": 1, "message": "ok\n12:00:00.000 ERROR fake line \u001b[2J"}})"
       "\n" R"({"t": 2, "topic": "imp/x", "sample": {"a": )" + deep + "}}\n" +
           R"({"t": 3, "topic": "imp/x", "sample": {"a": 1e999}})" "\n");
-  const Run r = imp({"log-read", rec.string()});
+  const ImpRun r = imp({"log-read", rec.string()});
   EXPECT_EQ(r.code, 0) << r.out.substr(0, 600);  // was SIGSEGV on the deep line
   EXPECT_FALSE(contains(r.out, "\x1b")) << r.out;
   EXPECT_FALSE(contains(r.out, "\n12:00:00.000 ERROR fake")) << r.out;
