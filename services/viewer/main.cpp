@@ -157,6 +157,9 @@ int run(int argc, char** argv) {
   } catch (const config::ConfigError& e) {
     std::cerr << "imp-viewer: " << e.what() << "\n";
     return 2;
+  } catch (const std::invalid_argument& e) {  // a bad --address or --log-level
+    std::cerr << "imp-viewer: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "imp-viewer: " << e.what() << "\n";
     return 1;

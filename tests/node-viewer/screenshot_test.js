@@ -82,6 +82,19 @@ function near(png, x, y, rgb, radius, tol) {
     const hits = far.filter(([x, y]) => near(png, x, y, t.link_color, 1, 30));
     if (far.length < 4) fail(`only ${far.length} points off the arm inside the view`);
     if (hits.length) fail(`${hits.length} points where no link is drawn have the link colour`);
+    if (a['check-pause'] === '1') {
+      // Play/pause while states keep arriving (a replay): paused, the count of drawn states
+      // holds; after "play" it grows; after "pause" it holds again.
+      const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+      const drawn = () => page.evaluate(() => window.__impDrawn);
+      const p0 = await drawn(); await sleep(700); const p1 = await drawn();
+      if (p1 !== p0) fail(`paused, the page still drew ${p1 - p0} states`);
+      await page.click('#play'); await sleep(700); const p2 = await drawn();
+      if (!(p2 > p1)) fail('after "play" the page drew no new state (is the source still sending?)');
+      await page.click('#play'); await sleep(150); const p3 = await drawn(); await sleep(700); const p4 = await drawn();
+      if (p4 !== p3) fail(`paused again, the page still drew ${p4 - p3} states`);
+      console.log(`screenshot_test: pause held (${p0}), play drew ${p2 - p1} states, pause held again (${p3})`);
+    }
     if (errors.length) fail(`page errors: ${errors.join(' | ')}`);
     fs.writeFileSync(a.out, JSON.stringify({ sequence_number: t.sequence_number, q: t.q, points: t.points, on_link: visible.length, off_link: far.length }));
     console.log(`screenshot_test: state #${t.sequence_number} drawn: ${visible.length} link points link-coloured, ${far.length} off-link points not; ${a.png}`);

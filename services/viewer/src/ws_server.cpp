@@ -169,12 +169,12 @@ ViewerServer::ViewerServer(ServerOptions options) : impl_(std::make_unique<Impl>
   const std::string where = s.options.address + ":" + std::to_string(s.options.port);
   asio::error_code aec;
   const auto address = asio::ip::make_address(s.options.address, aec);
-  if (aec) throw std::runtime_error("imp-viewer: listen address '" + s.options.address + "': " + aec.message());
+  if (aec) throw std::invalid_argument("listen address '" + s.options.address + "': " + aec.message());
   websocketpp::lib::error_code ec;
   s.server.listen(asio::ip::tcp::endpoint(address, s.options.port), ec);
-  if (ec) throw std::runtime_error("imp-viewer: cannot listen on " + where + ": " + ec.message());
+  if (ec) throw std::runtime_error("cannot listen on " + where + ": " + ec.message());
   s.server.start_accept(ec);
-  if (ec) throw std::runtime_error("imp-viewer: cannot accept on " + where + ": " + ec.message());
+  if (ec) throw std::runtime_error("cannot accept on " + where + ": " + ec.message());
   s.port = s.server.get_local_endpoint(aec).port();
   s.thread = std::thread([&s] { s.server.run(); });
 }

@@ -209,7 +209,7 @@ document.getElementById('reset').onclick = homeCamera;
 
 // ---- the Foxglove WebSocket client ----
 const statusBox = document.getElementById('status');
-let last = null, received = 0, firstError = '';
+let last = null, received = 0, firstError = '', testDone = false;
 function showStatus(connection) {
   const s = last;
   statusBox.textContent = `${connection}\n` + (s ? `arm ${s.arm_id} #${s.sequence_number}  ${['unconfigured', 'inactive', 'active', 'fault', 'estop'][s.lifecycle] || s.lifecycle}` +
@@ -259,7 +259,8 @@ function onState(s) {
   drawArm(s);
   history.push({ t: s.time_ns / 1e9, q: s.q, energy: s.energy });
   while (history.length > 2 && history[history.length - 1].t - history[0].t > STRIP_SECONDS) history.shift();
-  if (testMode && received >= testFrames && sceneInfo) finishTest();
+  window.__impDrawn = received;  // states drawn so far (tests of play/pause read it)
+  if (testMode && !testDone && received >= testFrames && sceneInfo) finishTest();
 }
 
 // ---- test mode: what was drawn, where it is on the screen ----
@@ -272,6 +273,7 @@ function project(points) {
 }
 window.__impProject = project;
 function finishTest() {
+  testDone = true;
   setPaused(true);
   controls.update();
   renderer.render(world, camera);

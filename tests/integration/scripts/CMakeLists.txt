@@ -11,6 +11,7 @@ set(IMP_INTEGRATION_SCRIPTS
   paused_worker
   logger_first_request
   two_learners
+  forged_results
   no_leak_on_eth0
   mcap_third_party_readers
   mcap_kill9)
@@ -84,10 +85,10 @@ foreach(script IN ITEMS ps_lists_all stale_shm install_prefix)
 endforeach()
 
 # The viewer and ROS 2 joint states (docs/viewer.md, docs/ros2.md): imp-physics --role live,
-# imp-viewer, Node clients and headless Chromium; each on its own domain (61-63). They skip
+# imp-viewer, Node clients and headless Chromium, imp-logger + imp replay; own domains (61-65). They skip
 # (exit 77, saying why) without the Node packages (npm ci in tests/node-viewer) or chromium.
 if(TARGET imp-viewer)
-  foreach(script IN ITEMS viewer_foxglove_client viewer_page_screenshot ros2_joint_states)
+  foreach(script IN ITEMS viewer_foxglove_client viewer_page_screenshot viewer_replay ros2_joint_states)
     add_test(NAME integration.${script}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

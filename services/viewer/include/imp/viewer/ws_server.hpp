@@ -36,7 +36,8 @@ struct ServerStats {
 
 class ViewerServer {
  public:
-  /// Binds and starts serving. Throws std::runtime_error naming address:port when it cannot.
+  /// Binds and starts serving. Throws std::invalid_argument for an address that is not an IP
+  /// address, std::runtime_error naming address:port when it cannot listen there.
   explicit ViewerServer(ServerOptions options);
   ~ViewerServer();
   ViewerServer(const ViewerServer&) = delete;
