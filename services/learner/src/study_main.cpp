@@ -277,7 +277,8 @@ int run_online_study(const std::string& path, imp::learn::OnlineSettings s, doub
   }
   write_json(json_path,
              {{"experiment", path}, {"trajectory_seed", trajectory_seed}, {"duration_s", s.duration_s}, {"window_s", s.window_s},
-              {"settle_s", s.settle_s}, {"episode_s", episode_s}, {"seed", s.seed},
+              {"settle_s", s.settle_s}, {"episode_s", episode_s}, {"min_step", s.min_step},
+              {"initial_step", s.initial_step}, {"max_step", s.max_step}, {"perturbation", s.perturbation}, {"seed", s.seed},
               {"start_power", p_start}, {"online_power", p_online},
               {"online_last_quarter_power", tail_power(on)}, {"episodic_power", p_episodic},
               {"episodic_last_quarter_power", tail_power(ep)},
@@ -386,6 +387,9 @@ int main(int argc, char** argv) {
   online->add_option("--window", os.window_s, "online window, s")->capture_default_str()->check(CLI::Range(0.05, 1000.0));
   online->add_option("--settle", os.settle_s, "unscored start of a window, s")->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   online->add_option("--perturbation", os.perturbation, "SPSA perturbation, fraction of the box")->capture_default_str()->check(CLI::Range(1e-6, 0.49));
+  online->add_option("--min-step", os.min_step, "smallest SPSA step, fraction of the box")->capture_default_str()->check(CLI::Range(1e-6, 1.0));
+  online->add_option("--initial-step", os.initial_step, "first SPSA step")->capture_default_str()->check(CLI::Range(1e-6, 1.0));
+  online->add_option("--max-step", os.max_step, "largest SPSA step")->capture_default_str()->check(CLI::Range(1e-6, 1.0));
   online->add_option("--episode", episode_s, "episodic learner's episode, s")->capture_default_str()->check(CLI::Range(0.05, 1000.0));
   online->add_option("--seed", os.seed, "perturbation seed")->capture_default_str();
   online->add_option("--start", start, "start weights, comma-separated (default: the box centre)");
