@@ -3,8 +3,10 @@
 # the OpenMANIPULATOR-X scene without partner, 0.75 s episodes, budget 8) learns once with
 # imp-physics as the worker and once with imp-arm-bridge --worker driving imp-arm-emulator's
 # servos on a pty, with the same learner command line. Both must complete; every candidate
-# both runs evaluated must agree within TOLERANCE (relative, on the objective: the mean joint
-# tracking RMSE), and so must the best values. Why they differ at all: the hardware episode
+# both runs evaluated (the objective: the mean joint tracking RMSE) and the best values must
+# agree within REL x the simulator's value + ABS, ABS = 0.44 mrad = one position tick
+# (2 pi / 4096) / sqrt(12), the RMS of the position quantisation, which dominates once the
+# tracking error itself is near a tick. Why they differ at all: the hardware episode
 # runs in real time through the bridge (the servo's own PD on positions quantised to 1/4096
 # turn and currents to 2.69 mA, a target held per 10 ms cycle instead of the simulator's
 # first-order hold, gains through the bridge's rate limit) -- docs/arm-bridge.md, "Learning on
@@ -16,7 +18,8 @@ DOMAIN=${IMP_TEST_DOMAIN:-71}
 REPO=$(cd "$(dirname "$0")/../../.." && pwd)
 export IMP_EXPERIMENT=$REPO/deploy/experiments/real-arm-short.json
 BUDGET=8
-TOLERANCE=${IMP_SWAP_TOLERANCE:-0.25}
+REL=${IMP_SWAP_REL:-0.15}
+ABS=0.000443
 LEARNER_LIMIT=75
 SERVICE_LIMIT=85
 source "$(dirname "$0")/common.sh"
@@ -27,7 +30,12 @@ for b in "$BRIDGE_BIN" "$EMU_BIN"; do
   [ -x "$b" ] || fail "missing binary $b (build targets imp-arm-bridge imp-arm-emulator)"
 done
 ARM_SCENE=$REPO/deploy/scenes/openmanipulator-x.json
-ARM_CONFIG=$REPO/services/arm_bridge/bridge/config/openmanipulator-x.json
+# The shipped configuration, with the link-loss and Bus Watchdog margins the other tests on this
+# shared, loaded machine use (a stalled test process must not read as a lost link).
+ARM_CONFIG=$TMP/openmanipulator-x.json
+sed -e 's/"lost_link_reads": 5/"lost_link_reads": 20/' -e 's/"bus_watchdog_s": 0.1,/"bus_watchdog_s": 0.5,/' \
+  "$REPO/services/arm_bridge/bridge/config/openmanipulator-x.json" >"$ARM_CONFIG"
+grep -q '"lost_link_reads": 20' "$ARM_CONFIG" || fail "could not adapt the bridge configuration"
 # The learner's options, identical in both runs: one candidate ahead at most (a real arm runs
 # one episode at a time; speculation would cost real seconds).
 LEARNER_ARGS=(--queue-ahead 0)
@@ -92,15 +100,17 @@ join "$TMP/sim.values" "$TMP/hw.values" >"$TMP/both.values"
 COMMON=$(wc -l <"$TMP/both.values")
 check "candidates evaluated in both runs: $COMMON (at least the first)"
 [ "$COMMON" -ge 1 ] || fail "no candidate was evaluated in both runs"
-read -r WORST MEAN < <(awk '{ d = ($3 - $2) / $2; if (d < 0) d = -d; s += d; if (d > m) m = d } END { printf "%.4f %.4f\n", m, s / NR }' "$TMP/both.values")
-say "  per candidate |hardware - sim| / sim: worst $WORST, mean $MEAN over $COMMON candidates"
-awk '{ printf "    sim %.6g  hardware %.6g  (%+.1f%%)\n", $2, $3, 100 * ($3 - $2) / $2 }' "$TMP/both.values"
-awk -v w="$WORST" -v t="$TOLERANCE" 'BEGIN { exit !(w <= t) }' ||
-  fail "a candidate's value differs by $WORST (relative) between simulator and hardware, tolerance $TOLERANCE"
+# used: |hardware - sim| as a fraction of the tolerance REL x sim + ABS (<= 1 passes)
+read -r WORST MEAN < <(awk -v r="$REL" -v a="$ABS" '{ d = $3 - $2; if (d < 0) d = -d; u = d / (r * $2 + a); s += u; if (u > m) m = u }
+  END { printf "%.3f %.3f\n", m, s / NR }' "$TMP/both.values")
+say "  per candidate: |hardware - sim| / ($REL sim + $ABS): worst $WORST, mean $MEAN over $COMMON candidates"
+awk '{ printf "    sim %.6g  hardware %.6g  (%+.1f%%, %+.3f mrad)\n", $2, $3, 100 * ($3 - $2) / $2, 1000 * ($3 - $2) }' "$TMP/both.values"
+awk -v w="$WORST" 'BEGIN { exit !(w <= 1) }' ||
+  fail "a candidate's value differs between simulator and hardware by more than $REL x sim + $ABS ($WORST of it)"
 best() { sed -n 's/^ *"value": \([-0-9.e+]*\),\{0,1\}$/\1/p' "$1/best.json" | head -n1; }
 B_SIM=$(best "$SIM")
 B_HW=$(best "$HW")
-REL=$(awk -v a="$B_SIM" -v b="$B_HW" 'BEGIN { d = (b - a) / a; if (d < 0) d = -d; printf "%.4f", d }')
-check "best values agree within $TOLERANCE: simulator $B_SIM, hardware $B_HW (relative $REL)"
-awk -v w="$REL" -v t="$TOLERANCE" 'BEGIN { exit !(w <= t) }' || fail "best values differ by $REL"
+USED=$(awk -v a="$B_SIM" -v b="$B_HW" -v r="$REL" -v t="$ABS" 'BEGIN { d = b - a; if (d < 0) d = -d; printf "%.3f", d / (r * a + t) }')
+check "best values agree within $REL x sim + $ABS: simulator $B_SIM, hardware $B_HW ($USED of the tolerance)"
+awk -v w="$USED" 'BEGIN { exit !(w <= 1) }' || fail "best values differ by $USED of the tolerance"
 say "PASS (simulated run ${T_SIM} s, hardware run ${T_HW} s incl. start-up; $EPISODES hardware episodes)"

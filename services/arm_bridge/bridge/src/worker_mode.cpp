@@ -18,6 +18,7 @@ int run_worker(dds::ServiceRuntime& rt, ArmBridge& bridge, const physics::Scene&
   physics::WorkQueue queue;
   physics::WorkerNode node(rt, catalog, queue);
   std::atomic<bool> running{false};
+  std::atomic<bool> faulted{false};  // a fault is final: the worker withdraws and exits 1
   // The lifecycle as the last cycle left it, for the status word (the bridge is the control
   // thread's alone).
   std::atomic<std::uint8_t> lifecycle{static_cast<std::uint8_t>(bridge.lifecycle())};
@@ -41,6 +42,12 @@ int run_worker(dds::ServiceRuntime& rt, ArmBridge& bridge, const physics::Scene&
         [&](const physics::Scene& scene) { return episodes.check(scene); });
     physics::WorkItem item;
     while (!stop->load()) {
+      if (bridge.lifecycle() == Lifecycle::fault) {
+        rt.log().error("arm {} in fault ({}): this worker stops; restart it once the arm is "
+                       "checked", bridge.config().arm_id, bridge.status().last_error);
+        faulted = true;
+        break;
+      }
       if (!queue.pop(item, std::chrono::milliseconds(0))) {
         episodes.idle_cycle();
         continue;
@@ -60,7 +67,7 @@ int run_worker(dds::ServiceRuntime& rt, ArmBridge& bridge, const physics::Scene&
     live.finish(true);  // torque off now, the last status
   });
 
-  while (!rt.stopping()) {
+  while (!rt.stopping() && !faulted.load()) {
     node.poll(std::chrono::milliseconds(20));
     const auto in_flight = static_cast<std::uint32_t>(queue.size() + (running.load() ? 1 : 0));
     const auto l = static_cast<Lifecycle>(lifecycle.load());
@@ -75,8 +82,14 @@ int run_worker(dds::ServiceRuntime& rt, ArmBridge& bridge, const physics::Scene&
   rt.log().info("stopping: {} queued candidate(s) handed back", queue.size());
   queue.wake_all();
   control.join();
+  if (faulted.load()) {  // answer what is still queued: learners send it elsewhere
+    physics::WorkItem left;
+    while (queue.pop(left, std::chrono::milliseconds(0))) {
+      node.send(physics::refusal(left, physics::WorkStatus::not_ready, "the arm is in fault"));
+    }
+  }
   node.wait_results_acknowledged(std::chrono::milliseconds(500));
-  return 0;
+  return faulted.load() ? 1 : 0;
 }
 
 }  // namespace imp::arm_bridge

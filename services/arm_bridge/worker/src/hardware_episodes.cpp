@@ -192,8 +192,23 @@ physics::EpisodeOutcome HardwareEpisodes::run(const physics::EpisodeJob& job) {
       kd[j] = imp.joints[j].kd;
     }
   };
-  const std::vector<double> ref(traj.q_target.begin(), traj.q_target.begin() + static_cast<long>((steps + 1) * n));
-  const std::vector<double> qd_ref(traj.qd_target.begin(), traj.qd_target.begin() + static_cast<long>((steps + 1) * n));
+  // The goal a cycle writes is held for the whole cycle, where the simulator's target moves on
+  // inside the step (a first-order hold): the goal leads by half a period, the hold's mean.
+  // servo_pd: the servo's PD acts on the position error and the measured velocity only, so
+  // the impedance's kd qd* term is folded into the goal position, kp (q* + qd* kd/kp - q) - kd qd
+  // = kp (q* - q) + kd (qd* - qd), the simulator's law. The gains are step 0's for the lead
+  // of a state-dependent policy (its later gains are not known before the step).
+  const bool fold_kd = cfg.mode == DriveMode::servo_pd;
+  std::vector<double> ref((steps + 1) * n), qd_ref((steps + 1) * n);
+  for (std::size_t k = 0; k <= steps; ++k) {
+    for (std::size_t j = 0; j < n; ++j) {
+      const double qd = traj.target_velocity(k, j);
+      const double kp = first.joints[j].kp, kd = first.joints[j].kd;
+      const double lead = 0.5 * dt + (fold_kd && kp > 0 ? kd / kp : 0.0);
+      ref[k * n + j] = traj.target(k, j) + qd * lead;
+      qd_ref[k * n + j] = qd;
+    }
+  }
   const TrajectoryRecord rec = drive(ref, qd_ref, steps + 1, candidate, gains_at);
   timing_.episode_s = loop_.now_s() - t2;
   if (!rec.ok) return retry("episode: " + rec.error);
