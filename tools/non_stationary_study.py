@@ -22,6 +22,10 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXP = os.path.join(ROOT, "deploy", "experiments")
 
+# The online study's start: weights 0.696 below the centre, kp 5.5 and kd 0.55 (far below the
+# 1-2 Hz matches kp 3.2-42.8, kd 2), the start of tests/unit/science's online test.
+START = "-0.696,-0.696"
+
 NETWORKS = [
     ("network", False, "phase, frequency, joint error and velocity; DHC from a random start"),
     ("network", True, "phase, frequency, joint error and velocity; DHC from the grid's constant"),
@@ -60,7 +64,7 @@ def online(study, out, seed):
     path = os.path.join(out, f"online-steps-slow-{seed}.json")
     run([study, "online", os.path.join(EXP, "online-steps-slow.json"), "--duration", "240",
          "--window", "1", "--settle", "0.25", "--episode", "12", "--grid", "15",
-         "--trajectory-seed", str(seed), "--seed", str(seed), "--json", path], path)
+         "--trajectory-seed", str(seed), "--seed", str(seed), f"--start={START}", "--json", path], path)
     with open(path) as f:
         return json.load(f)
 
