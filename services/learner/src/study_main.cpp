@@ -9,6 +9,7 @@
 // Both print a table and, with --json FILE, write every number (docs/non-stationary.md).
 
 #include "imp/common/version.hpp"
+#include "imp/common/random.hpp"
 #include "imp/learner/blockwise.hpp"
 #include "imp/learner/online_learning.hpp"
 #include "imp/learner/seed_set.hpp"
@@ -327,8 +328,11 @@ int run_blockwise_study(const std::string& path, const std::string& blocks_text,
     s.budget = budget;
     s.seed = seed;
     s.target.reset();
+    // Both methods start at the same point, drawn from the seed (from one fixed start DHC's
+    // first climb is the same for every seed).
+    imp::Xoshiro256 rng(seed);
     s.start.assign(s.lower.size(), 0.0);
-    for (std::size_t i = 0; i < s.start.size(); ++i) s.start[i] = 0.5 * (s.lower[i] + s.upper[i]);
+    for (std::size_t i = 0; i < s.start.size(); ++i) s.start[i] = rng.uniform(s.lower[i], s.upper[i]);
     Run r{seed, imp::learn::learn_all_at_once(spec.algorithm, s, f),
           imp::learn::learn_blockwise(spec.algorithm, s, b, f)};
     for (double v : {r.all.best_value, r.blocks.best_value}) {
