@@ -32,6 +32,7 @@ add_library(imp_dds
   src/dds/endpoints.cpp
   src/dds/log_sink.cpp
   src/dds/service_runtime.cpp
+  src/dds/security.cpp
   src/dds/domain.cpp
 )
 add_library(imp::dds ALIAS imp_dds)

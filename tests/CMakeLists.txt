@@ -113,7 +113,7 @@ if(IMP_FUZZ_TESTS)
 endif()
 
 # Suites owned by their own folders (each has a CMakeLists.txt of its own).
-foreach(suite unit/arm_bridge/dynamixel unit/arm_bridge/bridge unit/science)
+foreach(suite unit/arm_bridge/dynamixel unit/arm_bridge/bridge unit/science security)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

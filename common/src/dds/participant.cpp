@@ -6,6 +6,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "imp/common/json_config.hpp"
+#include "imp/dds/security.hpp"
 
 #include <arpa/inet.h>
 #include <ifaddrs.h>
@@ -422,8 +423,26 @@ Node::Node(const DdsConfig& config) {
     announcements.count = 10;
     announcements.period = eprosima::fastrtps::Duration_t(0, 100000000);
   }
-  participant_ = factory->create_participant(config.domain, qos, config.listener,
+  const SecurityFiles security = resolve_security(config.security, config.identity, config.name);
+  if (!security.dir.empty()) {
+    apply_security(qos, security);
+    identity_ = security.identity;
+    network_ += ", DDS-Security as " + identity_;
+  }
+  // Our own listener first: it records who each remote participant is (the learner ties
+  // results to it) and forwards every discovery callback to the caller's listener.
+  directory_ = std::make_unique<ParticipantDirectory>(config.listener);
+  participant_ = factory->create_participant(config.domain, qos, directory_.get(),
                                              StatusMask::none());
+  if (!participant_ && !security.dir.empty()) {
+    // The security plugins refused this identity's files (bad signature, expired or foreign
+    // certificate, permissions for another subject): a configuration error.
+    throw config::ConfigError("cannot create the DDS participant '" + config.name +
+                              "' with DDS-Security identity '" + identity_ + "' of " +
+                              security.dir + ": Fast DDS refused its certificate, key, "
+                              "governance or permissions (signed by another CA? expired? "
+                              "permissions of another subject?)");
+  }
   if (!participant_) {
     throw std::runtime_error("cannot create the DDS participant '" + config.name + "' on domain " +
                              std::to_string(config.domain) + " (" + network_ + ")");
@@ -445,6 +464,14 @@ Node::Node(const DdsConfig& config) {
 Node::~Node() {
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+bool Node::participant_present(const std::string& prefix) const {
+  return directory_->present(prefix);
+}
+
+std::string Node::participant_identity(const std::string& prefix) const {
+  return directory_->identity_of(prefix);
 }
 
 Topic* Node::topic(const std::string& name, TypeSupport type) {

@@ -2,6 +2,7 @@
 
 #include "imp/common/hash.hpp"
 #include "imp/dds/endpoints.hpp"
+#include "imp/dds/security.hpp"
 #include "imp/dds/topics.hpp"
 #include "imp/generator/trajectory_message.hpp"
 #include "imp/physics/summary_message.hpp"
@@ -39,7 +40,7 @@ DdsEvaluator::DdsEvaluator(imp::dds::ServiceRuntime& runtime, const ExperimentSe
                            DdsEvaluatorOptions options)
     : rt_(runtime), setup_(setup), options_(options),
       io_(std::make_unique<Endpoints>(runtime.node())),
-      dispatcher_(options.dispatch, Clock::now()) {
+      dispatcher_(options.dispatch, Clock::now()), senders_(runtime.node().secured()) {
   const ExperimentSpec& spec = setup.spec();
   scene_json_ = spec.scene.dump();
   scene_hash_ = content_hash(scene_json_);
@@ -53,6 +54,7 @@ DdsEvaluator::DdsEvaluator(imp::dds::ServiceRuntime& runtime, const ExperimentSe
                                                 std::chrono::system_clock::now().time_since_epoch())
                                                 .count());
   request_writer_ = io_->request.guid_hex();
+  own_prefix_ = imp::dds::prefix_hex(runtime.node().participant()->guid().guidPrefix);
 }
 
 DdsEvaluator::~DdsEvaluator() = default;
@@ -129,7 +131,24 @@ void DdsEvaluator::send_batches() {
 
 void DdsEvaluator::pump(std::chrono::milliseconds wait) {
   const auto now = Clock::now();
-  for (const auto& s : io_->status.take()) {
+  for (const auto& from : io_->status.wait_take_from(std::chrono::milliseconds(0))) {
+    const msg::ServiceStatus& s = from.sample;
+    // Only the participant that may speak for this id (worker_senders.hpp).
+    const std::string prefix = from.writer.substr(0, 24);
+    if (prefix == own_prefix_) continue;  // our own status
+    imp::dds::Node& node = rt_.node();
+    const auto verdict = senders_.on_status(
+        s.service_id(), prefix, node.participant_identity(prefix),
+        [&node](const std::string& p) { return node.participant_present(p); });
+    if (verdict != WorkerSenders::Status::accepted) {
+      if (senders_.refused_statuses() <= 10) {
+        rt_.log().warn("status for '{}' refused: {}", s.service_id(),
+                       verdict == WorkerSenders::Status::wrong_identity
+                           ? "its sender's certificate is '" + node.participant_identity(prefix) + "'"
+                           : std::string("another participant holds that id"));
+      }
+      continue;
+    }
     WorkerAnnouncement a;
     a.id = s.service_id();
     a.kind = s.kind();
@@ -142,8 +161,16 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
   for (const auto& line : dispatcher_.check(now)) rt_.log().warn("{}", line);
   send_batches();
 
-  for (const auto& r : io_->result.wait_take(wait)) {
+  for (const auto& from : io_->result.wait_take_from(wait)) {
+    const msg::EpisodeResult& r = from.sample;
     if (r.learner_id() != rt_.id() || r.incarnation() != incarnation_) continue;
+    if (!senders_.result_from(r.worker_id(), from.writer.substr(0, 24))) {
+      if (senders_.refused_results() <= 10) {
+        rt_.log().warn("result for candidate {} naming worker '{}' refused: not sent by that "
+                       "worker's participant", r.candidate(), r.worker_id());
+      }
+      continue;
+    }
     const std::uint64_t id = r.candidate();
     const bool not_ready = r.status() == 4;
     EvaluationResult e;

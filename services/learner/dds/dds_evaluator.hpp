@@ -9,6 +9,7 @@
 #include "imp/learner/dispatcher.hpp"
 #include "imp/learner/evaluator.hpp"
 #include "imp/learner/experiment.hpp"
+#include "worker_senders.hpp"
 
 #include <imp/msg/impPubSubTypes.h>
 
@@ -41,6 +42,8 @@ class DdsEvaluator final : public Evaluator {
 
   std::size_t live_workers() const { return dispatcher_.live_workers(); }
   const DispatcherCounters& counters() const { return dispatcher_.counters(); }
+  /// Statuses and results refused because their sender is not the worker they name.
+  const WorkerSenders& senders() const { return senders_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -56,7 +59,9 @@ class DdsEvaluator final : public Evaluator {
   struct Endpoints;
   std::unique_ptr<Endpoints> io_;
   std::string request_writer_;  ///< our request writer's GUID, for the handshake
+  std::string own_prefix_;      ///< our participant's GUID prefix (24 hex digits)
   Dispatcher dispatcher_;
+  WorkerSenders senders_;
   std::deque<EvaluationResult> ready_;
 };
 

@@ -142,7 +142,9 @@ int main(int argc, char** argv) {
     summary["handed_over"] = c.handed_over;
     summary["results_dropped"] = {{"duplicate", c.dropped_duplicate},
                                   {"unknown", c.dropped_unknown},
-                                  {"unaddressed", c.dropped_unaddressed}};
+                                  {"unaddressed", c.dropped_unaddressed},
+                                  {"wrong_sender", evaluator.senders().refused_results()}};
+    summary["statuses_refused"] = evaluator.senders().refused_statuses();
     std::cout << summary.dump(2) << "\n";
     return 0;
   } catch (const config::ConfigError& e) {

@@ -103,6 +103,14 @@ class Writer {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };
 
+/// A sample with the GUID (32 hex digits) of the writer that sent it; its first 24 digits are
+/// the sending participant's GUID prefix (Node::participant_identity).
+template <class Data>
+struct FromWriter {
+  Data sample;
+  std::string writer;
+};
+
 template <class PubSub, class Data>
 class Reader {
  public:
@@ -127,6 +135,7 @@ class Reader {
     std::vector<Data> out(std::make_move_iterator(queue_.begin()),
                           std::make_move_iterator(queue_.end()));
     queue_.clear();
+    writers_.clear();
     return out;
   }
   /// Waits up to `timeout` for at least one sample, then takes all.
@@ -136,6 +145,21 @@ class Reader {
     std::vector<Data> out(std::make_move_iterator(queue_.begin()),
                           std::make_move_iterator(queue_.end()));
     queue_.clear();
+    writers_.clear();
+    return out;
+  }
+  /// As wait_take, with the writer of each sample (who sent it, for the learner's check that
+  /// a result comes from the worker it names).
+  std::vector<FromWriter<Data>> wait_take_from(std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); });
+    std::vector<FromWriter<Data>> out;
+    out.reserve(queue_.size());
+    for (std::size_t i = 0; i < queue_.size(); ++i) {
+      out.push_back({std::move(queue_[i]), handle_hex(writers_[i])});
+    }
+    queue_.clear();
+    writers_.clear();
     return out;
   }
   /// Writers currently matched.
@@ -163,6 +187,7 @@ class Reader {
           {
             std::lock_guard<std::mutex> lock(owner_->mutex_);
             owner_->queue_.push_back(sample);
+            owner_->writers_.push_back(info.publication_handle);
           }
           owner_->cv_.notify_one();
         }
@@ -194,6 +219,7 @@ class Reader {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<Data> queue_;
+  std::deque<eprosima::fastrtps::rtps::InstanceHandle_t> writers_;  ///< queue_[i]'s writer
   std::set<std::string> matched_writers_;
 };
 

@@ -25,6 +25,7 @@
 // ("imp.domain.<N>"): one server can serve several domains, and endpoints of different
 // domains never match (Fast DDS 2.9's server does not keep domains apart by itself).
 // Profiles ship in deploy/profiles/.
+// DDS-Security: IMP_DDS_SECURITY=DIR, a keystore (imp/dds/security.hpp, docs/security.md).
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -34,6 +35,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <utility>
@@ -58,7 +60,11 @@ struct DdsConfig {
   std::string discovery_server;  ///< empty: $IMP_DISCOVERY_SERVER
   /// Sees every endpoint under a discovery server (SUPER_CLIENT), as imp ps must.
   bool observer = false;
+  std::string security;  ///< keystore directory; empty: $IMP_DDS_SECURITY (empty: no security)
+  std::string identity;  ///< its identity; empty: $IMP_DDS_IDENTITY, else from `name`
 };
+
+class ParticipantDirectory;
 
 /// An IPv4 interface of this host.
 struct HostInterface {
@@ -117,12 +123,22 @@ class Node {
   const std::string& partition() const { return partition_; }
   /// One line on the network in use, for the services' start-up log.
   const std::string& network() const { return network_; }
+  /// True when DDS-Security is on; identity() is then the certificate's CN.
+  bool secured() const { return !identity_.empty(); }
+  const std::string& identity() const { return identity_; }
+  /// True while the remote participant of this GUID prefix (24 hex digits) is discovered
+  /// (under security: authenticated).
+  bool participant_present(const std::string& prefix) const;
+  /// The authenticated CN of that participant's certificate ("" unknown or unsecured).
+  std::string participant_identity(const std::string& prefix) const;
 
  private:
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::unique_ptr<ParticipantDirectory> directory_;  ///< the participant's listener
+  std::string identity_;
   std::mutex mutex_;
   bool loopback_only_ = true;
   std::string partition_;
