@@ -135,8 +135,9 @@ TEST(Domain, RealServiceOnTheVariablesDomainIsFoundByImpPs) {
   const pid_t generator = imp::test::start_child(
       IMP_GENERATOR_PATH, {"--id", "domain-test-generator"}, (dir / "generator.log").string(),
       {{"IMP_DOMAIN", std::to_string(kDomainA)}, {"ROS_DOMAIN_ID", std::to_string(kDomainB)}});
-  const auto ps = [&](const EnvChanges& env, const std::vector<std::string>& extra) {
-    std::vector<std::string> args{"ps", "--wait", "4", "--quiet-period", "0.5"};
+  const auto ps = [&](const EnvChanges& env, const std::vector<std::string>& extra,
+                      const std::string& wait = "4") {
+    std::vector<std::string> args{"ps", "--wait", wait, "--quiet-period", "0.5"};
     args.insert(args.end(), extra.begin(), extra.end());
     return run_child(IMP_CLI_PATH, args, (dir / "ps.log").string(), env);
   };
@@ -151,7 +152,7 @@ TEST(Domain, RealServiceOnTheVariablesDomainIsFoundByImpPs) {
 
   // --domain wins over IMP_DOMAIN: the other domain has no services.
   EXPECT_EQ(ps({{"IMP_DOMAIN", std::to_string(kDomainA)}, {"ROS_DOMAIN_ID", std::nullopt}},
-               {"--domain", std::to_string(kDomainB), "--wait", "1"}),
+               {"--domain", std::to_string(kDomainB)}, "1"),
             1);
   const std::string none = read_text((dir / "ps.log").string());
   EXPECT_NE(none.find("no services on domain " + std::to_string(kDomainB)), std::string::npos)
@@ -267,6 +268,8 @@ TEST(Units, EpisodeCsvHeaderNamesEveryColumnsUnit) {
   ASSERT_EQ(run_child(IMP_CLI_PATH,
                       {"episode", "--scene", std::string(IMP_SOURCE_DIR) +
                                                  "/deploy/scenes/paper-config1.json",
+                       "--trajectory", std::string(IMP_SOURCE_DIR) +
+                                           "/deploy/trajectories/paper-config1.json",
                        "--csv", csv},
                       (dir / "episode.log").string()),
             0)
