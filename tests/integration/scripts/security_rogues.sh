@@ -14,7 +14,8 @@
 #   (d) a worker certificate tries to answer the trajectory request: the writer is refused.
 # The learner must complete with the embedded run's best weights and value, and its summary
 # must count the refused results (so the forgeries did reach it). Also: a keystore that is
-# missing, or an identity it does not have, is a configuration error (exit 2) naming it.
+# missing, an identity it does not have, or an identity holding another subject's
+# permissions is a configuration error (exit 2) naming it.
 set -euo pipefail
 # shellcheck disable=SC2034,SC1091  # TEST_NAME/DOMAIN are read by common.sh
 TEST_NAME=security_rogues
@@ -42,6 +43,12 @@ rc=0; IMP_DDS_SECURITY=$TMP/nowhere "$PHYS_BIN" --id w1 --domain "$DOMAIN" 2>"$T
 rc=0; IMP_DDS_SECURITY=$KS "$PHYS_BIN" --id nobody --domain "$DOMAIN" 2>"$TMP/err2.log" || rc=$?
 [ "$rc" = 2 ] && grep -q "no identity for 'nobody'" "$TMP/err2.log" || fail "unknown identity: exit $rc, $(cat "$TMP/err2.log")"
 say "  $(head -c 200 "$TMP/err2.log")"
+check "an identity whose permissions are another subject's is refused by Fast DDS: exit 2, naming it"
+mkdir -p "$KS/identities/swapped"
+cp "$KS/identities/spy-logger/cert.pem" "$KS/identities/spy-logger/key.pem" "$KS/identities/swapped/"
+cp "$KS/identities/w1/permissions.p7s" "$KS/identities/swapped/"
+rc=0; IMP_DDS_SECURITY=$KS "$PHYS_BIN" --id swapped --domain "$DOMAIN" >"$TMP/err3.out" 2>"$TMP/err3.log" || rc=$?
+[ "$rc" = 2 ] && grep -q "identity 'swapped'" "$TMP/err3.log" || fail "swapped permissions: exit $rc, $(tail -n2 "$TMP/err3.log")"
 
 say "embedded reference: imp learn --budget $BUDGET"
 EMB=$(run_embedded "$TMP/embedded" --budget "$BUDGET")
