@@ -27,7 +27,8 @@ done
 # Build and runtime dependencies (DESIGN.md). libmujoco-dev is for the benchmark only;
 # liburdfdom-dev reads URDF arms (imp scene-from-urdf), graphviz renders docs/images/*.dot;
 # clang and libclang-rt-14-dev (libFuzzer, -fsanitize=fuzzer) build tests/fuzz.
-# libzstd-dev compresses the logger's MCAP chunks.
+# libzstd-dev compresses the logger's MCAP chunks. openssl makes DDS-Security keystores
+# (deploy/security/make-keystore.sh).
 packages=(
   build-essential cmake pkg-config
   libbullet-dev libeigen3-dev libspdlog-dev nlohmann-json3-dev libcli11-dev
@@ -39,6 +40,7 @@ packages=(
   liburdfdom-dev graphviz
   clang libclang-rt-14-dev
   libzstd-dev
+  openssl
 )
 
 missing=()
