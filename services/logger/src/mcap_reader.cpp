@@ -92,9 +92,11 @@ bool McapReader::read_record() {
   const std::uint64_t at = offset_;
   if (size_ - offset_ < 9) {
     if (size_ != offset_)
-      warn(at, "file ends inside a record header: the writer stopped before finishing the file");
+      warn(at, "file ends inside a record header (still being written, or its writer was "
+               "stopped before finishing it): read up to here");
     else
-      warn(at, "file ends without Data End and footer: the writer stopped before finishing it");
+      warn(at, "file ends without Data End and footer (still being written, or its writer was "
+               "stopped before finishing it): read up to here");
     return false;
   }
   unsigned char head[9];
@@ -111,7 +113,8 @@ bool McapReader::read_record() {
   if (length > size_ - offset_ - 9) {
     warn(at, "record " + hex(op) + " of " + std::to_string(length) + " bytes but only " +
                  std::to_string(size_ - offset_ - 9) +
-                 " left: cut short (the writer was stopped), reading stops here");
+                 " left: cut short (still being written, or its writer was stopped), read up to "
+                 "here");
     return false;
   }
   std::string content(length, '\0');
