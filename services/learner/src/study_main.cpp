@@ -87,6 +87,7 @@ std::vector<std::vector<double>> grid_points(const imp::learn::OptimizerSettings
 
 nlohmann::json impedance_json(const imp::learn::ExperimentSetup& setup,
                               const std::vector<double>& w) {
+  if (w.empty()) return nullptr;  // no finite value was found
   const imp::physics::Impedance imp = setup.policy().impedance(w, setup.base_impedance());
   nlohmann::json j = nlohmann::json::array();
   for (const auto& joint : imp.joints) j.push_back({{"kp", joint.kp}, {"kd", joint.kd}});
