@@ -13,7 +13,8 @@ set(IMP_INTEGRATION_SCRIPTS
   two_learners
   no_leak_on_eth0
   mcap_third_party_readers
-  mcap_kill9)
+  mcap_kill9
+  mcap_live_topics)
 
 foreach(script IN LISTS IMP_INTEGRATION_SCRIPTS)
   add_test(NAME integration.${script}
