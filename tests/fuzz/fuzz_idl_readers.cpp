@@ -25,7 +25,7 @@ template <class PubSub>
 void read_as(const std::uint8_t* data, std::size_t size) {
   imp::dds::GuardedPubSub<PubSub> type;
   SerializedPayload_t payload(static_cast<std::uint32_t>(size));
-  std::memcpy(payload.data, data, size);
+  if (size > 0) std::memcpy(payload.data, data, size);  // an empty payload has no buffer
   payload.length = static_cast<std::uint32_t>(size);
   void* sample = type.createData();
   if (type.deserialize(&payload, sample)) {

@@ -147,8 +147,12 @@ bool RecordingReader::next(Record& out) {
     try {
       j = config::parse_json_text(line, current_ + ":" + std::to_string(line_));
     } catch (const config::ConfigError& e) {
-      warnings_.push_back(complete ? std::string(e.what()) + ", skipped"
-                                   : where + "truncated last line (no newline), skipped");
+      // e.what() starts with the origin given above, which `where` already says.
+      const std::string origin = current_ + ":" + std::to_string(line_) + ": ";
+      std::string why = e.what();
+      if (why.rfind(origin, 0) == 0) why = why.substr(origin.size());
+      warnings_.push_back(where + (complete ? "not JSON: " + why + ", skipped"
+                                            : std::string("truncated last line (no newline), skipped")));
       continue;
     }
     const auto t = j.find("t");

@@ -304,8 +304,10 @@ TEST_F(InputLimits, LogReadEscapesAndSurvivesHostileRecordings) {
   EXPECT_EQ(r.code, 0) << r.out.substr(0, 600);  // was SIGSEGV on the deep line
   EXPECT_FALSE(contains(r.out, "\x1b")) << r.out;
   EXPECT_FALSE(contains(r.out, "\n12:00:00.000 ERROR fake")) << r.out;
-  EXPECT_TRUE(contains(r.out, "rec.jsonl:2: $.sample.a[0][0]")) << r.out.substr(0, 600);
-  EXPECT_TRUE(contains(r.out, "rec.jsonl:3: $.sample.a: number overflow")) << r.out.substr(0, 600);
+  EXPECT_TRUE(contains(r.out, "rec.jsonl:2: not JSON: $.sample.a[0][0]")) << r.out.substr(0, 600);
+  EXPECT_TRUE(contains(r.out, "nested deeper than 64 levels")) << r.out.substr(0, 600);
+  EXPECT_TRUE(contains(r.out, "rec.jsonl:3: not JSON: $.sample.a: number overflow"))
+      << r.out.substr(0, 600);
 }
 
 }  // namespace

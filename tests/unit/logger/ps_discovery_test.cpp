@@ -109,7 +109,7 @@ TEST(Printable, TheTablesPrintNoControlCharacters) {
       EXPECT_GE(static_cast<unsigned char>(c), 0x20) << table;
     }
   }
-  EXPECT_NE(table.find("evil?]0;title?"), std::string::npos) << table;
+  EXPECT_NE(table.find("evil\\x1b]0;title\\x07"), std::string::npos) << table;
 }
 
 TEST(PsJson, ServicesAndLearnersWithNullForNonFiniteValues) {
@@ -146,7 +146,7 @@ TEST(PsJson, ServicesAndLearnersWithNullForNonFiniteValues) {
   EXPECT_EQ(js.at("in_flight"), 1);
   EXPECT_EQ(js.at("completed"), 99);
   EXPECT_DOUBLE_EQ(js.at("age_s").get<double>(), 1.5);
-  EXPECT_EQ(js.at("build_id"), "b?");
+  EXPECT_EQ(js.at("build_id"), "b\\x01");
   ASSERT_EQ(j.at("learners").size(), 1u);
   EXPECT_TRUE(j["learners"][0].at("best_value").is_null());
   EXPECT_EQ(j["learners"][0].at("evaluations"), 5);
