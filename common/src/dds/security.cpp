@@ -66,7 +66,7 @@ SecurityFiles resolve_security(const std::string& dir_flag, const std::string& i
   SecurityFiles f;
   f.dir = from_flag_or_env(dir_flag, "IMP_DDS_SECURITY");
   if (f.dir.empty()) return f;
-  const std::string origin = (dir_flag.empty() ? "IMP_DDS_SECURITY='" : "DdsConfig::security '") +
+  const std::string origin = (dir_flag.empty() ? "IMP_DDS_SECURITY='" : "--dds-security '") +
                              f.dir + "'";
   const fs::path root(f.dir);
   const fs::path identities = root / "identities";
@@ -90,7 +90,7 @@ SecurityFiles resolve_security(const std::string& dir_flag, const std::string& i
     throw config::ConfigError(origin + ": no identity for '" + participant_name + "' in " +
                               identities.string() + " (has: " + identities_in(identities) +
                               "): give the service one of these ids (--id) or name one with "
-                              "IMP_DDS_IDENTITY");
+                              "IMP_DDS_IDENTITY / --dds-identity");
   }
   const fs::path mine = identities / f.identity;
   f.ca = (root / "public" / "ca.cert.pem").string();

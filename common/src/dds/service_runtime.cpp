@@ -36,6 +36,12 @@ void add_service_options(CLI::App& app, ServiceOptions& o) {
                  "Unicast discovery peers host[:port],... (default: $IMP_DDS_PEERS)");
   app.add_option("--discovery-server", o.dds.discovery_server,
                  "Fast DDS discovery server(s) host:port,... (default: $IMP_DISCOVERY_SERVER)");
+  // DDS-Security (imp/dds/security.hpp, docs/security.md).
+  app.add_option("--dds-security", o.dds.security,
+                 "DDS-Security keystore (deploy/security/make-keystore.sh); default: "
+                 "$IMP_DDS_SECURITY; none: security off");
+  app.add_option("--dds-identity", o.dds.identity,
+                 "Its identity (default: $IMP_DDS_IDENTITY, else the service id)");
   app.add_option("--id", o.id, "Service id (default: <kind>-<host>-<pid>)");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error or critical")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical"}));

@@ -1,7 +1,7 @@
 #pragma once
 // DDS-Security for every participant by one setting (docs/security.md):
-//   IMP_DDS_SECURITY=DIR (DdsConfig::security)  a keystore made by deploy/security/make-keystore.sh
-//   IMP_DDS_IDENTITY=NAME (DdsConfig::identity) which identity of it (default: the participant's
+//   --dds-security DIR / IMP_DDS_SECURITY=DIR    a keystore made by deploy/security/make-keystore.sh
+//   --dds-identity NAME / IMP_DDS_IDENTITY=NAME  which identity of it (default: the participant's
 //                                                name, i.e. the service id, then that name
 //                                                without a trailing "-<pid>": imp-ps-4242 uses
 //                                                the identity imp-ps)
