@@ -3,7 +3,7 @@
 # off and on (IMP_DDS_SECURITY with a keystore made here by deploy/security/make-keystore.sh:
 # authentication, access control, every RTPS message signed, data and discovery encrypted):
 #   - round trip of a zero-step episode (dds_round_trip_bench: bare ping-pong and imp-physics);
-#   - committed episodes/s of a learning run with 1 worker (and --workers N more), against the
+#   - committed episodes/s of a learning run with 1 worker (and with N, --workers N), against the
 #     embedded run (imp learn), and the learner's CPU per committed episode.
 # Ratios on/off are printed. Each configuration runs once, in turn, on the same machine.
 #   tests/bench/dds_security_cost.sh [--budget N] [--pings N] [--workers N] [--experiment FILE]
