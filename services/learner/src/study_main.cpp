@@ -213,7 +213,18 @@ int run_online_study(const std::string& path, imp::learn::OnlineSettings s, doub
     std::size_t pos = 0;
     while (pos <= start_text.size()) {
       const std::size_t comma = std::min(start_text.find(',', pos), start_text.size());
-      start.push_back(std::stod(start_text.substr(pos, comma - pos)));
+      const std::string item = start_text.substr(pos, comma - pos);
+      std::size_t used = 0;
+      double v = NAN;
+      try {
+        v = std::stod(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != item.size() || !std::isfinite(v)) {
+        throw std::invalid_argument("--start '" + start_text + "': expected finite numbers separated by commas (got '" + item + "')");
+      }
+      start.push_back(v);
       pos = comma + 1;
     }
   }
