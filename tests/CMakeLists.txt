@@ -49,6 +49,7 @@ imp_add_test(learner_test
           unit/learner/experiment_test.cpp
           unit/learner/function_fit_test.cpp
           unit/learner/dispatcher_test.cpp
+          unit/learner/best_verifier_test.cpp
           unit/learner/learning_run_test.cpp
   LIBS imp::learner)
 

@@ -11,6 +11,7 @@ add_library(imp_learner
   src/experiment.cpp
   src/evaluator.cpp
   src/dispatcher.cpp
+  src/best_verifier.cpp
   src/run_files.cpp
   src/learning_run.cpp
   src/seed_set.cpp

@@ -2,8 +2,9 @@
 // without physics, so that a learner's dispatch rate is measured alone (tests/bench/
 // dds_throughput.sh, "stub worker" row). It speaks the real contract: status with the
 // handshake, one result per candidate; the value is -sum(w^2) (a smooth problem, so the
-// optimizer commits a realistic share of its asks).
-//   stub_worker [--domain D] [--id NAME] [--slots K]
+// optimizer commits a realistic share of its asks). With --forge VALUE it is the rogue of
+// tests/integration/scripts/forged_results.sh: every answer carries VALUE.
+//   stub_worker [--domain D] [--id NAME] [--slots K] [--forge VALUE]
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
@@ -22,6 +23,8 @@ int main(int argc, char** argv) {
   imp::dds::add_service_options(app, options);
   unsigned slots = 1;
   app.add_option("--slots", slots, "Slots to announce")->check(CLI::Range(1, 64));
+  double forge = 0.0;
+  auto* forge_option = app.add_option("--forge", forge, "Answer every candidate with this value");
   if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
   try {
     imp::dds::ServiceRuntime rt("physics", options);
@@ -38,6 +41,7 @@ int main(int argc, char** argv) {
         for (const auto& c : r.candidates()) {
           double v = 0.0;
           for (double w : c.weights()) v -= w * w;
+          if (*forge_option) v = forge;
           msg::EpisodeResult out;
           out.learner_id(r.learner_id());
           out.incarnation(r.incarnation());

@@ -40,7 +40,8 @@ DdsEvaluator::DdsEvaluator(imp::dds::ServiceRuntime& runtime, const ExperimentSe
                            DdsEvaluatorOptions options)
     : rt_(runtime), setup_(setup), options_(options),
       io_(std::make_unique<Endpoints>(runtime.node())),
-      dispatcher_(options.dispatch, Clock::now()), senders_(runtime.node().secured()) {
+      dispatcher_(options.dispatch, Clock::now()),
+      verifier_(setup.spec().objective.goal, options.verify_best), senders_(runtime.node().secured()) {
   const ExperimentSpec& spec = setup.spec();
   scene_json_ = spec.scene.dump();
   scene_hash_ = content_hash(scene_json_);
@@ -159,6 +160,11 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     for (const auto& line : dispatcher_.on_status(a, now)) rt_.log().info("{}", line);
   }
   for (const auto& line : dispatcher_.check(now)) rt_.log().warn("{}", line);
+  for (std::uint64_t id : dispatcher_.take_unplaceable(now, options_.dispatch.deadline_s)) {
+    BestVerifier::Step step = verifier_.on_check_abandoned(id);
+    for (const std::string& line : step.log) rt_.log().warn("{}", line);
+    for (EvaluationResult& d : step.deliver) ready_.push_back(std::move(d));
+  }
   send_batches();
 
   for (const auto& from : io_->result.wait_take_from(wait)) {
@@ -184,7 +190,21 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
       rt_.log().error("worker {} could not evaluate candidate {}: {}", r.worker_id(), id,
                       r.message());
     }
-    ready_.push_back(std::move(e));
+    const bool ok = r.status() == 0 && action == ResultAction::deliver;
+    BestVerifier::Step step = verifier_.on_result(
+        r.worker_id(), std::move(e), ok, [this](const std::set<std::string>& avoid) {
+          return dispatcher_.has_worker_outside(avoid);
+        });
+    for (const std::string& line : step.log) rt_.log().warn("{}", line);
+    for (const std::string& w : step.distrust) {
+      dispatcher_.distrust(w);
+      rt_.log().error("worker {} distrusted for the rest of the run", w);
+    }
+    if (step.check) {
+      dispatcher_.submit(step.check->id, std::move(step.check->weights),
+                         std::move(step.check->avoid));
+    }
+    for (EvaluationResult& d : step.deliver) ready_.push_back(std::move(d));
   }
   send_batches();
 }

@@ -6,6 +6,7 @@
 // turns the dispatcher's batches into requests and results into evaluations.
 
 #include "imp/dds/service_runtime.hpp"
+#include "imp/learner/best_verifier.hpp"
 #include "imp/learner/dispatcher.hpp"
 #include "imp/learner/evaluator.hpp"
 #include "imp/learner/experiment.hpp"
@@ -23,6 +24,9 @@ namespace imp::learn {
 struct DdsEvaluatorOptions {
   DispatcherOptions dispatch;
   double trajectory_wait_s = 30.0;  ///< how long start() waits for imp-generator
+  /// A result that would become the best is reproduced by a second worker first
+  /// (imp/learner/best_verifier.hpp).
+  bool verify_best = true;
 };
 
 class DdsEvaluator final : public Evaluator {
@@ -42,6 +46,7 @@ class DdsEvaluator final : public Evaluator {
 
   std::size_t live_workers() const { return dispatcher_.live_workers(); }
   const DispatcherCounters& counters() const { return dispatcher_.counters(); }
+  const VerifierCounters& verification() const { return verifier_.counters(); }
   /// Statuses and results refused because their sender is not the worker they name.
   const WorkerSenders& senders() const { return senders_; }
 
@@ -61,6 +66,7 @@ class DdsEvaluator final : public Evaluator {
   std::string request_writer_;  ///< our request writer's GUID, for the handshake
   std::string own_prefix_;      ///< our participant's GUID prefix (24 hex digits)
   Dispatcher dispatcher_;
+  BestVerifier verifier_;
   WorkerSenders senders_;
   std::deque<EvaluationResult> ready_;
 };

@@ -45,7 +45,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 64));
   app.add_option("--checkpoint-interval", checkpoint_interval, "Seconds between checkpoints")
       ->check(CLI::PositiveNumber);
+  bool no_verify_best = false;
+  app.add_flag("--no-verify-best", no_verify_best,
+               "Commit a new best without having a second worker reproduce it first (by default "
+               "it is re-run elsewhere and must agree bit for bit; a third worker decides a "
+               "disagreement)");
   if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
+  eval_options.verify_best = !no_verify_best;
   if (experiment_file.empty() == resume_dir.empty()) {
     std::cerr << "imp-learner: give either an experiment file or --resume RUN_DIR\n";
     return 2;
@@ -145,6 +151,13 @@ int main(int argc, char** argv) {
                                   {"unaddressed", c.dropped_unaddressed},
                                   {"wrong_sender", evaluator.senders().refused_results()}};
     summary["statuses_refused"] = evaluator.senders().refused_statuses();
+    const learn::VerifierCounters& v = evaluator.verification();
+    summary["best_checks"] = {{"episodes", v.checks},
+                              {"confirmed", v.confirmed},
+                              {"not_reproduced", v.not_reproduced},
+                              {"unverified", v.unverified},
+                              {"workers_distrusted", v.distrusted},
+                              {"results_of_distrusted_workers", c.distrusted_results}};
     std::cout << summary.dump(2) << "\n";
     return 0;
   } catch (const config::ConfigError& e) {

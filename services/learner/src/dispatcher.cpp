@@ -29,7 +29,7 @@ std::vector<std::string> Dispatcher::on_status(const WorkerAnnouncement& a, Cloc
     recorders_[a.id] = a.confirmed;
     return log;
   }
-  if (!is_episode_worker(a.kind)) return log;
+  if (!is_episode_worker(a.kind) || distrusted_.count(a.id)) return log;
   auto it = workers_.find(a.id);
   if (a.state == "stopping") {
     if (it == workers_.end()) return log;
@@ -62,10 +62,37 @@ std::vector<std::string> Dispatcher::on_status(const WorkerAnnouncement& a, Cloc
 }
 
 void Dispatcher::submit(std::uint64_t candidate, std::vector<double> weights) {
+  submit(candidate, std::move(weights), {});
+}
+
+void Dispatcher::submit(std::uint64_t candidate, std::vector<double> weights,
+                        std::set<std::string> avoid) {
   Pending p;
   p.weights = std::move(weights);
+  p.avoid = std::move(avoid);
   pending_[candidate] = std::move(p);
   unassigned_.push_back(candidate);
+}
+
+void Dispatcher::distrust(const std::string& worker) {
+  distrusted_.insert(worker);
+  auto it = workers_.find(worker);
+  if (it == workers_.end()) return;
+  const std::set<std::uint64_t> held = it->second.outstanding;
+  for (auto id = held.rbegin(); id != held.rend(); ++id) {
+    auto p = pending_.find(*id);
+    if (p != pending_.end() && p->second.worker == worker) requeue(*id, p->second, true);
+  }
+  workers_.erase(worker);
+}
+
+bool Dispatcher::has_worker_outside(const std::set<std::string>& avoid) const {
+  // Known is enough (not yet confirmed, resting, demoted): a check waits for it, and is
+  // given back by take_unplaceable() if it never becomes usable.
+  for (const auto& [id, w] : workers_) {
+    if (!avoid.count(id)) return true;
+  }
+  return false;
 }
 
 void Dispatcher::requeue(std::uint64_t id, Pending& p, bool front) {
@@ -77,6 +104,28 @@ void Dispatcher::requeue(std::uint64_t id, Pending& p, bool front) {
   } else {
     unassigned_.push_back(id);
   }
+}
+
+std::vector<std::uint64_t> Dispatcher::take_unplaceable(Clock::time_point now, double after_s) {
+  std::vector<std::uint64_t> out;
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    Pending& p = it->second;
+    bool placeable = false;
+    for (const auto& [id, w] : workers_) placeable = placeable || (usable(w, now) && !p.avoid.count(id));
+    if (p.avoid.empty() || !p.worker.empty() || placeable) {
+      p.unplaceable_since = {};
+      ++it;
+      continue;
+    }
+    if (p.unplaceable_since == Clock::time_point{}) p.unplaceable_since = now;
+    if (now - p.unplaceable_since < seconds(after_s)) {
+      ++it;
+      continue;
+    }
+    out.push_back(it->first);
+    it = pending_.erase(it);  // its id left in unassigned_ is skipped by dispatch()
+  }
+  return out;
 }
 
 std::vector<std::string> Dispatcher::check(Clock::time_point now) {
@@ -154,6 +203,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     if (!recorders_ready && now - start_ < seconds(options_.recorder_wait_s)) return out;
   }
   std::map<std::string, std::size_t> batch_of;
+  std::deque<std::uint64_t> skipped;  // checks whose only free workers are those to avoid
   while (!unassigned_.empty()) {
     const std::uint64_t id = unassigned_.front();
     auto p = pending_.find(id);
@@ -164,15 +214,23 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     // The least loaded usable worker with room; ties: the first by id.
     std::string best;
     double best_load = 0.0;
+    bool any_room = false;
     for (const auto& [wid, w] : workers_) {
       if (!usable(w, now) || w.outstanding.size() >= capacity(w)) continue;
+      any_room = true;
+      if (p->second.avoid.count(wid)) continue;
       const double load = static_cast<double>(w.outstanding.size()) / w.slots;
       if (best.empty() || load < best_load) {
         best_load = load;
         best = wid;
       }
     }
-    if (best.empty()) break;
+    if (best.empty()) {
+      if (!any_room) break;
+      skipped.push_back(id);
+      unassigned_.pop_front();
+      continue;
+    }
     unassigned_.pop_front();
     Pending& pending = p->second;
     ++pending.attempt;
@@ -185,6 +243,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     out[slot->second].sends.push_back(Send{id, pending.attempt, &pending.weights});
     started_ = true;
   }
+  unassigned_.insert(unassigned_.begin(), skipped.begin(), skipped.end());
   return out;
 }
 
@@ -201,6 +260,10 @@ ResultAction Dispatcher::on_result(const std::string& worker, std::uint64_t cand
     return ResultAction::drop;
   }
   Pending& pending = p->second;
+  if (distrusted_.count(worker)) {
+    ++counters_.distrusted_results;
+    return ResultAction::drop;
+  }
   if (!pending.sent_to.count(worker)) {
     ++counters_.dropped_unaddressed;
     return ResultAction::drop;

@@ -11,6 +11,7 @@ set(IMP_INTEGRATION_SCRIPTS
   paused_worker
   logger_first_request
   two_learners
+  forged_results
   no_leak_on_eth0
   mcap_third_party_readers
   mcap_kill9

@@ -215,3 +215,64 @@ TEST(DispatcherRecorders, TheFirstRequestWaitsForKnownRecordersBounded) {
 
 }  // namespace
 }  // namespace imp::learn
+
+namespace imp::learn {
+namespace {
+
+TEST_F(DispatcherTest, AChecksAvoidedWorkersAreSkippedWithoutBlockingTheQueue) {
+  d.on_status(worker("w1", 1), t0);
+  d.submit(100, {1.0}, {"w1"});  // a check of w1's result: only another worker may run it
+  d.submit(1, {2.0});
+  auto batches = d.dispatch(t0);
+  ASSERT_EQ(batches.size(), 1u);
+  ASSERT_EQ(batches[0].sends.size(), 1u);
+  EXPECT_EQ(batches[0].sends[0].candidate, 1u);  // not stuck behind the check
+  EXPECT_FALSE(d.has_worker_outside({"w1"}));
+  d.on_status(worker("w2", 1, false), t0);  // known, not confirmed yet: a check waits for it
+  EXPECT_TRUE(d.has_worker_outside({"w1"}));
+  EXPECT_TRUE(d.dispatch(t0).empty());
+  EXPECT_TRUE(d.take_unplaceable(t0 + milliseconds(1000), 0.5).empty());  // not past the wait yet
+  d.on_status(worker("w2", 1), t0);
+  batches = d.dispatch(t0);
+  ASSERT_EQ(batches.size(), 1u);
+  EXPECT_EQ(batches[0].worker, "w2");
+  EXPECT_EQ(batches[0].sends.at(0).candidate, 100u);
+}
+
+TEST_F(DispatcherTest, ADistrustedWorkerIsDroppedAndItsWorkSentElsewhere) {
+  d.on_status(worker("rogue", 1), t0);
+  d.on_status(worker("w2", 1), t0);
+  submit(2);
+  const auto first = d.dispatch(t0);
+  ASSERT_EQ(total_sends(first), 2u);
+  d.distrust("rogue");
+  EXPECT_EQ(d.live_workers(), 1u);
+  d.on_status(worker("rogue", 4), t0);  // its statuses no longer count
+  EXPECT_EQ(d.live_workers(), 1u);
+  std::vector<double> w;
+  const std::uint64_t rogues = first[0].worker == "rogue" ? first[0].sends[0].candidate
+                                                          : first[1].sends[0].candidate;
+  EXPECT_EQ(d.on_result("rogue", rogues, false, 0.001, t0, &w), ResultAction::drop);
+  EXPECT_EQ(d.counters().distrusted_results, 1u);
+  // w2 finishes its own candidate, then gets the rogue's.
+  const std::uint64_t w2s = rogues == 1 ? 2 : 1;
+  EXPECT_EQ(d.on_result("w2", w2s, false, 0.001, t0, &w), ResultAction::deliver);
+  const auto again = d.dispatch(t0);
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].worker, "w2");
+  EXPECT_EQ(again[0].sends.at(0).candidate, rogues);
+}
+
+TEST_F(DispatcherTest, ACheckWithNoOtherWorkerIsGivenBackAfterTheDeadline) {
+  d.on_status(worker("w1", 1), t0);
+  d.submit(100, {1.0}, {"w1"});
+  EXPECT_TRUE(d.take_unplaceable(t0, 3.0).empty());
+  EXPECT_TRUE(d.take_unplaceable(t0 + milliseconds(2000), 3.0).empty());
+  const auto given = d.take_unplaceable(t0 + milliseconds(3500), 3.0);
+  EXPECT_EQ(given, std::vector<std::uint64_t>{100});
+  EXPECT_EQ(d.in_flight(), 0u);
+  EXPECT_TRUE(d.dispatch(t0 + milliseconds(3500)).empty());
+}
+
+}  // namespace
+}  // namespace imp::learn

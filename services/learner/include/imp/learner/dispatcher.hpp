@@ -82,6 +82,7 @@ struct DispatcherCounters {
   std::size_t dropped_unknown = 0;
   std::size_t dropped_unaddressed = 0;
   std::size_t demotions = 0;
+  std::size_t distrusted_results = 0;  ///< results from a worker no longer trusted
 };
 
 class Dispatcher {
@@ -92,6 +93,16 @@ class Dispatcher {
   /// Returns log lines for what changed (worker joined, lost, stopped).
   std::vector<std::string> on_status(const WorkerAnnouncement& a, Clock::time_point now);
   void submit(std::uint64_t candidate, std::vector<double> weights);
+  /// The same, never to the workers in `avoid` (a check of another worker's result).
+  void submit(std::uint64_t candidate, std::vector<double> weights, std::set<std::string> avoid);
+  /// Stops using a worker for the rest of the run (its results were outvoted); what it
+  /// holds is sent again elsewhere. Its later statuses and results are ignored.
+  void distrust(const std::string& worker);
+  /// Whether a worker outside `avoid` is known (usable now or not).
+  bool has_worker_outside(const std::set<std::string>& avoid) const;
+  /// Candidates that have waited `after_s` with no usable worker outside their `avoid`
+  /// (e.g. a check's only other worker left): removed and returned, for the caller to settle.
+  std::vector<std::uint64_t> take_unplaceable(Clock::time_point now, double after_s);
   /// Lost workers and passed deadlines; returns log lines.
   std::vector<std::string> check(Clock::time_point now);
   /// What to send now, one batch per worker.
@@ -130,6 +141,8 @@ class Dispatcher {
     Clock::time_point first_not_ready;
     bool not_ready_seen = false;
     std::set<std::string> sent_to;
+    std::set<std::string> avoid;  ///< never send it there
+    Clock::time_point unplaceable_since{};  ///< no worker outside `avoid` since then
   };
   bool usable(const Worker& w, Clock::time_point now) const;
   std::uint32_t capacity(const Worker& w) const;
@@ -140,6 +153,7 @@ class Dispatcher {
   bool started_ = false;  ///< the first request has gone out
   std::map<std::string, Worker> workers_;
   std::map<std::string, bool> recorders_;  ///< logger id -> confirmed
+  std::set<std::string> distrusted_;
   std::map<std::uint64_t, Pending> pending_;
   std::deque<std::uint64_t> unassigned_;
   std::set<std::uint64_t> delivered_;

@@ -1,0 +1,146 @@
+// learn::BestVerifier: a result that would become the best is reproduced by a second worker
+// before the optimizer sees it; disagreements go to a third; no majority -> a failed
+// evaluation, never a forged best.
+#include "imp/learner/best_verifier.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace imp::learn {
+namespace {
+
+EvaluationResult result(std::uint64_t id, double value) {
+  EvaluationResult r;
+  r.id = id;
+  r.weights = {double(id)};
+  r.value = value;
+  return r;
+}
+
+const BestVerifier::CanCheck anyone = [](const std::set<std::string>&) { return true; };
+const BestVerifier::CanCheck nobody = [](const std::set<std::string>&) { return false; };
+
+TEST(BestVerifier, ANewBestIsHeldUntilAnotherWorkerReproducesIt) {
+  BestVerifier v(policy::Goal::maximize);
+  auto s = v.on_result("w1", result(1, 5.0), true, anyone);
+  EXPECT_TRUE(s.deliver.empty());
+  ASSERT_TRUE(s.check);
+  EXPECT_EQ(s.check->avoid, std::set<std::string>{"w1"});
+  EXPECT_EQ(s.check->weights, std::vector<double>{1.0});
+  EXPECT_TRUE(v.is_check(s.check->id));
+  EXPECT_EQ(v.held(), 1u);
+  auto c = v.on_result("w2", result(s.check->id, 5.0), true, anyone);
+  ASSERT_EQ(c.deliver.size(), 1u);
+  EXPECT_EQ(c.deliver[0].id, 1u);
+  EXPECT_EQ(c.deliver[0].value, 5.0);
+  EXPECT_EQ(v.held(), 0u);
+  EXPECT_EQ(v.counters().confirmed, 1u);
+  // Not better than the verified best: no check.
+  auto worse = v.on_result("w1", result(2, 4.0), true, anyone);
+  EXPECT_EQ(worse.deliver.size(), 1u);
+  EXPECT_FALSE(worse.check);
+  EXPECT_EQ(v.counters().checks, 1u);
+}
+
+TEST(BestVerifier, MinimisingObjectivesCheckLowerValues) {
+  BestVerifier v(policy::Goal::minimize);
+  auto s = v.on_result("w1", result(1, 5.0), true, nobody);
+  EXPECT_EQ(s.deliver.size(), 1u);  // no one to ask: passes, counted
+  EXPECT_EQ(v.counters().unverified, 1u);
+  EXPECT_FALSE(v.on_result("w1", result(2, 6.0), true, anyone).check);
+  EXPECT_TRUE(v.on_result("w1", result(3, 4.0), true, anyone).check);
+}
+
+TEST(BestVerifier, AForgedBestIsOutvotedAndItsWorkerDistrusted) {
+  BestVerifier v(policy::Goal::maximize);
+  auto s = v.on_result("rogue", result(7, 1e9), true, anyone);
+  ASSERT_TRUE(s.check);
+  auto second = v.on_result("w1", result(s.check->id, 160.5), true, anyone);
+  EXPECT_TRUE(second.deliver.empty());
+  ASSERT_TRUE(second.check);
+  EXPECT_EQ(second.check->avoid, (std::set<std::string>{"rogue", "w1"}));
+  auto third = v.on_result("w2", result(second.check->id, 160.5), true, anyone);
+  ASSERT_EQ(third.deliver.size(), 1u);
+  EXPECT_EQ(third.deliver[0].id, 7u);
+  EXPECT_EQ(third.deliver[0].value, 160.5);
+  EXPECT_EQ(third.distrust, std::vector<std::string>{"rogue"});
+  EXPECT_EQ(v.counters().distrusted, 1u);
+  EXPECT_EQ(v.held(), 0u);
+}
+
+TEST(BestVerifier, AVerifierThatLiesIsOutvotedToo) {
+  BestVerifier v(policy::Goal::maximize);
+  auto s = v.on_result("w1", result(3, 10.0), true, anyone);
+  auto second = v.on_result("rogue", result(s.check->id, 2.0), true, anyone);
+  auto third = v.on_result("w2", result(second.check->id, 10.0), true, anyone);
+  ASSERT_EQ(third.deliver.size(), 1u);
+  EXPECT_EQ(third.deliver[0].value, 10.0);
+  EXPECT_EQ(third.distrust, std::vector<std::string>{"rogue"});
+}
+
+TEST(BestVerifier, WithoutAMajorityTheCandidateFailsInsteadOfBecomingTheBest) {
+  BestVerifier v(policy::Goal::maximize);
+  auto s = v.on_result("w1", result(3, 10.0), true, anyone);
+  auto second = v.on_result("w2", result(s.check->id, 9.0), true, nobody);
+  EXPECT_TRUE(second.deliver.empty());  // waits for a third worker, even one not known yet
+  ASSERT_TRUE(second.check);
+  auto third = v.on_result("w3", result(second.check->id, 8.0), true, anyone);
+  ASSERT_EQ(third.deliver.size(), 1u);
+  EXPECT_TRUE(std::isnan(third.deliver[0].value));
+  EXPECT_NE(third.deliver[0].summary.reason.find("not reproduced"), std::string::npos);
+  EXPECT_TRUE(third.distrust.empty());
+  EXPECT_EQ(v.counters().not_reproduced, 1u);
+  // The failed candidate did not become the best: 9.5 still gets checked.
+  EXPECT_TRUE(v.on_result("w1", result(4, 9.5), true, anyone).check);
+}
+
+TEST(BestVerifier, DifferencesInTheLastBitCount) {
+  BestVerifier v(policy::Goal::maximize);
+  auto s = v.on_result("w1", result(1, 1.0), true, anyone);
+  auto c = v.on_result("w2", result(s.check->id, std::nextafter(1.0, 2.0)), true, anyone);
+  EXPECT_TRUE(c.deliver.empty());
+  EXPECT_TRUE(c.check);
+}
+
+TEST(BestVerifier, FailedEpisodesAndDisabledVerificationPassAtOnce) {
+  BestVerifier v(policy::Goal::maximize);
+  EXPECT_EQ(v.on_result("w1", result(1, std::nan("")), false, anyone).deliver.size(), 1u);
+  BestVerifier off(policy::Goal::maximize, false);
+  EXPECT_EQ(off.on_result("w1", result(1, 3.0), true, anyone).deliver.size(), 1u);
+  EXPECT_EQ(off.counters().checks, 0u);
+}
+
+TEST(BestVerifier, ALateDuplicateOfACheckIsIgnored) {
+  BestVerifier v(policy::Goal::maximize);
+  auto s = v.on_result("w1", result(1, 1.0), true, anyone);
+  EXPECT_EQ(v.on_result("w2", result(s.check->id, 1.0), true, anyone).deliver.size(), 1u);
+  const auto again = v.on_result("w3", result(s.check->id, 1.0), true, anyone);
+  EXPECT_TRUE(again.deliver.empty());
+  EXPECT_FALSE(again.check);
+}
+
+}  // namespace
+}  // namespace imp::learn
+
+namespace imp::learn {
+namespace {
+
+TEST(BestVerifier, ACheckWithNoWorkerLeftPassesUnverifiedOrFails) {
+  BestVerifier v(policy::Goal::maximize);
+  auto s = v.on_result("w1", result(1, 3.0), true, anyone);
+  auto a = v.on_check_abandoned(s.check->id);
+  ASSERT_EQ(a.deliver.size(), 1u);
+  EXPECT_EQ(a.deliver[0].value, 3.0);
+  EXPECT_EQ(v.counters().unverified, 1u);
+  auto s2 = v.on_result("w1", result(2, 4.0), true, anyone);
+  auto second = v.on_result("w2", result(s2.check->id, 5.0), true, anyone);
+  ASSERT_TRUE(second.check);
+  auto b = v.on_check_abandoned(second.check->id);
+  ASSERT_EQ(b.deliver.size(), 1u);
+  EXPECT_TRUE(std::isnan(b.deliver[0].value));
+  EXPECT_EQ(v.held(), 0u);
+}
+
+}  // namespace
+}  // namespace imp::learn
