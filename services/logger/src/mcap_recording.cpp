@@ -145,16 +145,18 @@ void McapRecorder::write(std::size_t topic_index, std::int64_t t,
       writer_->bytes() + cdr.size() > options_.max_bytes) {
     rotate();
   }
-  if (!chunk_open_) {
+  const auto time = static_cast<std::uint64_t>(t < 0 ? 0 : t);
+  const std::uint64_t chunks_before = writer_->chunks();
+  writer_->write(channel(topic_index), ++sequences_[topic_index], time, time, cdr.data(),
+                 cdr.size());
+  // A new chunk began with this message (the first, or the previous one filled up): its
+  // age counts from now.
+  if (!chunk_open_ || writer_->chunks() != chunks_before) {
     chunk_open_ = true;
     chunk_opened_ = std::chrono::steady_clock::now();
   }
-  const auto time = static_cast<std::uint64_t>(t < 0 ? 0 : t);
-  writer_->write(channel(topic_index), ++sequences_[topic_index], time, time, cdr.data(),
-                 cdr.size());
   ++counts_[topic_index];
   ++records_;
-  if (writer_->chunk_bytes() == 0) chunk_open_ = false;  // it just filled and was written
 }
 
 void McapRecorder::tick() {

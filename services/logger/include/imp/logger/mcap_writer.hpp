@@ -50,6 +50,7 @@ class McapWriter {
   std::uint64_t bytes() const { return offset_ + chunk_.size(); }
   std::uint64_t messages() const { return message_count_; }
   std::uint64_t chunk_bytes() const { return chunk_.size(); }
+  std::uint64_t chunks() const { return chunk_indexes_.size(); }  ///< written so far
 
  private:
   struct ChunkIndex {
