@@ -42,17 +42,18 @@ def main():
     print("| seed | all at once: evaluations | block by block: evaluations | best J (all) | best J (blocks) |")
     print("|---|---|---|---|---|")
     shown = lambda e: str(e) if e else "not reached"
+    value = lambda v: "no finite value" if v is None else f"{v:.5g}"
     for r in d["rows"]:
         print(f"| {r['seed']} | {shown(r['all_evaluations'])} | {shown(r['blocks_evaluations'])} | "
-              f"{r['all_best']:.5g} | {r['blocks_best']:.5g} |")
+              f"{value(r['all_best'])} | {value(r['blocks_best'])} |")
     print()
     for key, label in (("all_evaluations", "all at once"), ("blocks_evaluations", "block by block")):
         reached = [r[key] for r in d["rows"] if r[key]]
         n = len(d["rows"])
         if reached:
-            worst = "not reached" if len(reached) < n else str(max(reached))
-            print(f"- {label}: reached in {len(reached)} of {n}; median {statistics.median(reached):g}, "
-                  f"worst {worst} evaluations (median over the runs that reached it)")
+            worst = "not reached" if len(reached) < n else f"{max(reached)} evaluations"
+            print(f"- {label}: reached in {len(reached)} of {n}; median {statistics.median(reached):g} "
+                  f"evaluations over the runs that reached it; worst: {worst}")
         else:
             print(f"- {label}: reached in 0 of {n}")
 
