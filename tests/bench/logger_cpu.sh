@@ -6,6 +6,7 @@
 # per-episode figures are compared, not the totals. docs/benchmarks.md, "Recording formats".
 #   IMP_BIN=build tests/bench/logger_cpu.sh [BUDGET]
 set -euo pipefail
+case ${1:-} in -h | --help) sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
 # shellcheck disable=SC2034,SC1091
 TEST_NAME=logger_cpu
 DOMAIN=${IMP_TEST_DOMAIN:-37}
