@@ -7,7 +7,7 @@
 set -euo pipefail
 # shellcheck disable=SC2034,SC1091  # TEST_NAME/DOMAIN are read by common.sh
 TEST_NAME=forged_results
-DOMAIN=${IMP_TEST_DOMAIN:-33}
+DOMAIN=${IMP_TEST_DOMAIN:-34}
 BUDGET=300
 source "$(dirname "$0")/common.sh"
 STUB_BIN=$IMP_BIN/tests/bench/stub_worker
