@@ -25,14 +25,15 @@ if ! clang++ -fsanitize=fuzzer "$probe/p.cpp" -o "$probe/p" 2>"$probe/err"; then
 fi
 
 echo "== building the fuzz targets in $build"
+mkdir -p "$build"
 cmake -S "$here" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  >"$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
-cmake --build "$build" -j"$jobs" >"$build.build.log" 2>&1 || { tail -50 "$build.build.log"; exit 1; }
+  >"$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
+cmake --build "$build" -j"$jobs" >"$build/build.log" 2>&1 || { tail -50 "$build/build.log"; exit 1; }
 
 status=0
 mkdir -p "$build/findings"
 for target in fuzz_json_readers fuzz_idl_readers fuzz_dynamixel_parser; do
-  [ -x "$build/$target" ] || { echo "== $target: not built (see $build.configure.log)"; continue; }
+  [ -x "$build/$target" ] || { echo "== $target: not built (see $build/configure.log)"; continue; }
   corpus_name=${target#fuzz_}; corpus_name=${corpus_name%_readers}; corpus_name=${corpus_name%_parser}
   work="$build/corpus/$target"
   mkdir -p "$work"
