@@ -174,7 +174,6 @@ TEST(Domain, RealServiceOnTheVariablesDomainIsFoundByImpPs) {
 
 TEST(Version, EveryExecutablePrintsTheVersionAndTheSameBuildId) {
   const fs::path dir = temp_dir("imp_version");
-  const std::string expected = std::string(imp::version()) + " (build " + imp::build_id() + ")";
   // Those of other parts are not build dependencies of this test: checked when built.
   const std::vector<std::pair<std::string, std::string>> optional{
 #ifdef IMP_ARM_BRIDGE_PATH
@@ -209,13 +208,23 @@ TEST(Version, EveryExecutablePrintsTheVersionAndTheSameBuildId) {
                 << "): its --version is not checked\n";
     }
   }
+  // Every program of one build prints the same id: imp's. (This test's own id is not the
+  // reference: building another target after it may relink the programs with a newer id.)
+  std::string reference;
+  const std::regex line("(imp[a-z0-9-]*) ([0-9]+\\.[0-9]+\\.[0-9]+) \\(build ([A-Za-z0-9._+-]+)\\)\n");
   for (const auto& [name, path] : programs) {
     const fs::path log = dir / (name + ".log");
     // Sets a bad IMP_DOMAIN too: --version must not depend on the environment.
     EXPECT_EQ(run_child(path, {"--version"}, log.string(), {{"IMP_DOMAIN", "bad"}}), 0) << name;
-    EXPECT_EQ(read_text(log.string()), name + " " + expected + "\n") << name;
+    const std::string text = read_text(log.string());
+    std::smatch m;
+    ASSERT_TRUE(std::regex_match(text, m, line)) << name << ": " << text;
+    EXPECT_EQ(m[1].str(), name);
+    EXPECT_EQ(m[2].str(), imp::version()) << name;
+    if (reference.empty()) reference = m[3].str();
+    EXPECT_EQ(m[3].str(), reference) << name << " is from another build than imp";
   }
-  EXPECT_NE(std::string(imp::build_id()), "");
+  EXPECT_NE(reference, "");
   fs::remove_all(dir);
 }
 

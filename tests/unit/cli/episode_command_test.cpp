@@ -63,7 +63,7 @@ TEST(ImpEpisode, SameInputsGiveTheSameOutputAndCsv) {
   const std::string t2((std::istreambuf_iterator<char>(f2)), {});
   EXPECT_EQ(t1, t2);
   EXPECT_EQ(std::count(t1.begin(), t1.end(), '\n'), 361);  // header + 360 steps
-  EXPECT_EQ(t1.rfind("time,q_target.teacher.J0,", 0), 0u);
+  EXPECT_EQ(t1.rfind("time_s,q_target.teacher.J0_rad,", 0), 0u);  // units end the names
 }
 
 TEST(ImpEpisode, ImpedanceFlagsChangeTheResult) {
