@@ -4,9 +4,11 @@
 # imp-physics as the worker and once with imp-arm-bridge --worker driving imp-arm-emulator's
 # servos on a pty, with the same learner command line. Both must complete; every candidate
 # both runs evaluated (the objective: the mean joint tracking RMSE) and the best values must
-# agree within REL x the simulator's value + ABS, ABS = 0.44 mrad = one position tick
-# (2 pi / 4096) / sqrt(12), the RMS of the position quantisation, which dominates once the
-# tracking error itself is near a tick. Why they differ at all: the hardware episode
+# agree within REL x the simulator's value + ABS, ABS = 0.77 mrad = half a position tick
+# (2 pi / 4096 / 2), what the position quantisation alone can shift a joint's error by, which
+# dominates once the tracking error itself nears a tick (the stiff candidates); and the first
+# candidate (both learners' common start, moderate gains, an error well above a tick) within
+# FIRST_REL. Why they differ at all: the hardware episode
 # runs in real time through the bridge (the servo's own PD on positions quantised to 1/4096
 # turn and currents to 2.69 mA, a target held per 10 ms cycle instead of the simulator's
 # first-order hold, gains through the bridge's rate limit) -- docs/arm-bridge.md, "Learning on
@@ -19,7 +21,8 @@ REPO=$(cd "$(dirname "$0")/../../.." && pwd)
 export IMP_EXPERIMENT=$REPO/deploy/experiments/real-arm-short.json
 BUDGET=8
 REL=${IMP_SWAP_REL:-0.15}
-ABS=0.000443
+ABS=0.000767
+FIRST_REL=0.05
 LEARNER_LIMIT=75
 SERVICE_LIMIT=85
 source "$(dirname "$0")/common.sh"
@@ -107,6 +110,14 @@ say "  per candidate: |hardware - sim| / ($REL sim + $ABS): worst $WORST, mean $
 awk '{ printf "    sim %.6g  hardware %.6g  (%+.1f%%, %+.3f mrad)\n", $2, $3, 100 * ($3 - $2) / $2, 1000 * ($3 - $2) }' "$TMP/both.values"
 awk -v w="$WORST" 'BEGIN { exit !(w <= 1) }' ||
   fail "a candidate's value differs between simulator and hardware by more than $REL x sim + $ABS ($WORST of it)"
+# The first committed evaluation of each run: the same weights (DHC's start).
+first_of() { awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) { if ($i == "value") v = i; if ($i == "committed") c = i }; next }
+                      c && $c != 1 { next } { print $v; exit }' "$1"; }
+F_SIM=$(first_of "$SIM/evaluations.csv")
+F_HW=$(first_of "$HW/evaluations.csv")
+F_REL=$(awk -v a="$F_SIM" -v b="$F_HW" 'BEGIN { d = (b - a) / a; if (d < 0) d = -d; printf "%.4f", d }')
+check "the first candidate agrees within $FIRST_REL: simulator $F_SIM, hardware $F_HW (relative $F_REL)"
+awk -v w="$F_REL" -v t="$FIRST_REL" 'BEGIN { exit !(w <= t) }' || fail "the first candidate differs by $F_REL"
 best() { sed -n 's/^ *"value": \([-0-9.e+]*\),\{0,1\}$/\1/p' "$1/best.json" | head -n1; }
 B_SIM=$(best "$SIM")
 B_HW=$(best "$HW")
