@@ -192,8 +192,9 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     }
     const bool ok = r.status() == 0 && action == ResultAction::deliver;
     BestVerifier::Step step = verifier_.on_result(
-        r.worker_id(), std::move(e), ok, [this](const std::set<std::string>& avoid) {
-          return dispatcher_.has_worker_outside(avoid);
+        r.worker_id(), std::move(e), ok, [&](const std::set<std::string>& avoid) {
+          // A hardware result cannot be reproduced bit for bit: it passes unverified.
+          return !dispatcher_.is_hardware(r.worker_id()) && dispatcher_.has_worker_outside(avoid);
         });
     for (const std::string& line : step.log) rt_.log().warn("{}", line);
     for (const std::string& w : step.distrust) {

@@ -90,9 +90,14 @@ bool Dispatcher::has_worker_outside(const std::set<std::string>& avoid) const {
   // Known is enough (not yet confirmed, resting, demoted): a check waits for it, and is
   // given back by take_unplaceable() if it never becomes usable.
   for (const auto& [id, w] : workers_) {
-    if (!avoid.count(id)) return true;
+    if (!w.hardware && !avoid.count(id)) return true;
   }
   return false;
+}
+
+bool Dispatcher::is_hardware(const std::string& worker) const {
+  auto it = workers_.find(worker);
+  return it != workers_.end() && it->second.hardware;
 }
 
 void Dispatcher::requeue(std::uint64_t id, Pending& p, bool front) {
@@ -111,7 +116,9 @@ std::vector<std::uint64_t> Dispatcher::take_unplaceable(Clock::time_point now, d
   for (auto it = pending_.begin(); it != pending_.end();) {
     Pending& p = it->second;
     bool placeable = false;
-    for (const auto& [id, w] : workers_) placeable = placeable || (usable(w, now) && !p.avoid.count(id));
+    for (const auto& [id, w] : workers_) {
+      placeable = placeable || (usable(w, now) && !w.hardware && !p.avoid.count(id));
+    }
     if (p.avoid.empty() || !p.worker.empty() || placeable) {
       p.unplaceable_since = {};
       ++it;
@@ -218,7 +225,8 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     for (const auto& [wid, w] : workers_) {
       if (!usable(w, now) || w.outstanding.size() >= capacity(w)) continue;
       any_room = true;
-      if (p->second.avoid.count(wid)) continue;
+      // A check must be reproducible bit for bit: never on a real-time (hardware) worker.
+      if (!p->second.avoid.empty() && (w.hardware || p->second.avoid.count(wid))) continue;
       const double load = static_cast<double>(w.outstanding.size()) / w.slots;
       if (best.empty() || load < best_load) {
         best_load = load;

@@ -274,5 +274,18 @@ TEST_F(DispatcherTest, ACheckWithNoOtherWorkerIsGivenBackAfterTheDeadline) {
   EXPECT_TRUE(d.dispatch(t0 + milliseconds(3500)).empty());
 }
 
+TEST_F(DispatcherTest, ChecksNeverGoToHardwareWorkers) {
+  d.on_status(worker("w1", 1), t0);
+  d.on_status(WorkerAnnouncement{"arm", "hardware", "idle", 1, true}, t0);
+  EXPECT_TRUE(d.is_hardware("arm"));
+  EXPECT_FALSE(d.has_worker_outside({"w1"}));  // only the arm is left: no check possible
+  d.submit(100, {1.0}, {"w1"});
+  EXPECT_TRUE(d.dispatch(t0).empty());
+  d.submit(1, {2.0});  // an ordinary candidate may go to the arm
+  const auto batches = d.dispatch(t0);
+  ASSERT_EQ(total_sends(batches), 1u);
+  EXPECT_EQ(batches[0].sends[0].candidate, 1u);
+}
+
 }  // namespace
 }  // namespace imp::learn

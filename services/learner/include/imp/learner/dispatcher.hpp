@@ -98,8 +98,11 @@ class Dispatcher {
   /// Stops using a worker for the rest of the run (its results were outvoted); what it
   /// holds is sent again elsewhere. Its later statuses and results are ignored.
   void distrust(const std::string& worker);
-  /// Whether a worker outside `avoid` is known (usable now or not).
+  /// Whether a simulation worker outside `avoid` is known (usable now or not). Checks
+  /// (submitted with an `avoid` set) go to simulation workers only: a hardware episode runs
+  /// in real time and is never bit-identical to another.
   bool has_worker_outside(const std::set<std::string>& avoid) const;
+  bool is_hardware(const std::string& worker) const;
   /// Candidates that have waited `after_s` with no usable worker outside their `avoid`
   /// (e.g. a check's only other worker left): removed and returned, for the caller to settle.
   std::vector<std::uint64_t> take_unplaceable(Clock::time_point now, double after_s);
