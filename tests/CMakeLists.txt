@@ -104,13 +104,15 @@ target_compile_definitions(plot_command_test PRIVATE IMP_CLI_PATH="$<TARGET_FILE
 add_dependencies(plot_command_test imp)
 
 # libFuzzer targets (tests/fuzz, a clang project of its own): 10 s per target after the build
-# into <build>/fuzz; skipped with the reason (exit 77) when clang or libFuzzer is missing.
+# into <build>/fuzz; skipped with the reason (exit 77) when clang or libFuzzer is missing. In
+# ctest only the IDL readers and the Dynamixel parser (the JSON readers' sanitized build is the
+# long one: `tests/fuzz/run.sh` runs all three).
 option(IMP_FUZZ_TESTS "Build and run the libFuzzer targets for 10 s each in ctest" ON)
 if(IMP_FUZZ_TESTS)
   add_test(NAME fuzz_bounded COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh 10)
   set_tests_properties(fuzz_bounded PROPERTIES
     SKIP_RETURN_CODE 77 TIMEOUT 2400 LABELS fuzz
-    ENVIRONMENT "IMP_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz")
+    ENVIRONMENT "IMP_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz;IMP_FUZZ_TARGETS=fuzz_idl_readers fuzz_dynamixel_parser")
 endif()
 
 # Suites owned by their own folders (each has a CMakeLists.txt of its own).

@@ -28,11 +28,18 @@ echo "== building the fuzz targets in $build"
 mkdir -p "$build"
 cmake -S "$here" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   >"$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
-cmake --build "$build" -j"$jobs" >"$build/build.log" 2>&1 || { tail -50 "$build/build.log"; exit 1; }
+# IMP_FUZZ_TARGETS limits the run to some targets (ctest's bounded run skips the JSON readers,
+# whose sanitized build of the physics and learner libraries takes most of the time; the gcc
+# unit test json_mutation_test covers those readers in CI).
+targets=${IMP_FUZZ_TARGETS:-fuzz_json_readers fuzz_idl_readers fuzz_dynamixel_parser}
+target_args=()
+for t in $targets; do target_args+=(--target "$t"); done
+cmake --build "$build" -j"$jobs" "${target_args[@]}" >"$build/build.log" 2>&1 ||
+  { tail -50 "$build/build.log"; exit 1; }
 
 status=0
 mkdir -p "$build/findings"
-for target in fuzz_json_readers fuzz_idl_readers fuzz_dynamixel_parser; do
+for target in $targets; do
   [ -x "$build/$target" ] || { echo "== $target: not built (see $build/configure.log)"; continue; }
   corpus_name=${target#fuzz_}; corpus_name=${corpus_name%_readers}; corpus_name=${corpus_name%_parser}
   work="$build/corpus/$target"

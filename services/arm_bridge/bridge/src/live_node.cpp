@@ -64,7 +64,7 @@ msg::ArmStatus to_message(const StatusReport& s, const BridgeConfig& cfg, const 
   m.service_id(id);
   m.state(to_string(s.lifecycle));
   m.mode(mode_name(cfg.mode));
-  std::vector<eprosima::fastrtps::fixed_string<64>> faults;
+  std::vector<std::string> faults;
   for (const auto& f : s.faults) faults.emplace_back(f.substr(0, 64));
   m.faults(faults);
   m.last_error(s.last_error.substr(0, 255));
