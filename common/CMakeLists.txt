@@ -30,6 +30,7 @@ imp_set_warnings(imp_version)
 add_library(imp_dds
   src/dds/participant.cpp
   src/dds/endpoints.cpp
+  src/dds/contract_bounds.cpp
   src/dds/log_sink.cpp
   src/dds/service_runtime.cpp
   src/dds/security.cpp

@@ -91,6 +91,11 @@ imp_add_test(dds_network_test
   SOURCES unit/common/dds_network_test.cpp
   LIBS imp::dds)
 
+# The contract's size bounds, enforced by GuardedPubSub on every sample read.
+imp_add_test(contract_bounds_test
+  SOURCES unit/common/contract_bounds_test.cpp
+  LIBS imp::dds)
+
 # imp ps: discovery completeness, printable strings, --json (no DDS).
 imp_add_test(ps_logic_test
   SOURCES unit/logger/ps_discovery_test.cpp

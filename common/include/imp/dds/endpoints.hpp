@@ -2,6 +2,7 @@
 // Typed writers and readers with QoS presets per topic kind. A reader's listener only moves
 // samples into a queue (it never throws and does no work); the owning thread takes them.
 
+#include "imp/dds/contract_bounds.hpp"
 #include "imp/dds/participant.hpp"
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -11,6 +12,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -43,10 +45,16 @@ std::string handle_hex(const eprosima::fastrtps::rtps::InstanceHandle_t& handle)
 /// exception: the generated getKey serializes the key into a buffer sized for 255 characters
 /// and throws for a longer one, in the middleware's receive thread — one sample with an
 /// over-long key killed the service that read it — and the generated deserialize catches
-/// only one exception type. A false return makes Fast DDS drop the sample.
+/// only one exception type. A false return makes Fast DDS drop the sample. A payload or a
+/// sample larger than the contract's bounds (contract_bounds.hpp) is dropped too, and counted.
 template <class PubSub>
 class GuardedPubSub final : public PubSub {
+  using Data = typename PubSub::type;
+
  public:
+  /// Samples of this type dropped for exceeding the contract's bounds, in this process.
+  static std::uint64_t rejected() { return rejected_count().load(); }
+
   bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
     try {
       return PubSub::serialize(data, payload);
@@ -55,11 +63,13 @@ class GuardedPubSub final : public PubSub {
     }
   }
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    if (payload->length > max_payload_bytes<Data>()) return reject();
     try {
-      return PubSub::deserialize(payload, data);
+      if (!PubSub::deserialize(payload, data)) return false;
     } catch (...) {
       return false;
     }
+    return within_contract(*static_cast<const Data*>(data)) || reject();
   }
   bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
               bool force_md5) override {
@@ -68,6 +78,16 @@ class GuardedPubSub final : public PubSub {
     } catch (...) {
       return false;
     }
+  }
+
+ private:
+  static std::atomic<std::uint64_t>& rejected_count() {
+    static std::atomic<std::uint64_t> n{0};
+    return n;
+  }
+  static bool reject() {
+    ++rejected_count();
+    return false;
   }
 };
 

@@ -1,0 +1,62 @@
+#pragma once
+// The contract's size bounds for idl/imp.idl, enforced where every sample enters a service:
+// imp::dds::GuardedPubSub drops a payload larger than its type's bound before decoding it, and
+// a decoded sample whose strings or sequences exceed the bounds below (a false return makes
+// Fast DDS drop the sample; the drop is counted). idl/imp.idl says why the type itself does not
+// carry them (fastddsgen's string<N> truncates silently).
+//
+// Bounds, and why:
+//   128  service, learner and worker ids   (ServiceRuntime refuses longer ids)
+//    64  hashes and trajectory ids          (16 hex digits today)
+//    32  kinds, states, levels, algorithms  (short words)
+//   255  host names                         (the DNS limit for a name)
+//  4096  messages, reasons, errors, paths   (writers cut them to this)
+//  1 MiB scene, policy and trajectory-spec documents (workers refuse larger ones)
+//  1024  request writers listed in one status (learners a worker has matched)
+//   256  candidates per request; 10^4 weights per candidate (a policy's most)
+//    16  per-joint values
+//  Trajectory: arrays of at most (10^6 + 1) x 16 doubles (scenes have at most 10^6 steps).
+
+#include <imp/msg/imp.h>
+
+#include <cstddef>
+#include <cstdint>
+
+namespace imp::dds {
+
+/// The most bytes a serialized sample of `T` may take (encapsulation header included).
+template <class T>
+constexpr std::uint32_t max_payload_bytes() {
+  return 1u << 20;  // types without documents or arrays are far below this
+}
+template <>
+constexpr std::uint32_t max_payload_bytes<msg::Scene>() { return (1u << 20) + 4096; }
+template <>
+constexpr std::uint32_t max_payload_bytes<msg::Policy>() { return (1u << 20) + 4096; }
+template <>
+constexpr std::uint32_t max_payload_bytes<msg::TrajectoryRequest>() { return (1u << 20) + 4096; }
+template <>
+constexpr std::uint32_t max_payload_bytes<msg::EpisodeRequest>() {
+  return 256u * (10000u * 8u + 64u) + 4096u;  // 256 candidates of 10^4 weights
+}
+template <>
+constexpr std::uint32_t max_payload_bytes<msg::Trajectory>() {
+  return 5u * (1000001u * 16u * 8u + 8u) + 8192u;  // five arrays, the largest scene
+}
+
+/// Whether a decoded sample fits the bounds above. Types without a check fit.
+template <class T>
+bool within_contract(const T&) {
+  return true;
+}
+bool within_contract(const msg::ServiceStatus& s);
+bool within_contract(const msg::Scene& s);
+bool within_contract(const msg::Policy& s);
+bool within_contract(const msg::TrajectoryRequest& s);
+bool within_contract(const msg::Trajectory& s);
+bool within_contract(const msg::EpisodeRequest& s);
+bool within_contract(const msg::EpisodeResult& s);
+bool within_contract(const msg::LearnerProgress& s);
+bool within_contract(const msg::LogRecord& s);
+
+}  // namespace imp::dds

@@ -1,0 +1,92 @@
+// imp::dds::GuardedPubSub drops samples beyond the contract's bounds (contract_bounds.hpp):
+// an over-long string or sequence decoded from a well-formed payload, and a payload larger
+// than its type's bound before it is decoded. Both are counted.
+#include "imp/dds/endpoints.hpp"
+
+#include <imp/msg/impPubSubTypes.h>
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace imp::dds {
+namespace {
+
+using Guarded = GuardedPubSub<msg::ServiceStatusPubSubType>;
+
+// Serialized by the generated type support, which has no bounds: what a rogue would send.
+eprosima::fastrtps::rtps::SerializedPayload_t wire(msg::ServiceStatus s) {
+  msg::ServiceStatusPubSubType plain;
+  eprosima::fastrtps::rtps::SerializedPayload_t p(plain.getSerializedSizeProvider(&s)());
+  EXPECT_TRUE(plain.serialize(&s, &p));
+  return p;
+}
+
+msg::ServiceStatus status(const std::string& id) {
+  msg::ServiceStatus s;
+  s.service_id(id);
+  s.kind("physics");
+  s.host("h1");
+  s.state("idle");
+  return s;
+}
+
+TEST(ContractBounds, AStatusWithinTheBoundsIsTaken) {
+  Guarded guarded;
+  auto p = wire(status(std::string(128, 'a')));
+  msg::ServiceStatus out;
+  EXPECT_TRUE(guarded.deserialize(&p, &out));
+  EXPECT_EQ(out.service_id().size(), 128u);
+}
+
+TEST(ContractBounds, OverLongStringsAndSequencesAreDroppedAndCounted) {
+  Guarded guarded;
+  const auto before = Guarded::rejected();
+  msg::ServiceStatus out;
+  auto long_id = wire(status(std::string(129, 'a')));
+  EXPECT_FALSE(guarded.deserialize(&long_id, &out));
+  auto long_host = status("w1");
+  long_host.host(std::string(256, 'h'));
+  auto p2 = wire(long_host);
+  EXPECT_FALSE(guarded.deserialize(&p2, &out));
+  auto many_writers = status("w1");
+  many_writers.request_writers(std::vector<std::string>(1025, std::string(32, '0')));
+  auto p3 = wire(many_writers);
+  EXPECT_FALSE(guarded.deserialize(&p3, &out));
+  EXPECT_EQ(Guarded::rejected(), before + 3);
+}
+
+TEST(ContractBounds, APayloadLargerThanItsTypesBoundIsDroppedBeforeDecoding) {
+  Guarded guarded;
+  const auto before = Guarded::rejected();
+  auto s = status("w1");
+  s.build_id(std::string(2u << 20, 'b'));  // 2 MiB: above ServiceStatus's 1 MiB payload bound
+  auto p = wire(s);
+  msg::ServiceStatus out;
+  EXPECT_FALSE(guarded.deserialize(&p, &out));
+  EXPECT_EQ(Guarded::rejected(), before + 1);
+  EXPECT_TRUE(out.build_id().empty());  // not decoded at all
+}
+
+TEST(ContractBounds, EveryCheckedTypeHasItsBounds) {
+  msg::EpisodeRequest r;
+  r.worker_id("w1");
+  r.candidates(std::vector<msg::CandidateRequest>(256));
+  EXPECT_TRUE(within_contract(r));
+  r.candidates(std::vector<msg::CandidateRequest>(257));
+  EXPECT_FALSE(within_contract(r));
+  msg::EpisodeResult res;
+  res.message(std::string(4096, 'm'));
+  EXPECT_TRUE(within_contract(res));
+  res.message(std::string(4097, 'm'));
+  EXPECT_FALSE(within_contract(res));
+  msg::LogRecord log;
+  log.level(std::string(33, 'l'));
+  EXPECT_FALSE(within_contract(log));
+  msg::Scene scene;
+  scene.json(std::string((1u << 20) + 1, ' '));
+  EXPECT_FALSE(within_contract(scene));
+}
+
+}  // namespace
+}  // namespace imp::dds
