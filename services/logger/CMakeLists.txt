@@ -18,6 +18,7 @@ add_library(imp_logger
   src/log_format.cpp
   src/recording_writer.cpp
   src/recording_reader.cpp
+  src/recording_names.cpp
   src/status_table.cpp
   src/mcap_writer.cpp
   src/mcap_reader.cpp

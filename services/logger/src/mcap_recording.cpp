@@ -1,10 +1,11 @@
 #include "imp/logger/mcap_recording.hpp"
 
+#include "recording_names.hpp"
+
 #include "imp/logger/topic_types.hpp"
 
 #include <filesystem>
 #include <map>
-#include <regex>
 #include <stdexcept>
 #include <system_error>
 
@@ -23,32 +24,6 @@ const char* qos_name(TopicQos q) {
     case TopicQos::command: return "command";
   }
   return "?";
-}
-
-std::string mcap_part_name(const std::string& stem, unsigned i) {
-  return i == 0 ? stem + ".mcap" : stem + "." + std::to_string(i) + ".mcap";
-}
-
-/// "<stem>[.<N>].mcap" -> stem and N.
-bool parse_mcap_part(const std::string& name, std::string& stem, unsigned& index) {
-  static const std::regex re(R"(^(.+?)(?:\.([0-9]{1,6}))?\.mcap$)");
-  std::smatch m;
-  if (!std::regex_match(name, m, re)) return false;
-  stem = m[1];
-  index = m[2].matched ? static_cast<unsigned>(std::stoul(m[2])) : 0;
-  return true;
-}
-
-std::map<unsigned, std::string> list_mcap_parts(const std::string& dir, const std::string& stem) {
-  std::map<unsigned, std::string> out;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir.empty() ? "." : dir, ec)) {
-    std::string s;
-    unsigned i = 0;
-    if (parse_mcap_part(e.path().filename().string(), s, i) && s == stem)
-      out[i] = e.path().string();
-  }
-  return out;
 }
 
 std::int64_t now_ns() {
@@ -85,7 +60,7 @@ McapRecorder::McapRecorder(McapRecordingOptions options, std::string stem)
 }
 
 std::string McapRecorder::part(unsigned i) const {
-  return (fs::path(options_.dir) / mcap_part_name(stem_, i)).string();
+  return (fs::path(options_.dir) / detail::part_name(stem_, i, ".mcap")).string();
 }
 
 void McapRecorder::open() {
@@ -119,18 +94,8 @@ std::uint16_t McapRecorder::channel(std::size_t topic_index) {
 void McapRecorder::rotate() {
   if (writer_) writer_->finish();
   writer_.reset();
+  detail::shift_parts(options_.dir, stem_, ".mcap", options_.keep);
   std::error_code ec;
-  for (const auto& [index, file] : list_mcap_parts(options_.dir, stem_)) {
-    if (index + 1 >= options_.keep) fs::remove(file, ec);
-  }
-  for (unsigned i = options_.keep - 1; i-- > 0;) {
-    if (fs::exists(part(i))) {
-      fs::rename(part(i), part(i + 1), ec);
-      if (ec)
-        throw std::runtime_error("recording file " + part(i) + ": cannot rotate it (" +
-                                 ec.message() + ")");
-    }
-  }
   if (fs::exists(path_)) fs::remove(path_, ec);  // keep 1: started afresh
   ++rotations_;
   open();
@@ -185,15 +150,7 @@ void McapRecorder::finish() {
 }
 
 std::vector<std::string> mcap_recording_set(const std::string& path) {
-  const fs::path p(path);
-  std::string stem;
-  unsigned index = 0;
-  if (!parse_mcap_part(p.filename().string(), stem, index)) return {path};
-  const auto parts = list_mcap_parts(p.parent_path().string(), stem);
-  std::vector<std::string> out;
-  for (auto it = parts.rbegin(); it != parts.rend(); ++it) out.push_back(it->second);
-  if (out.empty()) out.push_back(path);
-  return out;
+  return detail::recording_parts(path, ".mcap");
 }
 
 McapRecordingReader::McapRecordingReader(std::vector<std::string> files)

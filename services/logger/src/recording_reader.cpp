@@ -16,45 +16,6 @@ namespace fs = std::filesystem;
 
 namespace detail {
 
-std::string part_name(const std::string& stem, unsigned index) {
-  return index == 0 ? stem + ".jsonl" : stem + "." + std::to_string(index) + ".jsonl";
-}
-
-bool parse_part_name(const std::string& name, std::string& stem, unsigned& index) {
-  const std::string ext = ".jsonl";
-  if (name.size() <= ext.size() || name.compare(name.size() - ext.size(), ext.size(), ext) != 0) {
-    return false;
-  }
-  std::string base = name.substr(0, name.size() - ext.size());
-  const auto dot = base.rfind('.');
-  if (dot != std::string::npos && dot + 1 < base.size() && dot > 0) {
-    const std::string digits = base.substr(dot + 1);
-    bool all_digits = digits.size() <= 9;
-    for (char c : digits) all_digits = all_digits && std::isdigit(static_cast<unsigned char>(c));
-    if (all_digits) {
-      stem = base.substr(0, dot);
-      index = static_cast<unsigned>(std::stoul(digits));
-      return index > 0;
-    }
-  }
-  stem = base;
-  index = 0;
-  return true;
-}
-
-std::map<unsigned, std::string> list_parts(const std::string& dir, const std::string& stem) {
-  std::map<unsigned, std::string> parts;
-  std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    std::string s;
-    unsigned i = 0;
-    if (parse_part_name(it->path().filename().string(), s, i) && s == stem) {
-      parts[i] = it->path().string();
-    }
-  }
-  return parts;
-}
-
 // One line of at most kMaxRecordingLineBytes: a longer one is read to its end without being
 // kept (too_long). `complete`: it ended with a newline. False at the end of the file.
 bool read_bounded_line(std::istream& in, std::string& line, bool& complete, bool& too_long) {
@@ -88,16 +49,7 @@ bool read_bounded_line(std::istream& in, std::string& line, bool& complete, bool
 }  // namespace detail
 
 std::vector<std::string> recording_set(const std::string& path) {
-  const fs::path p(path);
-  std::string stem;
-  unsigned index = 0;
-  if (!detail::parse_part_name(p.filename().string(), stem, index)) return {path};
-  const std::string dir = p.has_parent_path() ? p.parent_path().string() : ".";
-  const auto parts = detail::list_parts(dir, stem);
-  std::vector<std::string> files;
-  for (auto it = parts.rbegin(); it != parts.rend(); ++it) files.push_back(it->second);
-  if (files.empty()) files.push_back(path);  // let the reader report it missing
-  return files;
+  return detail::recording_parts(path, ".jsonl");
 }
 
 RecordingReader::RecordingReader(std::vector<std::string> files) : files_(std::move(files)) {}

@@ -52,7 +52,7 @@ RecordingWriter::~RecordingWriter() {
 }
 
 std::string RecordingWriter::part(unsigned i) const {
-  return (fs::path(options_.dir) / detail::part_name(stem_, i)).string();
+  return (fs::path(options_.dir) / detail::part_name(stem_, i, ".jsonl")).string();
 }
 
 void RecordingWriter::open() {
@@ -66,19 +66,7 @@ void RecordingWriter::open() {
 void RecordingWriter::rotate() {
   out_.flush();
   out_.close();
-  std::error_code ec;
-  // Delete every part that would end up beyond `keep` files (also leftovers of a larger keep).
-  for (const auto& [index, file] : detail::list_parts(options_.dir, stem_)) {
-    if (index + 1 >= options_.keep) fs::remove(file, ec);
-  }
-  for (unsigned i = options_.keep - 1; i-- > 0;) {
-    if (fs::exists(part(i))) {
-      fs::rename(part(i), part(i + 1), ec);
-      if (ec)
-        throw std::runtime_error("recording file " + part(i) + ": cannot rotate it (" +
-                                 ec.message() + ")");
-    }
-  }
+  detail::shift_parts(options_.dir, stem_, ".jsonl", options_.keep);
   ++rotations_;
   open();
 }

@@ -107,15 +107,20 @@ EpisodeWorker::Setup& EpisodeWorker::setup_for(const WorkItem& item, const Scene
   return *setups_.emplace(key, std::move(s)).first->second;
 }
 
+WorkResult answer_to(const WorkItem& item) {
+  WorkResult r;
+  r.learner_id = item.learner_id;
+  r.incarnation = item.incarnation;
+  r.batch = item.batch;
+  r.candidate = item.candidate;
+  r.attempt = item.attempt;
+  r.value = std::numeric_limits<double>::quiet_NaN();
+  return r;
+}
+
 WorkResult EpisodeWorker::run(const WorkItem& item) {
   const auto start = std::chrono::steady_clock::now();
-  WorkResult out;
-  out.learner_id = item.learner_id;
-  out.incarnation = item.incarnation;
-  out.batch = item.batch;
-  out.candidate = item.candidate;
-  out.attempt = item.attempt;
-  out.value = std::numeric_limits<double>::quiet_NaN();
+  WorkResult out = answer_to(item);
   if (item.received != std::chrono::steady_clock::time_point{}) {
     out.queue_s = std::chrono::duration<double>(start - item.received).count();
   }

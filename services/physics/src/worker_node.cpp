@@ -52,15 +52,9 @@ msg::EpisodeResult to_message(const WorkResult& r, const std::string& worker_id)
 }  // namespace
 
 WorkResult refusal(const WorkItem& i, WorkStatus status, std::string why) {
-  WorkResult r;
-  r.learner_id = i.learner_id;
-  r.incarnation = i.incarnation;
-  r.batch = i.batch;
-  r.candidate = i.candidate;
-  r.attempt = i.attempt;
+  WorkResult r = answer_to(i);
   r.status = status;
   r.message = std::move(why);
-  r.value = std::numeric_limits<double>::quiet_NaN();
   r.summary.status = EpisodeStatus::invalid_input;
   r.summary.reason = r.message;
   return r;

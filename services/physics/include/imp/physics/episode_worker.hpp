@@ -65,6 +65,9 @@ struct WorkResult {
   double queue_s = 0.0;  ///< from `received` to the start of the episode
 };
 
+/// A result addressed to `item`'s learner and candidate, value NaN, nothing else filled in.
+WorkResult answer_to(const WorkItem& item);
+
 /// What imp/policy carries: the policy (parsed against a scene's joints when it is used
 /// with one) and its validated objective.
 struct PolicyEntry {
