@@ -6,22 +6,51 @@ namespace imp::physics {
 
 bool WorkQueue::push(WorkItem item, bool ready, Clock::time_point now) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const auto parked_of = [&](const std::string& learner) {
-    return static_cast<std::size_t>(std::count_if(
-        parked_.begin(), parked_.end(), [&](const Parked& p) { return p.item.learner_id == learner; }));
-  };
-  auto q = queues_.find(item.learner_id);
-  const std::size_t held = (q == queues_.end() ? 0 : q->second.size()) + parked_of(item.learner_id);
-  if (held >= limits_.max_per_learner) return false;
-  if (q == queues_.end() && queues_.size() >= limits_.max_learners) return false;
+  if (limits_.max_per_learner == 0 || limits_.max_per_source == 0 || limits_.max_learners == 0 ||
+      queued_ + parked_.size() >= limits_.max_items) {
+    return false;
+  }
+  auto s = sources_.find(item.source);
+  if (s == sources_.end()) {
+    if (sources_.size() >= limits_.max_sources) return false;
+  } else {
+    const Source& src = s->second;
+    if (src.held >= limits_.max_per_source) return false;
+    const auto l = src.held_by.find(item.learner_id);
+    if (l == src.held_by.end() ? src.held_by.size() >= limits_.max_learners
+                               : l->second >= limits_.max_per_learner) {
+      return false;
+    }
+  }
+  Source& src = sources_[item.source];
+  ++src.held;
+  ++src.held_by[item.learner_id];
   if (!ready) {
     parked_.push_back({now, std::move(item)});
     return true;
   }
-  queues_[item.learner_id].push_back(std::move(item));
+  enqueue(std::move(item));
+  return true;
+}
+
+void WorkQueue::enqueue(WorkItem item) {
+  Source& src = sources_[item.source];
+  src.queues[item.learner_id].push_back(std::move(item));
   ++queued_;
   cv_.notify_one();
-  return true;
+}
+
+void WorkQueue::release(const std::string& source, const std::string& learner, std::size_t n) {
+  auto s = sources_.find(source);
+  if (s == sources_.end() || n == 0) return;
+  Source& src = s->second;
+  auto l = src.held_by.find(learner);
+  if (l != src.held_by.end()) {
+    l->second -= std::min(n, l->second);
+    if (l->second == 0) src.held_by.erase(l);
+  }
+  src.held -= std::min(n, src.held);
+  if (src.held == 0) sources_.erase(s);  // freed: a source that left costs nothing
 }
 
 std::vector<WorkItem> WorkQueue::recheck(const std::function<bool(const WorkItem&)>& ready,
@@ -31,10 +60,9 @@ std::vector<WorkItem> WorkQueue::recheck(const std::function<bool(const WorkItem
   std::deque<Parked> still;
   for (Parked& p : parked_) {
     if (ready(p.item)) {
-      queues_[p.item.learner_id].push_back(std::move(p.item));
-      ++queued_;
-      cv_.notify_one();
+      enqueue(std::move(p.item));
     } else if (now - p.since >= limits_.not_ready_grace) {
+      release(p.item.source, p.item.learner_id);
       expired.push_back(std::move(p.item));
     } else {
       still.push_back(std::move(p));
@@ -47,24 +75,35 @@ std::vector<WorkItem> WorkQueue::recheck(const std::function<bool(const WorkItem
 bool WorkQueue::pop(WorkItem& out, std::chrono::milliseconds wait) {
   std::unique_lock<std::mutex> lock(mutex_);
   if (!cv_.wait_for(lock, wait, [&] { return queued_ > 0; })) return false;
-  auto it = queues_.upper_bound(last_);
-  if (it == queues_.end()) it = queues_.begin();
-  while (it->second.empty()) {  // empty queues are erased below, but be safe
-    if (++it == queues_.end()) it = queues_.begin();
+  // The next source after the one served last that has a queued item (a source may hold
+  // parked items only). queued_ > 0 guarantees one exists.
+  auto s = sources_.upper_bound(last_source_);
+  for (std::size_t looked = 0; looked <= sources_.size(); ++looked) {
+    if (s == sources_.end()) s = sources_.begin();
+    if (!s->second.queues.empty()) break;
+    ++s;
   }
-  out = std::move(it->second.front());
-  it->second.pop_front();
-  last_ = it->first;
-  if (it->second.empty()) queues_.erase(it);  // freed: a learner that left costs nothing
+  Source& src = s->second;
+  auto q = src.queues.upper_bound(src.last);
+  if (q == src.queues.end()) q = src.queues.begin();
+  out = std::move(q->second.front());
+  q->second.pop_front();
   --queued_;
+  src.last = q->first;
+  last_source_ = s->first;
+  if (q->second.empty()) src.queues.erase(q);  // a learner's queue is freed when it empties
+  release(out.source, out.learner_id);
   return true;
 }
 
-std::size_t WorkQueue::drop_learner(const std::string& learner_id, std::uint64_t below_incarnation) {
+std::size_t WorkQueue::drop_learner(const std::string& source, const std::string& learner_id,
+                                    std::uint64_t below_incarnation) {
   std::lock_guard<std::mutex> lock(mutex_);
+  auto s = sources_.find(source);
+  if (s == sources_.end()) return 0;
   std::size_t dropped = 0;
-  auto q = queues_.find(learner_id);
-  if (q != queues_.end()) {
+  auto q = s->second.queues.find(learner_id);
+  if (q != s->second.queues.end()) {
     auto& d = q->second;
     const auto before = d.size();
     d.erase(std::remove_if(d.begin(), d.end(),
@@ -72,17 +111,42 @@ std::size_t WorkQueue::drop_learner(const std::string& learner_id, std::uint64_t
             d.end());
     dropped += before - d.size();
     queued_ -= before - d.size();
-    if (d.empty()) queues_.erase(q);
+    if (d.empty()) s->second.queues.erase(q);
   }
   const auto before = parked_.size();
   parked_.erase(std::remove_if(parked_.begin(), parked_.end(),
                                [&](const Parked& p) {
-                                 return p.item.learner_id == learner_id &&
+                                 return p.item.source == source &&
+                                        p.item.learner_id == learner_id &&
                                         p.item.incarnation < below_incarnation;
                                }),
                 parked_.end());
   dropped += before - parked_.size();
+  release(source, learner_id, dropped);
   return dropped;
+}
+
+std::vector<std::string> WorkQueue::drop_absent(
+    const std::function<bool(const std::string&)>& present) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> gone;
+  for (const auto& [id, src] : sources_) {
+    if (!present(id)) gone.push_back(id);
+  }
+  for (const std::string& id : gone) {
+    auto s = sources_.find(id);
+    for (const auto& [learner, d] : s->second.queues) queued_ -= d.size();
+    sources_.erase(s);
+  }
+  if (!gone.empty()) {
+    parked_.erase(std::remove_if(parked_.begin(), parked_.end(),
+                                 [&](const Parked& p) {
+                                   return std::find(gone.begin(), gone.end(), p.item.source) !=
+                                          gone.end();
+                                 }),
+                  parked_.end());
+  }
+  return gone;
 }
 
 std::size_t WorkQueue::size() const {
@@ -92,7 +156,14 @@ std::size_t WorkQueue::size() const {
 
 std::size_t WorkQueue::learners() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return queues_.size();
+  std::size_t n = 0;
+  for (const auto& [id, src] : sources_) n += src.held_by.size();
+  return n;
+}
+
+std::size_t WorkQueue::sources() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return sources_.size();
 }
 
 }  // namespace imp::physics

@@ -114,13 +114,18 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
     }
   }
   auto ready = [&](const WorkItem& i) { return catalog_.missing(i).empty(); };
-  for (const auto& m : e.requests.wait_take(wait)) {
+  for (const auto& from : e.requests.wait_take_from(wait)) {
+    const msg::EpisodeRequest& m = from.sample;
     if (m.worker_id() != rt_.id()) continue;
-    auto& newest = incarnations_[m.learner_id()];
+    // The sending participant (the writer GUID's prefix): the queue's unit of fairness, and
+    // the scope of a learner id's incarnation, so that another participant naming the same
+    // learner id with a huge incarnation cannot drop or shadow that learner's requests.
+    const std::string source = from.writer.substr(0, 24);
+    auto& newest = incarnations_[source + "/" + m.learner_id()];
     if (m.incarnation() < newest) continue;  // a dead incarnation's late request
     if (m.incarnation() > newest) {
       if (newest != 0) {
-        const std::size_t n = queue_.drop_learner(m.learner_id(), m.incarnation());
+        const std::size_t n = queue_.drop_learner(source, m.learner_id(), m.incarnation());
         rt_.log().info("learner {} restarted: dropped {} item(s) of its old run", m.learner_id(), n);
       }
       newest = m.incarnation();
@@ -130,6 +135,7 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
     std::size_t index = 0;
     for (const auto& c : m.candidates()) {
       WorkItem item = item_from(m, c);
+      item.source = source;
       if (++index > max_candidates_per_request) {
         send(refusal(item, WorkStatus::bad_request,
                      "more than " + std::to_string(max_candidates_per_request) +
@@ -142,6 +148,13 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
   }
   for (const auto& item : queue_.recheck(ready)) {
     send(refusal(item, WorkStatus::not_ready, catalog_.missing(item)));
+  }
+  // A source whose participant left is owed nothing: its items and incarnations are freed, so
+  // that a flood's damage ends when the flooder does.
+  for (const auto& gone : queue_.drop_absent(
+           [&](const std::string& s) { return rt_.node().participant_present(s); })) {
+    incarnations_.erase(incarnations_.lower_bound(gone + "/"), incarnations_.lower_bound(gone + "0"));
+    rt_.log().info("requester {} left: dropped its queued items", gone);
   }
 }
 

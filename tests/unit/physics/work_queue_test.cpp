@@ -1,4 +1,5 @@
-// The worker's queue (physics::WorkQueue) and catalog: fairness, no head-of-line blocking on
+// The worker's queue (physics::WorkQueue) and catalog: fairness (between sources, then
+// learners), no head-of-line blocking on
 // an unknown scene, bounds, freeing, restarts of a learner; the weight bound and not_ready
 // answers of the EpisodeWorker.
 #include "imp/physics/episode_worker.hpp"
@@ -11,8 +12,10 @@ namespace {
 
 using std::chrono::milliseconds;
 
-WorkItem item(const std::string& learner, std::uint64_t candidate, std::uint64_t incarnation = 1) {
+WorkItem item(const std::string& learner, std::uint64_t candidate, std::uint64_t incarnation = 1,
+              const std::string& source = "") {
   WorkItem i;
+  i.source = source;
   i.learner_id = learner;
   i.candidate = candidate;
   i.incarnation = incarnation;
@@ -72,11 +75,91 @@ TEST(WorkQueue, AnOldIncarnationsItemsAreDropped) {
   ASSERT_TRUE(q.push(item("a", 1, 100), true));
   ASSERT_TRUE(q.push(item("a", 2, 100), false));
   ASSERT_TRUE(q.push(item("a", 1, 200), true));
-  EXPECT_EQ(q.drop_learner("a", 200), 2u);
+  EXPECT_EQ(q.drop_learner("", "a", 200), 2u);
   WorkItem out;
   ASSERT_TRUE(q.pop(out, milliseconds(0)));
   EXPECT_EQ(out.incarnation, 200u);
   EXPECT_FALSE(q.pop(out, milliseconds(0)));
+}
+
+TEST(WorkQueue, AFloodingSourceWithFiftyLearnerIdsGetsOneSourcesShare) {
+  WorkQueue q;
+  // One participant spoofing 50 learner ids, 40 items each, queued before the real learner's.
+  for (int l = 0; l < 50; ++l) {
+    for (std::uint64_t c = 0; c < 40; ++c) {
+      ASSERT_TRUE(q.push(item("spoof-" + std::to_string(l), c, 1, "flooder"), true));
+    }
+  }
+  for (std::uint64_t c = 0; c < 100; ++c) ASSERT_TRUE(q.push(item("real", c, 1, "learner"), true));
+  WorkItem out;
+  std::size_t real = 0, flood = 0;
+  for (int n = 0; n < 200; ++n) {
+    ASSERT_TRUE(q.pop(out, milliseconds(0)));
+    (out.source == "learner" ? real : flood) += 1;
+  }
+  // Round-robin by learner id would have given the real learner 200/51, about 4 turns.
+  EXPECT_EQ(real, 100u);
+  EXPECT_EQ(flood, 100u);
+  // Within the flooding source its learners take turns: 100 pops went to 50 distinct ids.
+  EXPECT_EQ(q.sources(), 1u);
+  EXPECT_EQ(q.learners(), 50u);
+}
+
+TEST(WorkQueue, SourcesTakeTurnsAndEachServesItsLearnersRoundRobin) {
+  WorkQueue q;
+  ASSERT_TRUE(q.push(item("a", 1, 1, "s1"), true));
+  ASSERT_TRUE(q.push(item("a", 2, 1, "s1"), true));
+  ASSERT_TRUE(q.push(item("b", 3, 1, "s1"), true));
+  ASSERT_TRUE(q.push(item("c", 4, 1, "s2"), true));
+  WorkItem out;
+  std::vector<std::uint64_t> order;
+  while (q.pop(out, milliseconds(0))) order.push_back(out.candidate);
+  EXPECT_EQ(order, (std::vector<std::uint64_t>{1, 4, 3, 2}));
+  EXPECT_EQ(q.sources(), 0u);  // emptied sources are freed
+}
+
+TEST(WorkQueue, BoundedPerSourceInSourcesAndInAll) {
+  WorkQueueLimits limits;
+  limits.max_per_source = 3;
+  limits.max_sources = 2;
+  limits.max_items = 5;
+  WorkQueue q(limits);
+  for (std::uint64_t c = 0; c < 3; ++c) EXPECT_TRUE(q.push(item("l" + std::to_string(c), c, 1, "s1"), true));
+  EXPECT_FALSE(q.push(item("another", 9, 1, "s1"), true));  // s1 holds 3 with 3 learner ids
+  EXPECT_TRUE(q.push(item("a", 10, 1, "s2"), false));        // parked items count too
+  EXPECT_FALSE(q.push(item("a", 11, 1, "s3"), true));        // 2 sources
+  EXPECT_TRUE(q.push(item("a", 12, 1, "s2"), true));
+  EXPECT_FALSE(q.push(item("b", 13, 1, "s2"), true));        // 5 items in all
+  EXPECT_EQ(q.size(), 5u);
+  WorkItem out;
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));
+  EXPECT_TRUE(q.push(item("b", 13, 1, "s2"), true));  // a slot freed
+}
+
+TEST(WorkQueue, AnotherSourceNamingTheSameLearnerCannotDropItsItems) {
+  WorkQueue q;
+  ASSERT_TRUE(q.push(item("a", 1, 100, "real"), true));
+  EXPECT_EQ(q.drop_learner("forger", "a", UINT64_MAX), 0u);
+  EXPECT_EQ(q.size(), 1u);
+  EXPECT_EQ(q.drop_learner("real", "a", 200), 1u);
+  EXPECT_EQ(q.size(), 0u);
+  EXPECT_EQ(q.sources(), 0u);
+}
+
+TEST(WorkQueue, ASourceThatLeftIsFreed) {
+  WorkQueue q;
+  ASSERT_TRUE(q.push(item("a", 1, 1, "gone"), true));
+  ASSERT_TRUE(q.push(item("b", 2, 1, "gone"), false));
+  ASSERT_TRUE(q.push(item("c", 3, 1, "here"), true));
+  const auto dropped = q.drop_absent([](const std::string& s) { return s == "here"; });
+  EXPECT_EQ(dropped, (std::vector<std::string>{"gone"}));
+  EXPECT_EQ(q.size(), 1u);
+  EXPECT_EQ(q.sources(), 1u);
+  WorkItem out;
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));
+  EXPECT_EQ(out.candidate, 3u);
+  EXPECT_FALSE(q.pop(out, milliseconds(0)));
+  EXPECT_TRUE(q.recheck([](const WorkItem&) { return true; }).empty());  // nothing parked left
 }
 
 TEST(WorkerCatalog, RejectsAPolicyWhoseHashDoesNotMatchAndReportsWhatIsMissing) {

@@ -30,6 +30,10 @@ namespace imp::physics {
 
 /// One candidate of one request.
 struct WorkItem {
+  /// Who sent it: the GUID prefix (24 hex digits) of the request's writer, i.e. its
+  /// participant. The queue shares the worker between sources first, so that learner ids,
+  /// which any sender may choose, buy no extra share (work_queue.hpp).
+  std::string source;
   std::string learner_id;
   std::uint64_t incarnation = 0;  ///< the learner process's start time (ns): ids never repeat
   std::uint64_t batch = 0;        ///< the request it came in
