@@ -4,8 +4,11 @@
 #include "imp/physics/interaction.hpp"
 #include "imp/physics/joint_servo.hpp"
 
+#include "imp/common/random.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace imp::physics {
 namespace {
@@ -61,7 +64,85 @@ JointActuation with_impedance(JointActuation a, const JointImpedance& imp) {
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("spring modulation: " + what);
+}
+
+void check_time(const DrawnTime& t, bool positive, const char* name) {
+  require(std::isfinite(t.lo) && std::isfinite(t.hi) && t.lo <= t.hi,
+          std::string(name) + " must be finite with lo <= hi");
+  require(positive ? t.lo > 0.0 : t.lo >= 0.0,
+          std::string(name) + (positive ? " must be > 0" : " must be >= 0"));
+}
+
+bool valid_factor(double f) { return std::isfinite(f) && f >= 0.0; }
+
+// A fixed time consumes a draw all the same, so that which draw goes to which time does not
+// depend on whether earlier ones were ranges (as the trajectory's frequency modulation).
+double draw(Xoshiro256& rng, const DrawnTime& t) {
+  const double u = rng.uniform();
+  return t.lo == t.hi ? t.lo : t.lo + (t.hi - t.lo) * u;
+}
+
 }  // namespace
+
+SpringSchedule::SpringSchedule(const SpringModulation& m) : kind_(m.kind), cosine_(m.cosine) {
+  Xoshiro256 rng(m.seed);
+  switch (m.kind) {
+    case SpringModulationKind::constant: break;
+    case SpringModulationKind::steps: {
+      const std::size_t n = m.times.size();
+      require(n > 0, "steps need at least one time");
+      require(m.stiffness_factors.empty() || m.stiffness_factors.size() == n,
+              "one stiffness factor per time");
+      require(m.damping_factors.empty() || m.damping_factors.size() == n,
+              "one damping factor per time");
+      for (std::size_t i = 0; i < n; ++i) {
+        check_time(m.times[i], false, "a time");
+        // Ordered whatever the draws: each time's range starts where the previous one's ends.
+        require(i == 0 || m.times[i].lo >= m.times[i - 1].hi, "times must not overlap or decrease");
+        Factors f;
+        if (!m.stiffness_factors.empty()) f.stiffness = m.stiffness_factors[i];
+        if (!m.damping_factors.empty()) f.damping = m.damping_factors[i];
+        require(valid_factor(f.stiffness) && valid_factor(f.damping),
+                "factors must be finite and >= 0");
+        times_.push_back(draw(rng, m.times[i]));
+        factors_.push_back(f);
+      }
+      break;
+    }
+    case SpringModulationKind::ramp: {
+      check_time(m.start_time, false, "start_time");
+      check_time(m.duration, true, "duration");
+      require(valid_factor(m.stiffness_factor) && valid_factor(m.damping_factor),
+              "factors must be finite and >= 0");
+      const double start = draw(rng, m.start_time);
+      const double duration = draw(rng, m.duration);
+      times_ = {start, start + duration};
+      factors_ = {Factors{m.stiffness_factor, m.damping_factor}};
+      break;
+    }
+  }
+}
+
+SpringSchedule::Factors SpringSchedule::at(double t) const {
+  switch (kind_) {
+    case SpringModulationKind::constant: return {};
+    case SpringModulationKind::steps: {
+      Factors f;
+      for (std::size_t i = 0; i < times_.size() && times_[i] <= t; ++i) f = factors_[i];
+      return f;
+    }
+    case SpringModulationKind::ramp: {
+      if (t <= times_[0]) return {};
+      if (t >= times_[1]) return factors_[0];
+      const double u = (t - times_[0]) / (times_[1] - times_[0]);
+      const double w = cosine_ ? 0.5 * (1.0 - std::cos(M_PI * u)) : u;
+      return {1.0 + (factors_[0].stiffness - 1.0) * w, 1.0 + (factors_[0].damping - 1.0) * w};
+    }
+  }
+  return {};
+}
 
 const char* to_string(EpisodeStatus status) {
   switch (status) {
@@ -73,7 +154,9 @@ const char* to_string(EpisodeStatus status) {
 }
 
 EpisodeRunner::EpisodeRunner(Scene scene)
-    : scene_(std::move(scene)), world_(std::make_unique<PhysicsWorld>(scene_)) {}
+    : scene_(std::move(scene)),
+      world_(std::make_unique<PhysicsWorld>(scene_)),
+      spring_schedule_(scene_.partner.modulation) {}
 
 EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Impedance& impedance,
                                  const EpisodeOptions& options) {
@@ -138,8 +221,18 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
   if (options.record) result.record.steps.reserve(timing.steps);
 
   // Interaction at physics time step k + alpha: the force on the learner's end effector.
+  // The coupling spring's stiffness and damping at that time (the scene's, unless modulated:
+  // the unmodulated path uses them untouched, so its episodes stay bit-identical).
+  const bool modulated = !spring_schedule_.constant();
   auto interaction = [&](std::size_t k, double alpha, const EndEffectorState& ee) {
     SpringState s;
+    double stiffness = partner.stiffness, damping = partner.damping;
+    if (modulated) {
+      const SpringSchedule::Factors f =
+          spring_schedule_.at((static_cast<double>(k) + alpha) * T);
+      stiffness *= f.stiffness;
+      damping *= f.damping;
+    }
     switch (partner.type) {
       case PartnerType::spring_to_path: {
         const Eigen::Vector3d p = (1 - alpha) * traj.partner_position[k] +
@@ -147,18 +240,18 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
         const Eigen::Vector3d v = (1 - alpha) * traj.partner_velocity[k] +
                                   alpha * traj.partner_velocity[k + 1];
         if (has_body) {
-          s = spring_between(ee.position, ee.velocity, body_p, body_v, partner.stiffness,
-                             partner.damping, partner.rest_length);
+          s = spring_between(ee.position, ee.velocity, body_p, body_v, stiffness, damping,
+                             partner.rest_length);
           break;
         }
-        s = spring_between(ee.position, ee.velocity, p, v, partner.stiffness, partner.damping,
+        s = spring_between(ee.position, ee.velocity, p, v, stiffness, damping,
                            partner.rest_length);
         break;
       }
       case PartnerType::arm_coupling: {
         const EndEffectorState other = world_->end_effector(teacher);
-        s = spring_between(ee.position, ee.velocity, other.position, other.velocity,
-                           partner.stiffness, partner.damping, partner.rest_length);
+        s = spring_between(ee.position, ee.velocity, other.position, other.velocity, stiffness,
+                           damping, partner.rest_length);
         break;
       }
       case PartnerType::force:

@@ -139,8 +139,110 @@ ArmSpec parse_arm(const Node& n) {
   return arm;
 }
 
+// Bounds of the spring modulation: times within 1e6 s (longer than any episode the timing
+// bounds allow at 1/60 s), at most 1000 steps, factors in [0, 1000].
+constexpr double kMaxModulationTime = 1e6;
+constexpr double kMaxSpringFactor = 1e3;
+constexpr std::size_t kMaxSpringSteps = 1000;
+
+// A time: a number, or [lo, hi] with lo <= hi that the modulation's seed draws from;
+// `positive`: > 0, else >= 0; at most kMaxModulationTime.
+DrawnTime parse_drawn_time(const Node& n, bool positive) {
+  const char* what = positive
+                         ? "a time in (0, 1e6] s or a range [lo, hi] of such times"
+                         : "a time in [0, 1e6] s or a range [lo, hi] of such times";
+  DrawnTime t;
+  if (n.is_array()) {
+    if (n.size() != 2) n.fail(what);
+    t.lo = n[0].as_number();
+    t.hi = n[1].as_number();
+    if (!(t.lo <= t.hi)) n.fail("a range [lo, hi] with lo <= hi");
+  } else if (n.is_number()) {
+    t.lo = t.hi = n.as_number();
+  } else {
+    n.fail(what);
+  }
+  if ((positive ? !(t.lo > 0.0) : !(t.lo >= 0.0)) || t.hi > kMaxModulationTime) n.fail(what);
+  return t;
+}
+
+// A factor of the spring's stiffness or damping; `base` x factor stays within kMaxGain.
+double parse_spring_factor(const Node& n, double base, const char* what) {
+  const double f = n.as_number();
+  if (!(f >= 0.0 && f <= kMaxSpringFactor)) n.fail("a factor in [0, 1000]");
+  if (base * f > kMaxGain) {
+    n.fail_message(std::string("makes the spring's ") + what + " " + std::to_string(base * f) +
+                   ", more than " + std::to_string(kMaxGain));
+  }
+  return f;
+}
+
+std::vector<double> parse_spring_factors(const Node& n, std::size_t count, double base,
+                                         const char* what) {
+  if (!n.is_array() || n.size() != count) {
+    n.fail("an array of " + std::to_string(count) + " factors (one per time)");
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < count; ++i) out.push_back(parse_spring_factor(n[i], base, what));
+  return out;
+}
+
+SpringModulation parse_spring_modulation(const Node& n, const PartnerSpec& p) {
+  if (!n.is_object()) n.fail("an object");
+  SpringModulation m;
+  const std::string type = n.choice("type", {"constant", "steps", "ramp"});
+  if (type == "constant") {
+    n.expect_keys({"type"});
+    return m;
+  }
+  if (type == "steps") {
+    n.expect_keys({"type", "times", "stiffness_factors", "damping_factors", "seed"});
+    m.kind = SpringModulationKind::steps;
+    const Node times = n.at("times");
+    if (!times.is_array() || times.size() < 1 || times.size() > kMaxSpringSteps) {
+      times.fail("an array of 1 to 1000 times (s)");
+    }
+    for (std::size_t i = 0; i < times.size(); ++i) {
+      const DrawnTime t = parse_drawn_time(times[i], false);
+      // Ordered whatever the seed draws: a range starts where the previous one ends, or later.
+      if (i > 0 && t.lo < m.times.back().hi) {
+        times[i].fail("a time not before the previous one (its latest is " +
+                      std::to_string(m.times.back().hi) + " s)");
+      }
+      m.times.push_back(t);
+    }
+    if (!n.has("stiffness_factors") && !n.has("damping_factors")) {
+      n.fail_message("needs 'stiffness_factors' or 'damping_factors' (or both)");
+    }
+    if (auto f = n.find("stiffness_factors")) {
+      m.stiffness_factors = parse_spring_factors(*f, m.times.size(), p.stiffness, "stiffness");
+    }
+    if (auto f = n.find("damping_factors")) {
+      m.damping_factors = parse_spring_factors(*f, m.times.size(), p.damping, "damping");
+    }
+  } else {
+    n.expect_keys({"type", "start_time", "duration", "stiffness_factor", "damping_factor",
+                   "shape", "seed"});
+    m.kind = SpringModulationKind::ramp;
+    if (auto t = n.find("start_time")) m.start_time = parse_drawn_time(*t, false);
+    m.duration = parse_drawn_time(n.at("duration"), true);
+    if (!n.has("stiffness_factor") && !n.has("damping_factor")) {
+      n.fail_message("needs 'stiffness_factor' or 'damping_factor' (or both)");
+    }
+    if (auto f = n.find("stiffness_factor")) {
+      m.stiffness_factor = parse_spring_factor(*f, p.stiffness, "stiffness");
+    }
+    if (auto f = n.find("damping_factor")) {
+      m.damping_factor = parse_spring_factor(*f, p.damping, "damping");
+    }
+    m.cosine = n.choice_or("shape", {"linear", "cosine"}, "linear") == "cosine";
+  }
+  m.seed = static_cast<std::uint64_t>(n.integer_in_or("seed", 0, limits::kMaxSeed, 1));
+  return m;
+}
+
 PartnerSpec parse_partner(const Node& n) {
-  n.expect_keys({"type", "stiffness", "damping", "rest_length", "body"});
+  n.expect_keys({"type", "stiffness", "damping", "rest_length", "body", "spring_modulation"});
   PartnerSpec p;
   const std::string type =
       n.choice("type", {"none", "spring_to_path", "force", "arm_coupling"});
@@ -149,7 +251,7 @@ PartnerSpec parse_partner(const Node& n) {
   if (type == "arm_coupling") p.type = PartnerType::arm_coupling;
   const bool spring = p.type == PartnerType::spring_to_path || p.type == PartnerType::arm_coupling;
   if (!spring) {
-    for (const char* key : {"stiffness", "damping", "rest_length", "body"}) {
+    for (const char* key : {"stiffness", "damping", "rest_length", "body", "spring_modulation"}) {
       if (n.has(key)) n.at(key).fail_message("only a spring partner takes this key");
     }
     return p;
@@ -166,6 +268,7 @@ PartnerSpec parse_partner(const Node& n) {
     p.body.stiffness = body->number_in("stiffness", 0.0, kMaxGain);
     p.body.damping = body->number_in_or("damping", 0.0, kMaxGain, 0.0);
   }
+  if (auto m = n.find("spring_modulation")) p.modulation = parse_spring_modulation(*m, p);
   return p;
 }
 
@@ -275,6 +378,24 @@ nlohmann::json scene_to_json(const Scene& scene) {
       partner["body"] = {{"mass", scene.partner.body.mass},
                          {"stiffness", scene.partner.body.stiffness},
                          {"damping", scene.partner.body.damping}};
+    }
+    const SpringModulation& m = scene.partner.modulation;
+    auto time = [](const DrawnTime& t) { return t.lo == t.hi ? json(t.lo) : json::array({t.lo, t.hi}); };
+    if (m.kind == SpringModulationKind::steps) {
+      json times = json::array();
+      for (const DrawnTime& t : m.times) times.push_back(time(t));
+      json out = {{"type", "steps"}, {"times", times}, {"seed", m.seed}};
+      if (!m.stiffness_factors.empty()) out["stiffness_factors"] = m.stiffness_factors;
+      if (!m.damping_factors.empty()) out["damping_factors"] = m.damping_factors;
+      partner["spring_modulation"] = out;
+    } else if (m.kind == SpringModulationKind::ramp) {
+      partner["spring_modulation"] = {{"type", "ramp"},
+                                      {"start_time", time(m.start_time)},
+                                      {"duration", time(m.duration)},
+                                      {"stiffness_factor", m.stiffness_factor},
+                                      {"damping_factor", m.damping_factor},
+                                      {"shape", m.cosine ? "cosine" : "linear"},
+                                      {"seed", m.seed}};
     }
   }
   return {{"name", scene.name},

@@ -241,5 +241,140 @@ TEST(Episode, VelocityMotorHoldsThePostureWithinItsImpulse) {
   EXPECT_LE(b.peak_torque, weak.joints[0].max_impulse / cfg.scene.timing.physics_dt() * 1.000001);
 }
 
+SpringModulation steps_modulation(std::vector<DrawnTime> times, std::vector<double> stiffness,
+                                   std::vector<double> damping, std::uint64_t seed = 1) {
+  SpringModulation m;
+  m.kind = SpringModulationKind::steps;
+  m.times = std::move(times);
+  m.stiffness_factors = std::move(stiffness);
+  m.damping_factors = std::move(damping);
+  m.seed = seed;
+  return m;
+}
+
+TEST(SpringSchedule, StepsHoldEachFactorFromItsTimeOn) {
+  const SpringSchedule s(steps_modulation({{2, 2}, {4, 4}}, {3, 0.5}, {0.25, 2}));
+  EXPECT_EQ(s.at(0).stiffness, 1);
+  EXPECT_EQ(s.at(1.999).stiffness, 1);
+  EXPECT_EQ(s.at(1.999).damping, 1);
+  EXPECT_EQ(s.at(2).stiffness, 3);  // right-continuous: the new factor at the step's time
+  EXPECT_EQ(s.at(2).damping, 0.25);
+  EXPECT_EQ(s.at(3.9).stiffness, 3);
+  EXPECT_EQ(s.at(4).stiffness, 0.5);
+  EXPECT_EQ(s.at(4).damping, 2);
+  EXPECT_EQ(s.at(1e5).stiffness, 0.5);
+  // Damping factors not given: the damping stays.
+  const SpringSchedule k_only(steps_modulation({{2, 2}}, {3}, {}));
+  EXPECT_EQ(k_only.at(5).stiffness, 3);
+  EXPECT_EQ(k_only.at(5).damping, 1);
+  EXPECT_TRUE(SpringSchedule(SpringModulation{}).constant());
+  EXPECT_FALSE(s.constant());
+}
+
+TEST(SpringSchedule, RampGoesFromOneToTheEndFactorThenHolds) {
+  SpringModulation m;
+  m.kind = SpringModulationKind::ramp;
+  m.start_time = {1, 1};
+  m.duration = {2, 2};
+  m.stiffness_factor = 3;
+  m.damping_factor = 0.5;
+  const SpringSchedule linear(m);
+  EXPECT_EQ(linear.at(0.5).stiffness, 1);
+  EXPECT_EQ(linear.at(1).stiffness, 1);
+  EXPECT_DOUBLE_EQ(linear.at(1.5).stiffness, 1.5);
+  EXPECT_DOUBLE_EQ(linear.at(2).stiffness, 2);
+  EXPECT_DOUBLE_EQ(linear.at(2).damping, 0.75);
+  EXPECT_EQ(linear.at(3).stiffness, 3);
+  EXPECT_EQ(linear.at(50).damping, 0.5);
+  m.cosine = true;
+  const SpringSchedule cosine(m);
+  EXPECT_DOUBLE_EQ(cosine.at(1.5).stiffness, 1 + 2 * 0.5 * (1 - std::cos(M_PI / 4)));
+  EXPECT_DOUBLE_EQ(cosine.at(2).stiffness, 2);  // half way either shape
+  EXPECT_EQ(cosine.at(3).stiffness, 3);
+}
+
+TEST(SpringSchedule, RangesAreDrawnFromTheSeedAndOnlyFromIt) {
+  auto times = [](std::vector<DrawnTime> t, std::uint64_t seed) {
+    return SpringSchedule(steps_modulation(t, std::vector<double>(t.size(), 2.0), {}, seed))
+        .change_times();
+  };
+  const auto a = times({{1, 2}, {3, 4}}, 5);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_GE(a[0], 1);
+  EXPECT_LT(a[0], 2);
+  EXPECT_GE(a[1], 3);
+  EXPECT_LT(a[1], 4);
+  EXPECT_EQ(a, times({{1, 2}, {3, 4}}, 5));  // the same seed: the same times
+  EXPECT_NE(a, times({{1, 2}, {3, 4}}, 6));
+  // A fixed time consumes its draw: the second time does not depend on the first being fixed.
+  EXPECT_EQ(times({{1.5, 1.5}, {3, 4}}, 5)[1], a[1]);
+  EXPECT_THROW(times({{1, 3}, {2, 4}}, 5), std::invalid_argument);  // could be out of order
+  EXPECT_THROW(SpringSchedule(steps_modulation({{1, 1}}, {-1}, {})), std::invalid_argument);
+}
+
+// match-1dof: a one-link arm (L 1 m, pivot 1 m up, q tips it towards +x) and a spring
+// (k 10 N/m, c 2 N s/m, rest length 0) to a body on a Gerono path.
+struct OneLink {
+  Scene scene = load_scene(test::source_path("deploy/scenes/match-1dof.json"));
+  gen::SampledTrajectory trajectory = gen::sample_trajectory(
+      gen::load_trajectory_spec(test::source_path("deploy/trajectories/match-1dof.json")),
+      sampling_context(scene));
+};
+
+TEST(SpringModulation, TheSpringForceFollowsTheScheduledStiffnessAndDamping) {
+  OneLink plain;
+  OneLink modulated;
+  modulated.scene.partner.modulation = steps_modulation({{2, 2}, {4, 4}}, {3, 0.5}, {0.25, 2});
+  const SpringSchedule schedule(modulated.scene.partner.modulation);
+  ASSERT_EQ(plain.scene.partner.rest_length, 0.0);
+  const double k = plain.scene.partner.stiffness, c = plain.scene.partner.damping;
+  const Impedance imp = scene_impedance(plain.scene);
+  const EpisodeResult a = EpisodeRunner(plain.scene).run(plain.trajectory, imp);
+  const EpisodeResult b = EpisodeRunner(modulated.scene).run(modulated.trajectory, imp);
+  ASSERT_EQ(b.summary.status, EpisodeStatus::ok) << b.summary.reason;
+  ASSERT_EQ(b.record.steps.size(), 360u);
+  std::size_t checked[3] = {0, 0, 0};  // rows in each phase of the schedule
+  for (std::size_t row = 0; row < b.record.steps.size(); ++row) {
+    const StepRecord& r = b.record.steps[row];
+    // The force at the end of control step `row`: the spring and damper, at the schedule's
+    // values for that time, between the end effector and the path's sample row + 1.
+    const double q = r.q[0], qd = r.qd[0];
+    const Eigen::Vector3d x{std::sin(q), 0.0, 1.0 + std::cos(q)};
+    const Eigen::Vector3d v{std::cos(q) * qd, 0.0, -std::sin(q) * qd};
+    const SpringSchedule::Factors f = schedule.at(r.time);
+    const Eigen::Vector3d expected = k * f.stiffness * (plain.trajectory.partner_position[row + 1] - x) +
+                                     c * f.damping * (plain.trajectory.partner_velocity[row + 1] - v);
+    ASSERT_LT((r.interaction_force - expected).norm(), 1e-9) << "row " << row << " t " << r.time;
+    EXPECT_NEAR(r.spring_energy, 0.5 * k * f.stiffness * r.spring_elongation * r.spring_elongation,
+                1e-12);
+    checked[r.time < 2 ? 0 : r.time < 4 ? 1 : 2] += 1;
+  }
+  EXPECT_GT(checked[0], 100u);
+  EXPECT_GT(checked[1], 100u);
+  EXPECT_GT(checked[2], 100u);
+  // The same episode as the unmodulated one, bit for bit, until the first change; not after.
+  for (std::size_t row = 0; row + 2 < 120; ++row) {
+    ASSERT_EQ(a.record.steps[row].q, b.record.steps[row].q) << row;
+    ASSERT_EQ(a.record.steps[row].interaction_force, b.record.steps[row].interaction_force) << row;
+  }
+  EXPECT_NE(a.record.steps[130].interaction_force, b.record.steps[130].interaction_force);
+  EXPECT_NE(a.summary.energy_transferred, b.summary.energy_transferred);
+}
+
+TEST(SpringModulation, EpisodesAreBitIdenticalAndTheSeedMovesTheChange) {
+  OneLink cfg;
+  cfg.scene.partner.modulation = steps_modulation({{1, 5}}, {4}, {}, 3);
+  const Impedance imp = scene_impedance(cfg.scene);
+  EpisodeRunner runner(cfg.scene);
+  const std::string first = fingerprint(runner.run(cfg.trajectory, imp));
+  EXPECT_EQ(first, fingerprint(runner.run(cfg.trajectory, imp)));
+  EXPECT_EQ(first, fingerprint(EpisodeRunner(cfg.scene).run(cfg.trajectory, imp)));
+  Scene other = cfg.scene;
+  other.partner.modulation.seed = 4;
+  EXPECT_NE(SpringSchedule(other.partner.modulation).change_times(),
+            SpringSchedule(cfg.scene.partner.modulation).change_times());
+  EXPECT_NE(first, fingerprint(EpisodeRunner(other).run(cfg.trajectory, imp)));
+}
+
 }  // namespace
 }  // namespace imp::physics

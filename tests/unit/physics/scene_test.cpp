@@ -97,6 +97,120 @@ INSTANTIATE_TEST_SUITE_P(
       return name;
     });
 
+// A spring partner (k 10 N/m, c 2 N s/m) with `modulation` as its spring_modulation.
+nlohmann::json scene_with_modulation(const nlohmann::json& modulation) {
+  return {{"partner",
+           {{"type", "spring_to_path"},
+            {"stiffness", 10},
+            {"damping", 2},
+            {"spring_modulation", modulation}}}};
+}
+
+std::string scene_error(const nlohmann::json& doc) {
+  try {
+    parse_scene(config::Node(doc, "m.json"));
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(SpringModulation, StepsAndRampAreParsedAndWrittenBack) {
+  const nlohmann::json steps = {{"type", "steps"},
+                                {"times", {2, {4, 6}}},
+                                {"stiffness_factors", {3, 0.5}},
+                                {"seed", 7}};
+  const Scene s = parse_scene(config::Node(scene_with_modulation(steps), "m.json"));
+  const SpringModulation& m = s.partner.modulation;
+  ASSERT_EQ(m.kind, SpringModulationKind::steps);
+  ASSERT_EQ(m.times.size(), 2u);
+  EXPECT_EQ(m.times[0].lo, 2);
+  EXPECT_EQ(m.times[0].hi, 2);
+  EXPECT_EQ(m.times[1].lo, 4);
+  EXPECT_EQ(m.times[1].hi, 6);
+  EXPECT_EQ(m.stiffness_factors, (std::vector<double>{3, 0.5}));
+  EXPECT_TRUE(m.damping_factors.empty());  // damping unchanged
+  EXPECT_EQ(m.seed, 7u);
+  const nlohmann::json j = scene_to_json(s);
+  EXPECT_EQ(j["partner"]["spring_modulation"], steps);
+  EXPECT_EQ(scene_to_json(parse_scene(config::Node(j, "roundtrip.json"))), j);
+
+  const nlohmann::json ramp = {{"type", "ramp"},         {"start_time", {1, 3}},
+                               {"duration", 4},          {"damping_factor", 2},
+                               {"shape", "cosine"}};
+  const Scene r = parse_scene(config::Node(scene_with_modulation(ramp), "m.json"));
+  const SpringModulation& mr = r.partner.modulation;
+  ASSERT_EQ(mr.kind, SpringModulationKind::ramp);
+  EXPECT_EQ(mr.start_time.lo, 1);
+  EXPECT_EQ(mr.start_time.hi, 3);
+  EXPECT_EQ(mr.duration.lo, 4);
+  EXPECT_EQ(mr.stiffness_factor, 1);  // not given: stiffness unchanged
+  EXPECT_EQ(mr.damping_factor, 2);
+  EXPECT_TRUE(mr.cosine);
+  EXPECT_EQ(mr.seed, 1u);
+  const nlohmann::json jr = scene_to_json(r);
+  EXPECT_EQ(scene_to_json(parse_scene(config::Node(jr, "roundtrip.json"))), jr);
+
+  // Absent or constant: nothing is written, the scene is the unmodulated one.
+  const Scene c = parse_scene(config::Node(scene_with_modulation({{"type", "constant"}}), "m.json"));
+  EXPECT_EQ(c.partner.modulation.kind, SpringModulationKind::constant);
+  EXPECT_FALSE(scene_to_json(c)["partner"].contains("spring_modulation"));
+}
+
+TEST(SpringModulation, BadValuesAreRejectedNamingTheField) {
+  const std::string p = "m.json: $.partner.spring_modulation";
+  const std::pair<nlohmann::json, std::string> cases[] = {
+      {{{"type", "wobble"}}, p + ".type: expected one of 'constant', 'steps', 'ramp'"},
+      {{{"type", "steps"}, {"stiffness_factors", {2}}}, p + ": expected key 'times'"},
+      {{{"type", "steps"}, {"times", nlohmann::json::array()}, {"stiffness_factors", {2}}},
+       p + ".times: expected an array of 1 to 1000 times (s)"},
+      {{{"type", "steps"}, {"times", {-1}}, {"stiffness_factors", {2}}},
+       p + ".times[0]: expected a time in [0, 1e6] s or a range [lo, hi] of such times, got -1"},
+      {{{"type", "steps"}, {"times", {2e6}}, {"stiffness_factors", {2}}},
+       p + ".times[0]: expected a time in [0, 1e6] s"},
+      {{{"type", "steps"}, {"times", {{5, 3}}}, {"stiffness_factors", {2}}},
+       p + ".times[0]: expected a range [lo, hi] with lo <= hi"},
+      {{{"type", "steps"}, {"times", {{2, 5}, 4}}, {"stiffness_factors", {2, 3}}},
+       p + ".times[1]: expected a time not before the previous one (its latest is 5"},
+      {{{"type", "steps"}, {"times", {2}}}, p + ": needs 'stiffness_factors' or 'damping_factors'"},
+      {{{"type", "steps"}, {"times", {2, 3}}, {"stiffness_factors", {2}}},
+       p + ".stiffness_factors: expected an array of 2 factors (one per time)"},
+      {{{"type", "steps"}, {"times", {2}}, {"damping_factors", {-0.5}}},
+       p + ".damping_factors[0]: expected a factor in [0, 1000], got -0.5"},
+      {{{"type", "steps"}, {"times", {2}}, {"stiffness_factors", {2000}}},
+       p + ".stiffness_factors[0]: expected a factor in [0, 1000]"},
+      {{{"type", "steps"}, {"times", {2}}, {"stiffness_factors", {2}}, {"period", 1}},
+       p + ".period: unknown key"},
+      {{{"type", "ramp"}, {"stiffness_factor", 2}}, p + ": expected key 'duration'"},
+      {{{"type", "ramp"}, {"duration", 0}, {"stiffness_factor", 2}},
+       p + ".duration: expected a time in (0, 1e6] s"},
+      {{{"type", "ramp"}, {"duration", 1}}, p + ": needs 'stiffness_factor' or 'damping_factor'"},
+      {{{"type", "ramp"}, {"duration", 1}, {"stiffness_factor", 2}, {"shape", "square"}},
+       p + ".shape: expected one of 'linear', 'cosine'"},
+      {{{"type", "ramp"}, {"duration", 1}, {"stiffness_factor", 2}, {"seed", -1}},
+       p + ".seed: expected an integer in [0, "},
+      {{{"type", "constant"}, {"times", {1}}}, p + ".times: unknown key"},
+      {nlohmann::json(3), p + ": expected an object, got 3"},
+  };
+  for (const auto& [modulation, message] : cases) {
+    const std::string what = scene_error(scene_with_modulation(modulation));
+    EXPECT_NE(what.find(message), std::string::npos) << modulation.dump() << "\n  " << what;
+  }
+  // Only a spring partner has a spring to modulate.
+  const nlohmann::json force = {
+      {"partner", {{"type", "force"}, {"spring_modulation", {{"type", "constant"}}}}}};
+  EXPECT_NE(scene_error(force).find("$.partner.spring_modulation: only a spring partner takes this key"),
+            std::string::npos)
+      << scene_error(force);
+  // The modulated stiffness stays within the gain bound.
+  nlohmann::json stiff = scene_with_modulation(
+      {{"type", "ramp"}, {"duration", 1}, {"stiffness_factor", 100}});
+  stiff["partner"]["stiffness"] = 1e8;
+  EXPECT_NE(scene_error(stiff).find(p + ".stiffness_factor: makes the spring's stiffness"),
+            std::string::npos)
+      << scene_error(stiff);
+}
+
 TEST(Scene, MissingFileIsAClearError) {
   try {
     load_scene("/nonexistent/scene.json");

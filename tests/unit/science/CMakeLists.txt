@@ -6,6 +6,7 @@ imp_add_test(science_test
           partner_body_test.cpp
           non_stationary_test.cpp
           blockwise_test.cpp
+          stiffness_change_test.cpp
   LIBS imp::learner)
 
 # The optimizers added for these problems (their tests live with the learner's; built here so

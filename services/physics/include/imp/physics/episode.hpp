@@ -95,6 +95,30 @@ struct EpisodeOptions {
   ImpedanceCallback on_step;
 };
 
+/// The coupling spring's factors as functions of time (scene key partner.spring_modulation),
+/// resolved for the modulation's seed: the drawn times are fixed at construction, so every
+/// episode of a runner sees the same schedule. Factors are 1 before the first change;
+/// right-continuous at a step (at a step's time the new factor holds).
+class SpringSchedule {
+ public:
+  struct Factors {
+    double stiffness = 1.0;
+    double damping = 1.0;
+  };
+  /// Throws std::invalid_argument for a modulation the scene file would refuse.
+  explicit SpringSchedule(const SpringModulation& modulation);
+  bool constant() const { return kind_ == SpringModulationKind::constant; }
+  Factors at(double time) const;
+  /// steps: the drawn times; ramp: its drawn start and end.
+  const std::vector<double>& change_times() const { return times_; }
+
+ private:
+  SpringModulationKind kind_;
+  std::vector<double> times_;
+  std::vector<Factors> factors_;  ///< steps: after each time; ramp: the end factors
+  bool cosine_ = false;
+};
+
 /// Runs episodes of one scene; keeps its Bullet world between episodes (an exact reset is
 /// 500x cheaper than building a world). Not thread-safe: one runner per thread.
 class EpisodeRunner {
@@ -107,6 +131,7 @@ class EpisodeRunner {
  private:
   Scene scene_;
   std::unique_ptr<PhysicsWorld> world_;
+  SpringSchedule spring_schedule_;
 };
 
 }  // namespace imp::physics

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -89,12 +90,43 @@ struct PartnerBody {
   double damping = 0.0;    ///< N s/m, body to path
 };
 
+/// A time (s) given as a number (lo == hi) or a range [lo, hi] that a seed draws from.
+struct DrawnTime {
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+enum class SpringModulationKind {
+  constant,  ///< the spring's stiffness and damping throughout (the default)
+  steps,     ///< factors that take over at given times
+  ramp       ///< a ramp of the factors from 1 to their end values, then held
+};
+
+/// Spring partners only: the coupling spring's stiffness and damping change during the episode
+/// (a partner that stiffens or relaxes: the matched kp moves, kp* = J w^2 - k L^2). Both are
+/// factors of PartnerSpec's stiffness and damping, 1 before the first change; what a seed
+/// draws (the ranges of `times`, `start_time`, `duration`) is drawn once per episode runner,
+/// so an episode is a function of the scene alone (resolved by physics::SpringSchedule).
+struct SpringModulation {
+  SpringModulationKind kind = SpringModulationKind::constant;
+  std::vector<DrawnTime> times;           ///< steps: when factor i takes over (non-decreasing)
+  std::vector<double> stiffness_factors;  ///< steps: one per time (all 1 when not given)
+  std::vector<double> damping_factors;    ///< steps: one per time (all 1 when not given)
+  DrawnTime start_time{0.0, 0.0};         ///< ramp: when it starts
+  DrawnTime duration{1.0, 1.0};           ///< ramp: how long it lasts (> 0)
+  double stiffness_factor = 1.0;          ///< ramp: the end factor
+  double damping_factor = 1.0;            ///< ramp: the end factor
+  bool cosine = false;                    ///< ramp: (1 - cos(pi u)) / 2 instead of linear u
+  std::uint64_t seed = 1;                 ///< draws the ranges, in the order listed
+};
+
 struct PartnerSpec {
   PartnerType type = PartnerType::none;
   double stiffness = 0.0;    ///< N/m, interaction spring
   double damping = 0.0;      ///< N s/m, interaction spring
   double rest_length = 0.0;  ///< m
   PartnerBody body;          ///< spring_to_path: mass > 0 puts a body between spring and path
+  SpringModulation modulation;  ///< spring partners: stiffness and damping in time
 };
 
 struct Timing {
