@@ -1,6 +1,7 @@
-// imp-viewer: the live arm in a browser and in Foxglove. DDS glue only: reads imp/arm/state,
-// turns each sample into the viewer's channels (view_messages) and hands them to the
-// WebSocket server (ws_server), which also serves the page (web/) and three.js over HTTP.
+// imp-viewer: the live arm in a browser and in Foxglove. DDS glue only: reads imp/arm/state
+// and imp/arm/partner, turns each sample into the viewer's channels (view_messages) and hands
+// them to the WebSocket server (ws_server), which also serves the page (web/) and three.js
+// over HTTP.
 #include "imp/common/json_config.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
@@ -47,9 +48,26 @@ ArmStateView view_of(const msg::ArmState& m) {
   return v;
 }
 
+PartnerStateView view_of(const msg::PartnerState& m) {
+  PartnerStateView v;
+  v.arm_id = m.arm_id().to_string();
+  v.sequence_number = m.sequence_number();
+  v.time_ns = m.time_ns();
+  v.sim_time = m.sim_time();
+  v.kind = m.kind();
+  v.position = m.position();
+  v.velocity = m.velocity();
+  v.path = m.path();
+  v.anchor = m.anchor();
+  v.force = m.force();
+  v.spring_energy = m.spring_energy();
+  return v;
+}
+
 // The sample as it travels in DDS: encapsulation header + classic CDR.
-std::string cdr_of(msg::ArmState& m) {
-  msg::ArmStatePubSubType type;
+template <class PubSub, class Data>
+std::string cdr_of(Data& m) {
+  PubSub type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
   if (!type.serialize(&m, &payload)) return {};
   return std::string(reinterpret_cast<const char*>(payload.data), payload.length);
@@ -60,13 +78,19 @@ bool is_dir(const std::string& p) {
   return stat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-enum ChannelId : std::uint32_t { scene_channel = 1, arm_channel = 2, state_cdr_channel = 3 };
+enum ChannelId : std::uint32_t {
+  scene_channel = 1,
+  arm_channel = 2,
+  state_cdr_channel = 3,
+  partner_channel = 4,
+  partner_cdr_channel = 5
+};
 
 }  // namespace
 
 int run(int argc, char** argv) {
   CLI::App app{
-      "imp-viewer: serves the live arm (imp/arm/state) over the Foxglove WebSocket protocol "
+      "imp-viewer: serves the live arm (imp/arm/state, imp/arm/partner) over the Foxglove WebSocket protocol "
       "(foxglove.websocket.v1) and a 3-D page of its own over HTTP, on one port. Open "
       "http://ADDRESS:PORT/ in a browser, or connect Foxglove to ws://ADDRESS:PORT"};
   dds::ServiceOptions options;
@@ -122,6 +146,10 @@ int run(int argc, char** argv) {
         {arm_channel, "imp/viewer/arm", "json", "imp.viewer.Arm", viewer::arm_schema, "jsonschema"},
         {state_cdr_channel, dds::topic::arm_state, "cdr", "imp::msg::ArmState", viewer::live_idl_text,
          "omgidl"},
+        {partner_channel, "imp/viewer/partner", "json", "imp.viewer.Partner", viewer::partner_schema,
+         "jsonschema"},
+        {partner_cdr_channel, dds::topic::arm_partner, "cdr", "imp::msg::PartnerState",
+         viewer::live_idl_text, "omgidl"},
     };
     server.http_roots = {{"/", web_dir}, {"/vendor/three/", three_dir}};
     server.log = [&rt](const std::string& line) { rt.log().info("{}", line); };
@@ -130,6 +158,8 @@ int run(int argc, char** argv) {
 
     dds::Reader<msg::ArmStatePubSubType, msg::ArmState> states(rt.node(), dds::topic::arm_state,
                                                               dds::TopicKind::sample);
+    dds::Reader<msg::PartnerStatePubSubType, msg::PartnerState> partners(
+        rt.node(), dds::topic::arm_partner, dds::TopicKind::sample);
     std::cout << "imp-viewer: http://" << server.address << ":" << ws.port()
               << "/  (Foxglove: ws://" << server.address << ":" << ws.port() << ")" << std::endl;
     rt.log().info("serving {} on {}:{}, page from {}", scene.name, server.address, ws.port(), web_dir);
@@ -140,8 +170,15 @@ int run(int argc, char** argv) {
         if (!arm_filter.empty() && m.arm_id().to_string() != arm_filter) continue;
         const std::uint64_t now = wall_ns();
         ws.publish(arm_channel, viewer::arm_message(scene, view_of(m)), now);
-        ws.publish(state_cdr_channel, cdr_of(m), now);
+        ws.publish(state_cdr_channel, cdr_of<msg::ArmStatePubSubType>(m), now);
         ++received;
+      }
+      // The partner comes at the state's rate, on its own topic: whatever arrived meanwhile.
+      for (msg::PartnerState& m : partners.take()) {
+        if (!arm_filter.empty() && m.arm_id().to_string() != arm_filter) continue;
+        const std::uint64_t now = wall_ns();
+        ws.publish(partner_channel, viewer::partner_message(view_of(m)), now);
+        ws.publish(partner_cdr_channel, cdr_of<msg::PartnerStatePubSubType>(m), now);
       }
       const std::uint64_t now = wall_ns();
       if (now >= next_status) {

@@ -4,7 +4,9 @@
 // JSON channels and the raw CDR channel (with @foxglove/omgidl-serialization against the
 // advertised omgidl schema, as Foxglove does), and writes what it received to --out.
 // Also checks that a client that does not offer foxglove.websocket.v1 is refused.
-//   node foxglove_client.js --url ws://127.0.0.1:PORT --count N --out FILE [--timeout S]
+// --partner N: also wait for N messages on each partner channel (imp/viewer/partner, JSON, and
+// imp/arm/partner, CDR).
+//   node foxglove_client.js --url ws://127.0.0.1:PORT --count N --out FILE [--timeout S] [--partner N]
 'use strict';
 const fs = require('fs');
 const { FoxgloveClient } = require('@foxglove/ws-protocol');
@@ -13,10 +15,10 @@ const { parseIDL } = require('@foxglove/omgidl-parser');
 const { MessageReader } = require('@foxglove/omgidl-serialization');
 
 function args() {
-  const a = { count: 100, timeout: 20 };
+  const a = { count: 100, timeout: 20, partner: 0 };
   for (let i = 2; i < process.argv.length; i += 2) a[process.argv[i].replace(/^--/, '')] = process.argv[i + 1];
   if (!a.url || !a.out) { console.error('usage: foxglove_client.js --url WS --count N --out FILE'); process.exit(2); }
-  a.count = Number(a.count); a.timeout = Number(a.timeout);
+  a.count = Number(a.count); a.timeout = Number(a.timeout); a.partner = Number(a.partner);
   return a;
 }
 
@@ -37,8 +39,8 @@ async function main() {
 
   const client = new FoxgloveClient({ ws: new WebSocket(a.url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
   const bySub = new Map();
-  const out = { serverInfo: null, channels: [], scene: null, arm: [], cdr: [], status: [] };
-  let cdrReader = null;
+  const out = { serverInfo: null, channels: [], scene: null, arm: [], cdr: [], partner: [], partner_cdr: [], status: [] };
+  const cdrReaders = new Map();  // channel id -> its omgidl reader
   let done = false;
   client.on('error', (e) => fail(`client error: ${e && e.message}`));
   client.on('serverInfo', (m) => { out.serverInfo = m; });
@@ -48,7 +50,7 @@ async function main() {
     for (const c of channels) {
       if (c.encoding === 'cdr') {
         if (c.schemaEncoding !== 'omgidl') fail(`channel ${c.topic}: schemaEncoding ${c.schemaEncoding}`);
-        cdrReader = new MessageReader(c.schemaName, parseIDL(c.schema));
+        cdrReaders.set(c.id, new MessageReader(c.schemaName, parseIDL(c.schema)));
       }
       bySub.set(client.subscribe(c.id), c);
     }
@@ -63,15 +65,22 @@ async function main() {
     } else if (c.topic === 'imp/viewer/arm') {
       const m = JSON.parse(Buffer.from(bytes).toString('utf8'));
       out.arm.push({ sequence_number: m.sequence_number, q: m.q, points: m.points, energy: m.energy, error: m.error });
+    } else if (c.topic === 'imp/viewer/partner') {
+      const m = JSON.parse(Buffer.from(bytes).toString('utf8'));
+      out.partner.push({ sequence_number: m.sequence_number, position: m.position, anchor: m.anchor, path: m.path, error: m.error });
+    } else if (c.encoding === 'cdr' && c.schemaName === 'imp::msg::PartnerState') {
+      const m = cdrReaders.get(c.id).readMessage(bytes);
+      out.partner_cdr.push({ arm_id: m.arm_id, sequence_number: Number(m.sequence_number), kind: m.kind, position: Array.from(m.position) });
     } else if (c.encoding === 'cdr') {
-      const m = cdrReader.readMessage(bytes);
+      const m = cdrReaders.get(c.id).readMessage(bytes);
       out.cdr.push({ arm_id: m.arm_id, sequence_number: Number(m.sequence_number), q: Array.from(m.q) });
     }
-    if (out.arm.length >= a.count && out.cdr.length >= a.count && out.scene) {
+    if (out.arm.length >= a.count && out.cdr.length >= a.count && out.scene &&
+        out.partner.length >= a.partner && out.partner_cdr.length >= a.partner) {
       done = true;
       client.close();
       fs.writeFileSync(a.out, JSON.stringify(out));
-      console.log(`foxglove_client: ${out.arm.length} arm, ${out.cdr.length} cdr messages, scene ${out.scene.name}`);
+      console.log(`foxglove_client: ${out.arm.length} arm, ${out.cdr.length} cdr, ${out.partner.length} partner, ${out.partner_cdr.length} partner cdr messages, scene ${out.scene.name}`);
       process.exit(0);
     }
   });

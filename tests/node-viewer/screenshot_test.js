@@ -3,8 +3,10 @@
 // opens imp-viewer's page in test mode (?test=1: fixed camera; the view pauses after ?frames=N
 // states and says what it drew in window.__impTest), takes a screenshot and checks it: the
 // pixels at points along each drawn link, projected by the page's own camera, have the link
-// colour, and points beside the links (where nothing is drawn) do not.
-//   node screenshot_test.js --url http://127.0.0.1:PORT/?test=1 --png OUT.png --out OUT.json
+// colour, and points beside the links (where nothing is drawn) do not. With --partner 1 the
+// partner body must be drawn too: its colour inside the disc where the page's camera projects
+// it (points a link covers left out), and not around that disc.
+//   node screenshot_test.js --url http://127.0.0.1:PORT/?test=1 --png OUT.png --out OUT.json [--partner 1]
 'use strict';
 const fs = require('fs');
 const puppeteer = require('puppeteer-core');
@@ -82,6 +84,28 @@ function near(png, x, y, rgb, radius, tol) {
     const hits = far.filter(([x, y]) => near(png, x, y, t.link_color, 1, 30));
     if (far.length < 4) fail(`only ${far.length} points off the arm inside the view`);
     if (hits.length) fail(`${hits.length} points where no link is drawn have the link colour`);
+    let partner = null;
+    if (a.partner === '1') {
+      const p = t.partner;
+      if (!p) fail('no partner was drawn (no imp/viewer/partner message reached the page)');
+      const [cx, cy] = p.centre_px, r = p.radius_px;
+      if (!(r >= 3)) fail(`the partner body is ${r} px across on the screen: too small to check`);
+      if (!inView([cx, cy])) fail(`the partner at ${JSON.stringify(p.position)} projects outside the view`);
+      // Inside: the centre and four points half a radius out; a link in front may hide some,
+      // so those within 8 px of a drawn link are left out (at least one must remain).
+      const clear = (q) => jointsPx.slice(0, -1).every((j, i) => segDist(q, j, jointsPx[i + 1]) > 8);
+      const inside = [[cx, cy], [cx + r / 2, cy], [cx - r / 2, cy], [cx, cy + r / 2], [cx, cy - r / 2]].filter(clear);
+      if (inside.length === 0) fail('the links cover the whole partner body');
+      const missing = inside.filter(([x, y]) => !near(png, x, y, p.color, 0, 30));
+      if (missing.length) fail(`${missing.length} of ${inside.length} points of the partner body are not partner-coloured: ${JSON.stringify(missing)}`);
+      // Outside: eight points 1.6 radii + 4 px from the centre show no partner colour.
+      const d = 1.6 * r + 4;
+      const around = [...Array(8).keys()].map((k) => [cx + d * Math.cos(k * Math.PI / 4), cy + d * Math.sin(k * Math.PI / 4)]).filter(inView);
+      const stray = around.filter(([x, y]) => near(png, x, y, p.color, 0, 30));
+      if (stray.length) fail(`${stray.length} points around the partner body have its colour: ${JSON.stringify(stray)}`);
+      partner = { sequence_number: p.sequence_number, position: p.position, inside: inside.length, around: around.length };
+      console.log(`screenshot_test: partner #${p.sequence_number} drawn at (${cx.toFixed(1)}, ${cy.toFixed(1)}) px, radius ${r.toFixed(1)} px: ${inside.length} points inside partner-coloured, ${around.length} around not`);
+    }
     if (a['check-pause'] === '1') {
       // Play/pause while states keep arriving (a replay): paused, the count of drawn states
       // holds; after "play" it grows; after "pause" it holds again.
@@ -96,7 +120,7 @@ function near(png, x, y, rgb, radius, tol) {
       console.log(`screenshot_test: pause held (${p0}), play drew ${p2 - p1} states, pause held again (${p3})`);
     }
     if (errors.length) fail(`page errors: ${errors.join(' | ')}`);
-    fs.writeFileSync(a.out, JSON.stringify({ sequence_number: t.sequence_number, q: t.q, points: t.points, on_link: visible.length, off_link: far.length }));
+    fs.writeFileSync(a.out, JSON.stringify({ sequence_number: t.sequence_number, q: t.q, points: t.points, on_link: visible.length, off_link: far.length, partner }));
     console.log(`screenshot_test: state #${t.sequence_number} drawn: ${visible.length} link points link-coloured, ${far.length} off-link points not; ${a.png}`);
   } finally {
     await browser.close();

@@ -14,9 +14,10 @@ target_link_libraries(imp_arm_bridge PUBLIC imp::arm_driver imp::common)
 imp_set_warnings(imp_arm_bridge)
 
 # The live contract's DDS glue, shared with imp-physics' live role (same topics, types, QoS).
-add_library(imp_arm_bridge_live src/live_node.cpp)
+# With it, the --ros2 option (ros2_joint_states: sensor_msgs/JointState on rt/joint_states).
+add_library(imp_arm_bridge_live src/live_node.cpp src/ros2_joint_states.cpp)
 add_library(imp::arm_bridge_live ALIAS imp_arm_bridge_live)
-target_link_libraries(imp_arm_bridge_live PUBLIC imp::arm_bridge imp::dds imp::idl)
+target_link_libraries(imp_arm_bridge_live PUBLIC imp::arm_bridge imp::dds imp::idl imp::ros2)
 imp_set_warnings(imp_arm_bridge_live)
 
 # imp-arm-bridge: the servos through imp::dynamixel (present when that layer is built).

@@ -1,6 +1,7 @@
 #include "imp/physics/live_arm.hpp"
 
 #include "imp/arm_bridge/servo_gains.hpp"
+#include "imp/physics/interaction.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,7 +21,17 @@ LiveArm::LiveArm(const Scene& scene, LiveArmOptions options)
   for (auto& arm : scene_.arms) {
     for (auto& j : arm.joints) j.actuation.mode = ActuationMode::none;
   }
-  scene_.partner.type = PartnerType::none;  // no sampled path to attach a partner to, live
+  if (options_.partner_path) {
+    if (scene_.partner.type != PartnerType::spring_to_path) {
+      throw std::invalid_argument(std::string("live arm: a partner path needs the scene's partner "
+                                              "to be spring_to_path, it is ") +
+                                  to_string(scene_.partner.type));
+    }
+    has_partner_ = true;
+    has_body_ = scene_.partner.body.mass > 0.0;
+  } else {
+    scene_.partner.type = PartnerType::none;  // nothing to attach a partner to
+  }
   world_ = std::make_unique<PhysicsWorld>(scene_);
   n_ = world_->joint_count(arm_);
   substeps_ = static_cast<std::size_t>(std::llround(options_.control_period / options_.physics_dt));
@@ -28,6 +39,29 @@ LiveArm::LiveArm(const Scene& scene, LiveArmOptions options)
   goals_.resize(n_);
   current_.assign(n_, 0.0);
   hw_error_.assign(n_, 0);
+  if (has_partner_ && has_body_) {  // the body starts on the path, moving with it
+    options_.partner_path(0.0, body_p_, body_v_);
+  }
+  update_partner();
+}
+
+void LiveArm::update_partner() {
+  partner_ = LivePartner{};
+  partner_.time = time_;
+  if (!has_partner_) return;
+  const PartnerSpec& spec = scene_.partner;
+  Eigen::Vector3d path_v;
+  options_.partner_path(time_, partner_.path, path_v);
+  partner_.kind = has_body_ ? 2 : 1;
+  partner_.position = has_body_ ? body_p_ : partner_.path;
+  partner_.velocity = has_body_ ? body_v_ : path_v;
+  const EndEffectorState ee = world_->end_effector(arm_);
+  const SpringState sp = spring_between(ee.position, ee.velocity, partner_.position,
+                                        partner_.velocity, spec.stiffness, spec.damping,
+                                        spec.rest_length);
+  partner_.anchor = ee.position;
+  partner_.force = sp.force_on_self;
+  partner_.spring_energy = sp.elastic_energy;
 }
 
 LiveArm::~LiveArm() = default;
@@ -83,13 +117,40 @@ ab::ArmReading LiveArm::read() {
     r.error = "not configured";
     return r;
   }
+  const PartnerSpec& partner = scene_.partner;
+  const double dt = options_.physics_dt;
   for (std::size_t s = 0; s < substeps_; ++s) {
     for (std::size_t j = 0; j < n_; ++j) {
       current_[j] = joint_torque(j, world_->q(arm_, j), world_->qd(arm_, j));
       world_->add_joint_torque(arm_, j, options_.torque_constant * current_[j]);
     }
-    world_->step(options_.physics_dt);
-    time_ += options_.physics_dt;
+    if (has_partner_) {
+      // As an episode does: forces from the start of the physics step, the body integrated
+      // by semi-implicit Euler after it (no gravity on the body).
+      Eigen::Vector3d path_p, path_v;
+      options_.partner_path(time_, path_p, path_v);
+      const EndEffectorState ee = world_->end_effector(arm_);
+      const SpringState sp = spring_between(ee.position, ee.velocity, has_body_ ? body_p_ : path_p,
+                                            has_body_ ? body_v_ : path_v, partner.stiffness,
+                                            partner.damping, partner.rest_length);
+      world_->add_end_effector_force(arm_, sp.force_on_self);
+      world_->step(dt);
+      if (has_body_) {
+        const PartnerBody& body = partner.body;
+        const Eigen::Vector3d f = body.stiffness * (path_p - body_p_) +
+                                  body.damping * (path_v - body_v_) - sp.force_on_self;
+        body_v_ += (dt / body.mass) * f;
+        body_p_ += dt * body_v_;
+      }
+    } else {
+      world_->step(dt);
+    }
+    time_ += dt;
+  }
+  update_partner();
+  if (has_partner_ && !(partner_.force.allFinite() && partner_.position.allFinite())) {
+    r.error = "the partner's spring force is not finite (the simulation diverged)";
+    return r;
   }
   r.ok = true;
   r.joints.resize(n_);

@@ -4,7 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace imp::viewer {
 
@@ -89,6 +91,35 @@ std::string arm_message(const physics::Scene& scene, const ArmStateView& s) {
   return m.dump();
 }
 
+std::string partner_message(const PartnerStateView& s) {
+  std::string error;
+  const std::pair<const char*, const std::vector<double>*> vectors[] = {
+      {"position", &s.position}, {"velocity", &s.velocity}, {"path", &s.path},
+      {"anchor", &s.anchor},     {"force", &s.force}};
+  for (const auto& [name, v] : vectors) {
+    bool finite = true;
+    for (double x : *v) finite = finite && std::isfinite(x);
+    if (v->size() != 3 || !finite) {
+      error = std::string(name) + ": expected 3 finite values, got " + std::to_string(v->size()) +
+              (finite ? "" : " with a non-finite one");
+      break;
+    }
+  }
+  return json{{"arm_id", s.arm_id},
+              {"sequence_number", s.sequence_number},
+              {"time_ns", s.time_ns},
+              {"sim_time", s.sim_time},
+              {"kind", s.kind},
+              {"position", s.position},
+              {"velocity", s.velocity},
+              {"path", s.path},
+              {"anchor", s.anchor},
+              {"force", s.force},
+              {"spring_energy", s.spring_energy},
+              {"error", error}}
+      .dump();
+}
+
 const char* const scene_schema = R"schema({
   "title": "imp/viewer/scene",
   "description": "What imp-viewer draws: the scene's arms (base, links, joints), the partner and its path (m, world frame, z up)",
@@ -131,6 +162,26 @@ const char* const arm_schema = R"schema({
     "end_effector": {"type": ["array", "null"], "items": {"type": "number"}, "description": "m, world"},
     "energy": {"type": ["number", "null"], "description": "kinetic + potential energy of the links, J"},
     "error": {"type": "string", "description": "why points are empty, or empty"}
+  }
+})schema";
+
+const char* const partner_schema = R"schema({
+  "title": "imp/viewer/partner",
+  "description": "One imp/arm/partner sample: the arm's partner and the interaction spring (m, N, world frame, z up)",
+  "type": "object",
+  "properties": {
+    "arm_id": {"type": "string"},
+    "sequence_number": {"type": "integer", "description": "that of the imp/arm/state sample of the same cycle"},
+    "time_ns": {"type": "integer", "description": "ns since the Unix epoch"},
+    "sim_time": {"type": "number", "description": "s, the partner path's clock"},
+    "kind": {"type": "integer", "description": "1 spring to the path point, 2 spring to a body the path drives"},
+    "position": {"type": "array", "items": {"type": "number"}, "description": "the spring's partner end (body or path point), m"},
+    "velocity": {"type": "array", "items": {"type": "number"}, "description": "m/s"},
+    "path": {"type": "array", "items": {"type": "number"}, "description": "the path point, m"},
+    "anchor": {"type": "array", "items": {"type": "number"}, "description": "the spring's end on the arm (end effector), m"},
+    "force": {"type": "array", "items": {"type": "number"}, "description": "spring force on the end effector, N"},
+    "spring_energy": {"type": "number", "description": "J"},
+    "error": {"type": "string", "description": "why the sample cannot be drawn, or empty"}
   }
 })schema";
 

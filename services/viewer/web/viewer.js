@@ -1,6 +1,6 @@
 // imp viewer page: connects to imp-viewer over the Foxglove WebSocket protocol
-// (foxglove.websocket.v1), subscribes to imp/viewer/scene and imp/viewer/arm (JSON) and draws
-// the arm with three.js. World frame z up, metres. ?test=1: fixed camera, the view pauses after
+// (foxglove.websocket.v1), subscribes to imp/viewer/scene, imp/viewer/arm and
+// imp/viewer/partner (JSON) and draws the arm, its partner and the spring with three.js. World frame z up, metres. ?test=1: fixed camera, the view pauses after
 // ?frames=N states and publishes what it drew in window.__impTest (the screenshot test).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
@@ -14,6 +14,8 @@ export const LINK_COLOR = 0xe07020;
 const JOINT_COLOR = 0x2050c0;
 const PATH_COLOR = 0x20a040;
 const TRACE_COLOR = 0x9030c0;
+export const PARTNER_COLOR = 0xc0183c;  // unlit, so that the screenshot test finds it exactly
+const SPRING_COLOR = 0x303030;
 const STRIP_COLORS = ['#d03030', '#2070d0', '#20a040', '#a040c0', '#c08000', '#00a0a0'];
 const TRACE_POINTS = 2000;
 const STRIP_SECONDS = 10;
@@ -48,16 +50,38 @@ traceGeometry.setDrawRange(0, 0);
 const trace = new THREE.Line(traceGeometry, new THREE.LineBasicMaterial({ color: TRACE_COLOR }));
 world.add(trace);
 let traceCount = 0;
+// The partner path as the partner travels it (imp/viewer/partner's path point): the lemniscate
+// appears without the viewer knowing the trajectory. The dashed pathLine is the whole path
+// from the viewer's --trajectory, when it has one.
+const pathTraceGeometry = new THREE.BufferGeometry();
+pathTraceGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(TRACE_POINTS * 3), 3));
+pathTraceGeometry.setDrawRange(0, 0);
+world.add(new THREE.Line(pathTraceGeometry, new THREE.LineBasicMaterial({ color: PATH_COLOR })));
+let pathTraceCount = 0;
 let pathLine = null;
 const partnerBody = new THREE.Mesh(new THREE.SphereGeometry(1, 24, 16),
-                                   new THREE.MeshLambertMaterial({ color: 0x404040 }));
+                                   new THREE.MeshBasicMaterial({ color: PARTNER_COLOR }));
 partnerBody.visible = false;
 world.add(partnerBody);
 const springGeometry = new THREE.BufferGeometry();
 springGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(2 * 3 * 40), 3));
-const spring = new THREE.Line(springGeometry, new THREE.LineBasicMaterial({ color: 0x303030 }));
+const spring = new THREE.Line(springGeometry, new THREE.LineBasicMaterial({ color: SPRING_COLOR }));
 spring.visible = false;
 world.add(spring);
+
+// Appends p to a trace of TRACE_POINTS points (the oldest dropped when full).
+function extend(geometry, count, p) {
+  const pos = geometry.attributes.position;
+  if (count < TRACE_POINTS) {
+    pos.setXYZ(count++, p.x, p.y, p.z);
+  } else {
+    pos.array.copyWithin(0, 3);
+    pos.setXYZ(TRACE_POINTS - 1, p.x, p.y, p.z);
+  }
+  pos.needsUpdate = true;
+  geometry.setDrawRange(0, count);
+  return count;
+}
 
 function homeCamera() {
   const arm = sceneInfo ? sceneInfo.arms[sceneInfo.learner] : null;
@@ -126,31 +150,29 @@ function drawArm(state) {
   place(pedestal, p[0], p[1]);
   for (let i = 0; i < links.length; ++i) place(links[i], p[i + 1], p[i + 2]);
   for (let i = 0; i < joints.length; ++i) joints[i].position.copy(p[i + 1]);
-  const tip = p[p.length - 1];
-  const pos = traceGeometry.attributes.position;
-  if (traceCount < TRACE_POINTS) {
-    pos.setXYZ(traceCount++, tip.x, tip.y, tip.z);
-  } else {
-    pos.array.copyWithin(0, 3);
-    pos.setXYZ(TRACE_POINTS - 1, tip.x, tip.y, tip.z);
+  traceCount = extend(traceGeometry, traceCount, p[p.length - 1]);
+}
+
+// The partner body, the spring (a zigzag from its anchor on the end effector to the body) and
+// the path point's trace, from one imp/viewer/partner message.
+function drawPartner(m) {
+  const ok = !m.error && [m.position, m.anchor, m.path].every((v) => Array.isArray(v) && v.length === 3);
+  partnerBody.visible = spring.visible = ok && !!sceneInfo;
+  if (!partnerBody.visible) return;
+  const body = new THREE.Vector3(...m.position), tip = new THREE.Vector3(...m.anchor);
+  partnerBody.position.copy(body);
+  const sp = springGeometry.attributes.position;
+  const n = sp.count, d = new THREE.Vector3().subVectors(body, tip);
+  const side = new THREE.Vector3(0, 1, 0).cross(d);
+  if (side.lengthSq() < 1e-18) side.set(1, 0, 0);  // a spring along y
+  side.normalize().multiplyScalar(reach * 0.015);
+  for (let k = 0; k < n; ++k) {
+    const t = k / (n - 1);
+    const zig = k === 0 || k === n - 1 ? 0 : (k % 2 ? 1 : -1);
+    sp.setXYZ(k, tip.x + d.x * t + side.x * zig, tip.y + d.y * t + side.y * zig, tip.z + d.z * t + side.z * zig);
   }
-  pos.needsUpdate = true;
-  traceGeometry.setDrawRange(0, traceCount);
-  // The partner and the spring, when the source knows where the partner is.
-  const partner = Array.isArray(state.partner) && state.partner.length === 3 ? new THREE.Vector3(...state.partner) : null;
-  partnerBody.visible = spring.visible = !!partner;
-  if (partner) {
-    partnerBody.position.copy(partner);
-    const sp = springGeometry.attributes.position;
-    const n = sp.count, d = new THREE.Vector3().subVectors(partner, tip);
-    const side = new THREE.Vector3(0, 1, 0).cross(d).normalize().multiplyScalar(reach * 0.015);
-    for (let k = 0; k < n; ++k) {
-      const t = k / (n - 1);
-      const zig = k === 0 || k === n - 1 ? 0 : (k % 2 ? 1 : -1);
-      sp.setXYZ(k, tip.x + d.x * t + side.x * zig, tip.y + d.y * t + side.y * zig, tip.z + d.z * t + side.z * zig);
-    }
-    sp.needsUpdate = true;
-  }
+  sp.needsUpdate = true;
+  pathTraceCount = extend(pathTraceGeometry, pathTraceCount, new THREE.Vector3(...m.path));
 }
 
 function resize() {
@@ -204,17 +226,23 @@ const playButton = document.getElementById('play');
 function setPaused(p) { paused = p; playButton.textContent = p ? 'play' : 'pause'; }
 playButton.onclick = () => setPaused(!paused);
 window.addEventListener('keydown', (e) => { if (e.code === 'Space') { setPaused(!paused); e.preventDefault(); } });
-document.getElementById('clear').onclick = () => { traceCount = 0; traceGeometry.setDrawRange(0, 0); };
+document.getElementById('clear').onclick = () => {
+  traceCount = pathTraceCount = 0;
+  traceGeometry.setDrawRange(0, 0);
+  pathTraceGeometry.setDrawRange(0, 0);
+};
 document.getElementById('reset').onclick = homeCamera;
 
 // ---- the Foxglove WebSocket client ----
 const statusBox = document.getElementById('status');
-let last = null, received = 0, firstError = '', testDone = false;
+let last = null, lastPartner = null, received = 0, partnersDrawn = 0, firstError = '', testDone = false;
 function showStatus(connection) {
   const s = last;
   statusBox.textContent = `${connection}\n` + (s ? `arm ${s.arm_id} #${s.sequence_number}  ${['unconfigured', 'inactive', 'active', 'fault', 'estop'][s.lifecycle] || s.lifecycle}` +
     `  torque ${s.torque_enabled ? 'on' : 'off'}\nq = [${s.q.map((v) => v.toFixed(3)).join(', ')}]` +
     (s.energy != null ? `\nE = ${s.energy.toFixed(4)} J` : '') + (s.error ? `\n${s.error}` : '') : 'no state yet') +
+    (lastPartner ? `\npartner: spring ${Math.hypot(...lastPartner.force).toFixed(3)} N, ${lastPartner.spring_energy.toFixed(4)} J` +
+      (lastPartner.error ? ` (${lastPartner.error})` : '') : '') +
     (firstError ? `\nserver: ${firstError}` : '') + (paused ? '\n(paused)' : '');
 }
 let connection = 'connecting…';
@@ -232,7 +260,7 @@ function connect() {
         const subs = [];
         for (const c of m.channels) {
           channelsByTopic.set(c.topic, c);
-          if ((c.topic === 'imp/viewer/scene' || c.topic === 'imp/viewer/arm') && c.encoding === 'json') {
+          if (['imp/viewer/scene', 'imp/viewer/arm', 'imp/viewer/partner'].includes(c.topic) && c.encoding === 'json') {
             const id = subs.length + subscriptionTopic.size + 1;
             subscriptionTopic.set(id, c.topic);
             subs.push({ id, channelId: c.id });
@@ -249,9 +277,15 @@ function connect() {
     const topic = subscriptionTopic.get(view.getUint32(1, true));
     const body = JSON.parse(new TextDecoder().decode(new Uint8Array(ev.data, 13)));
     if (topic === 'imp/viewer/scene') { buildScene(body); return; }
-    if (topic !== 'imp/viewer/arm' || paused) return;
-    onState(body);
+    if (paused) return;
+    if (topic === 'imp/viewer/arm') onState(body);
+    else if (topic === 'imp/viewer/partner') onPartner(body);
   };
+}
+
+function onPartner(m) {
+  lastPartner = m; ++partnersDrawn;
+  drawPartner(m);
 }
 
 function onState(s) {
@@ -287,6 +321,21 @@ function finishTest() {
     joints_px: project(pts), link_midpoints_px: project(mids),
     link_color: [(LINK_COLOR >> 16) & 255, (LINK_COLOR >> 8) & 255, LINK_COLOR & 255],
     base: sceneInfo.arms[sceneInfo.learner].base.position, received,
+    // The partner as drawn (null when no partner message came): its sample, where its body's
+    // centre and a point on its rim (the radius on the screen) project, the spring's ends.
+    partner: lastPartner && partnerBody.visible ? {
+      sequence_number: lastPartner.sequence_number, position: lastPartner.position,
+      anchor: lastPartner.anchor, drawn: partnersDrawn,
+      centre_px: project([lastPartner.position])[0],
+      radius_px: (() => {
+        const [c] = project([lastPartner.position]);
+        const right = new THREE.Vector3().setFromMatrixColumn(camera.matrixWorld, 0).multiplyScalar(partnerBody.scale.x);
+        const [e] = project([new THREE.Vector3(...lastPartner.position).add(right).toArray()]);
+        return Math.hypot(e[0] - c[0], e[1] - c[1]);
+      })(),
+      spring_px: project([lastPartner.anchor, lastPartner.position]),
+      color: [(PARTNER_COLOR >> 16) & 255, (PARTNER_COLOR >> 8) & 255, PARTNER_COLOR & 255],
+    } : null,
     view: (() => { const r = renderer.domElement.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; })(),
   };
   document.title = 'imp viewer: test ready';

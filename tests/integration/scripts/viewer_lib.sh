@@ -2,7 +2,8 @@
 # viewer_lib.sh: helpers sourced by the viewer_*.sh and ros2_*.sh scripts (not a test itself).
 # Each script sets DOMAIN and TEST_NAME, then sources this file. Provides $TMP, start_bg (a
 # process under `timeout`, killed with its children by the EXIT trap, logs printed on failure),
-# start_live (imp-physics --role live on the OpenMANIPULATOR-X scene), start_viewer (imp-viewer
+# start_live (imp-physics --role live on the OpenMANIPULATOR-X scene; --trajectory
+# $LEMNISCATE gives it its partner), start_viewer (imp-viewer
 # on a free loopback port, $VIEWER_PORT), need_node_packages (exit 77 when npm ci was not run).
 # Binaries: $IMP_BIN/services/... (ctest sets IMP_BIN to the build directory).
 set -euo pipefail
@@ -19,6 +20,8 @@ PROBE_BIN=$IMP_BIN/services/viewer/imp-ros2-probe
 # off, it swings as a triple pendulum for as long as the test runs (an upright arm would balance).
 SCENE=$NODE_DIR/omx-swinging.json
 ARM_CONFIG=$REPO_ROOT/services/arm_bridge/bridge/config/openmanipulator-x.json
+# The partner's lemniscate in front of the arm, for the live role and the viewer.
+LEMNISCATE=$NODE_DIR/omx-lemniscate.json
 
 PIDS=()
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/imp-${TEST_NAME:-viewer}.XXXXXX")
@@ -89,9 +92,12 @@ start_viewer() {
   fail "imp-viewer printed no URL in 10 s"
 }
 
-# start_dump COUNT SECONDS: a plain DDS subscriber's view of imp/arm/state, in $TMP/dump.out
-# (one flushed line per sample, so stopping it early loses nothing).
+# start_dump COUNT SECONDS [EXTRA ARGS...]: a plain DDS subscriber's view of imp/arm/state, in
+# $TMP/dump.out (one flushed line per sample, so stopping it early loses nothing); e.g.
+# --partner-out FILE for imp/arm/partner too.
 start_dump() {
-  start_bg dump $(($2 + 10)) "$DUMP_BIN" --domain "$DOMAIN" --count "$1" --duration "$2"
+  local count=$1 seconds=$2
+  shift 2
+  start_bg dump $((seconds + 10)) "$DUMP_BIN" --domain "$DOMAIN" --count "$count" --duration "$seconds" "$@"
   DUMP_PID=$LAST_PID
 }

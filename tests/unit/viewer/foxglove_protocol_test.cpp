@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -132,6 +133,34 @@ TEST(ViewerMessages, SceneMessageHasTheArmAndThePath) {
   EXPECT_EQ(m["path"].size(), 2u);
   EXPECT_FALSE(json::parse(imp::viewer::scene_schema, nullptr, false).is_discarded());
   EXPECT_FALSE(json::parse(imp::viewer::arm_schema, nullptr, false).is_discarded());
+  EXPECT_FALSE(json::parse(imp::viewer::partner_schema, nullptr, false).is_discarded());
+}
+
+TEST(ViewerMessages, PartnerMessageCarriesTheSampleBitForBitAndRefusesWhatCannotBeDrawn) {
+  imp::viewer::PartnerStateView s;
+  s.arm_id = "omx";
+  s.sequence_number = 7;
+  s.kind = 2;
+  s.position = {0.22, 1.0 / 3.0, 0.2200000000000001};
+  s.velocity = {0, 0, 0};
+  s.path = {0.3, 0, 0.22};
+  s.anchor = {0.1, 0, 0.3};
+  s.force = {2.4, 0, -1.6};
+  s.spring_energy = 0.208;
+  const json m = json::parse(imp::viewer::partner_message(s));
+  EXPECT_EQ(m["sequence_number"], 7);
+  EXPECT_EQ(m["kind"], 2);
+  EXPECT_EQ(m["position"].get<std::vector<double>>(), s.position);  // exact: round-trip precision
+  EXPECT_EQ(m["anchor"].get<std::vector<double>>(), s.anchor);
+  EXPECT_EQ(m["error"], "");
+  s.anchor = {0.1, 0};
+  const json short_anchor = json::parse(imp::viewer::partner_message(s));
+  EXPECT_NE(short_anchor["error"].get<std::string>().find("anchor: expected 3 finite values, got 2"),
+            std::string::npos);
+  s.anchor = {0.1, 0, 0.3};
+  s.force = {std::nan(""), 0, 0};
+  const json nan_force = json::parse(imp::viewer::partner_message(s));
+  EXPECT_NE(nan_force["error"].get<std::string>().find("force"), std::string::npos);
 }
 
 }  // namespace

@@ -19,5 +19,6 @@ inline constexpr const char* arm_command = "imp/arm/command";
 inline constexpr const char* arm_setpoint = "imp/arm/setpoint";
 inline constexpr const char* arm_estop = "imp/arm/estop";
 inline constexpr const char* arm_status = "imp/arm/status";
+inline constexpr const char* arm_partner = "imp/arm/partner";  // PartnerState, where a partner is modelled
 
 }  // namespace imp::dds::topic

@@ -5,6 +5,7 @@
 #include "imp/arm_bridge/arm_bridge.hpp"
 #include "imp/arm_bridge/bridge_config.hpp"
 #include "imp/arm_bridge/live_node.hpp"
+#include "imp/arm_bridge/ros2_joint_states.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dynamixel/dynamixel_arm.hpp"
 #include "imp/physics/scene_file.hpp"
@@ -49,6 +50,10 @@ int main(int argc, char** argv) {
   app.add_option("--idle-hold", episodes.idle_hold_s,
                  "--worker: s the posture is held after the last episode, then torque off")
       ->check(CLI::Range(0.0, 3600.0))->capture_default_str();
+  bool ros2 = false;
+  app.add_flag("--ros2", ros2, "Also publish the state as ROS 2 sensor_msgs/JointState on "
+                               "rt/joint_states (/joint_states in ROS 2; docs/ros2.md); "
+                               "IMP_ROS2=1 does the same. Not with --worker");
   if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
 
   imp::arm_bridge::BridgeConfig cfg;
@@ -59,6 +64,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!device.empty()) cfg.device = device;
+  if (worker && ros2) {
+    std::cerr << "imp-arm-bridge: --ros2 is for the live loop, not --worker\n";
+    return 2;
+  }
   imp::physics::Scene arm_scene;
   if (worker) {
     if (scene_file.empty()) {
@@ -118,6 +127,10 @@ int main(int argc, char** argv) {
     }
     imp::arm_bridge::LiveRunOptions run;
     run.max_cycles = max_cycles;
+    std::unique_ptr<imp::ros2::JointStatePublisher> joint_states;
+    if (imp::arm_bridge::ros2_joint_states_wanted(ros2)) {
+      joint_states = imp::arm_bridge::add_ros2_joint_states(rt, cfg, run);
+    }
     const auto result = imp::arm_bridge::run_live(rt, bridge, *rt.stop_flag(), run);
     rt.log().info("arm {}: {} cycles, {} overruns", cfg.arm_id, result.cycles, result.overruns);
     return 0;

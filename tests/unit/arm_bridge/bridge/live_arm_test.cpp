@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace imp::arm_bridge::testing {
 namespace {
@@ -113,6 +115,69 @@ TEST(LiveArm, TheSameInputsGiveBitIdenticalStates) {
   const std::vector<double> a = run(), b = run();
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << i;  // bit for bit
+}
+
+// The partner (LiveArmOptions::partner_path): the scene's spring_to_path partner on a path that
+// moves along x, as in an episode.
+physics::LiveArmOptions with_path() {
+  physics::LiveArmOptions o = options();
+  o.partner_path = [](double t, Eigen::Vector3d& p, Eigen::Vector3d& v) {
+    p = Eigen::Vector3d(0.25 + 0.05 * t, 0.0, 0.15);
+    v = Eigen::Vector3d(0.05, 0.0, 0.0);
+  };
+  return o;
+}
+
+TEST(LiveArm, APartnerPathPullsTheEndEffectorThroughTheScenesSpring) {
+  const physics::Scene scene = omx_scene();  // spring_to_path, k 20 N/m, c 0.5 N s/m
+  physics::LiveArm free(scene, options()), coupled(scene, with_path());
+  ASSERT_EQ(free.configure(omx_config().driver_setup()), "");
+  ASSERT_EQ(coupled.configure(omx_config().driver_setup()), "");
+  EXPECT_EQ(free.partner().kind, 0);  // no path, no partner, whatever the scene says
+  for (int k = 0; k < 50; ++k) {
+    ASSERT_TRUE(free.read().ok);
+    ASSERT_TRUE(coupled.read().ok);
+  }
+  const physics::LivePartner& p = coupled.partner();
+  EXPECT_EQ(p.kind, 1);
+  EXPECT_DOUBLE_EQ(p.time, coupled.time());
+  EXPECT_EQ(p.path, Eigen::Vector3d(0.25 + 0.05 * coupled.time(), 0.0, 0.15));  // the path's clock
+  EXPECT_EQ(p.position, p.path);  // no body: the spring ends on the path point
+  const auto ee = coupled.world().end_effector(0);
+  EXPECT_EQ(p.anchor, ee.position);
+  // Rest length 0: F = k (p - x) + c (v - xd), E = k |p - x|^2 / 2.
+  const Eigen::Vector3d expected = 20.0 * (p.position - ee.position) + 0.5 * (p.velocity - ee.velocity);
+  EXPECT_LT((p.force - expected).norm(), 1e-12);
+  EXPECT_NEAR(p.spring_energy, 10.0 * (p.position - ee.position).squaredNorm(), 1e-12);
+  // The spring acted: the tip is nearer the path than the free (torque-off) arm's.
+  const double d_free = (free.world().end_effector(0).position - p.path).norm();
+  const double d_coupled = (ee.position - p.path).norm();
+  EXPECT_LT(d_coupled, d_free - 0.01) << d_coupled << " vs " << d_free;
+}
+
+TEST(LiveArm, APartnerWithABodyStartsOnThePathAndLagsIt) {
+  physics::Scene scene = omx_scene();
+  scene.partner.body = {0.5, 50.0, 2.0};  // kg, N/m, N s/m
+  physics::LiveArm arm(scene, with_path());
+  EXPECT_EQ(arm.partner().kind, 2);
+  EXPECT_EQ(arm.partner().position, Eigen::Vector3d(0.25, 0.0, 0.15));  // on the path at t = 0
+  ASSERT_EQ(arm.configure(omx_config().driver_setup()), "");
+  for (int k = 0; k < 30; ++k) ASSERT_TRUE(arm.read().ok);
+  const physics::LivePartner& p = arm.partner();
+  EXPECT_GT((p.position - p.path).norm(), 1e-4);  // pulled by the arm, driven by the path
+  EXPECT_LT((p.position - p.path).norm(), 0.1);
+  EXPECT_EQ(p.anchor, arm.world().end_effector(0).position);
+}
+
+TEST(LiveArm, APartnerPathNeedsASpringToPathScene) {
+  physics::Scene scene = omx_scene();
+  scene.partner.type = physics::PartnerType::none;
+  try {
+    physics::LiveArm arm(scene, with_path());
+    FAIL() << "accepted a path for a scene without a spring_to_path partner";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("spring_to_path, it is none"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

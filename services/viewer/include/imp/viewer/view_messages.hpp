@@ -4,6 +4,8 @@
 //   imp/viewer/scene  what to draw: the arms' geometry, the partner, the partner's path
 //   imp/viewer/arm    one live state with what the page needs to draw it: joint positions
 //                     (world, m), end effector, mechanical energy
+//   imp/viewer/partner one imp/arm/partner sample: the partner body, the spring's ends and
+//                     force, the path point (the page draws the body, the spring, the traces)
 // Doubles are written with round-trip precision, so a reader gets the bits the arm published.
 
 #include "imp/physics/scene.hpp"
@@ -29,6 +31,17 @@ struct ArmStateView {
   std::uint32_t fault_flags = 0;
 };
 
+/// imp/arm/partner's fields, without the DDS type.
+struct PartnerStateView {
+  std::string arm_id;
+  std::uint64_t sequence_number = 0;
+  std::int64_t time_ns = 0;
+  double sim_time = 0.0;
+  int kind = 0;
+  std::vector<double> position, velocity, path, anchor, force;
+  double spring_energy = 0.0;
+};
+
 /// `path`: the partner path's points (m, world), empty when none is known.
 std::string scene_message(const physics::Scene& scene, const std::vector<Eigen::Vector3d>& path);
 
@@ -37,7 +50,12 @@ std::string scene_message(const physics::Scene& scene, const std::vector<Eigen::
 /// `error` saying why, so that a page shows the problem instead of a frozen arm.
 std::string arm_message(const physics::Scene& scene, const ArmStateView& state);
 
+/// The partner sample for the page. One whose vectors do not hold 3 finite values each is
+/// still sent, with `error` saying which, and the page draws no partner for it.
+std::string partner_message(const PartnerStateView& state);
+
 extern const char* const scene_schema;  ///< JSON Schema of imp/viewer/scene
 extern const char* const arm_schema;    ///< JSON Schema of imp/viewer/arm
+extern const char* const partner_schema;  ///< JSON Schema of imp/viewer/partner
 
 }  // namespace imp::viewer
