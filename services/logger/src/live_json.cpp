@@ -76,4 +76,18 @@ json to_json(const imp::msg::ArmStatus& s) {
               {"clamps", s.clamps()}};
 }
 
+json to_json(const imp::msg::PartnerState& s) {
+  return json{{"arm_id", s.arm_id().to_string()},
+              {"sequence_number", s.sequence_number()},
+              {"time_ns", s.time_ns()},
+              {"sim_time", s.sim_time()},
+              {"kind", s.kind()},
+              {"position", s.position()},
+              {"velocity", s.velocity()},
+              {"path", s.path()},
+              {"anchor", s.anchor()},
+              {"force", s.force()},
+              {"spring_energy", s.spring_energy()}};
+}
+
 }  // namespace imp::logger

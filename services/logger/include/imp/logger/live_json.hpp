@@ -12,5 +12,6 @@ nlohmann::json to_json(const imp::msg::ImpedanceCommand& s);
 nlohmann::json to_json(const imp::msg::Setpoint& s);
 nlohmann::json to_json(const imp::msg::EStop& s);
 nlohmann::json to_json(const imp::msg::ArmStatus& s);
+nlohmann::json to_json(const imp::msg::PartnerState& s);
 
 }  // namespace imp::logger

@@ -64,6 +64,8 @@ void for_each_topic(F&& f) {
   f(TopicInfo{t::arm_estop, TopicQos::state, "live"}, TopicTag<m::EStopPubSubType, m::EStop>{});
   f(TopicInfo{t::arm_status, TopicQos::state, "live"},
     TopicTag<m::ArmStatusPubSubType, m::ArmStatus>{});
+  f(TopicInfo{t::arm_partner, TopicQos::sample, "live"},
+    TopicTag<m::PartnerStatePubSubType, m::PartnerState>{});
 }
 
 /// The text of idl/<name>.idl as it was when the program was built ("imp", "live"); throws
