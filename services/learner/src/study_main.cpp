@@ -1,7 +1,8 @@
 // imp-study: the science studies of issue 11 that need many episodes in one process.
 //   imp-study heldout --network EXP --constant EXP --train 1-4 --test 101-110 [--grid 25]
 //       the network policy (trained on the mean over training seeds) against the best
-//       constant impedance of a grid (chosen on the same seeds), both judged on held-out seeds
+//       constant impedance of a grid (chosen on the same seeds), both judged on held-out seeds;
+//       a seed replaces the trajectory's seeds and the scene's spring-modulation seed
 //   imp-study online EXP [--duration 240] [--window 1] [--settle 0.25] [--seed 1]
 //       online learning in one long run (SPSA pairs of windows) against episodic learning at
 //       the same simulated time (the experiment's optimizer, one evaluation per episode-long
@@ -22,6 +23,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,6 +55,52 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text) {
   }
   return out;
 }
+
+/// The experiment with its scene's spring-modulation seed set to `seed` (a partner whose
+/// stiffness changes at times the seed draws, scene key partner.spring_modulation), so that a
+/// seed is a new partner whether the trajectory or the scene draws its changes.
+/// with_trajectory_seed sets only the trajectory's seeds.
+ExperimentSpec with_scene_seed(const ExperimentSpec& spec, std::uint64_t seed) {
+  ExperimentSpec out = spec;
+  if (out.scene.contains("partner") && out.scene["partner"].contains("spring_modulation") &&
+      out.scene["partner"]["spring_modulation"].value("type", "constant") != "constant") {
+    out.scene["partner"]["spring_modulation"]["seed"] = seed;
+    out.scene_origin = spec.scene_origin + " (seed " + std::to_string(seed) + ")";
+  }
+  return out;
+}
+
+/// SeedSet over both files' seeds: one SeedSet of one seed per seed, each on the experiment
+/// with_scene_seed gives. Values and mean are computed as SeedSet's (same order, same sum).
+class Seeds {
+ public:
+  Seeds(const ExperimentSpec& spec, const std::vector<std::uint64_t>& seeds) {
+    for (std::uint64_t s : seeds) {
+      sets_.push_back(std::make_unique<SeedSet>(with_scene_seed(spec, s),
+                                                std::vector<std::uint64_t>{s}));
+    }
+  }
+  std::vector<double> values(const std::vector<double>& weights) {
+    std::vector<double> out;
+    out.reserve(sets_.size());
+    for (auto& set : sets_) out.push_back(set->values(weights).front());
+    return out;
+  }
+  double mean(const std::vector<double>& weights) {
+    const std::vector<double> v = values(weights);
+    double sum = 0.0;
+    for (double x : v) {
+      if (!std::isfinite(x)) return std::numeric_limits<double>::quiet_NaN();
+      sum += x;
+    }
+    return v.empty() ? std::numeric_limits<double>::quiet_NaN()
+                     : sum / static_cast<double>(v.size());
+  }
+  imp::learn::ExperimentSetup& setup(std::size_t i) { return sets_[i]->setup(0); }
+
+ private:
+  std::vector<std::unique_ptr<SeedSet>> sets_;
+};
 
 struct Stats {
   double median, worst, best, mean;
@@ -115,7 +164,7 @@ int run_heldout(const std::string& network_path, const std::string& constant_pat
   const ExperimentSpec const_spec = imp::learn::load_experiment(constant_path);
 
   // The constant impedance: the grid node with the best mean over the training seeds.
-  SeedSet const_train(const_spec, train), const_test(const_spec, test);
+  Seeds const_train(const_spec, train), const_test(const_spec, test);
   const auto box = const_train.setup(0).optimizer_settings();
   std::vector<double> best_const;
   double best_const_value = -INFINITY;
@@ -136,7 +185,7 @@ int run_heldout(const std::string& network_path, const std::string& constant_pat
   if (best_const.empty()) throw std::runtime_error("every grid node failed");
 
   // The network: the experiment's optimizer on the mean over the training seeds.
-  SeedSet net_train(net_spec, train), net_test(net_spec, test);
+  Seeds net_train(net_spec, train), net_test(net_spec, test);
   auto settings = net_train.setup(0).optimizer_settings();
   if (warm_start) {
     // The network starts as the grid's constant: each output's bias weight (the last of its
@@ -199,8 +248,10 @@ int run_online_study(const std::string& path, imp::learn::OnlineSettings s, doub
   const ExperimentSpec spec =
       trajectory_seed < 0
           ? imp::learn::load_experiment(path)
-          : imp::learn::with_trajectory_seed(imp::learn::load_experiment(path),
-                                             static_cast<std::uint64_t>(trajectory_seed));
+          : with_scene_seed(imp::learn::with_trajectory_seed(
+                                imp::learn::load_experiment(path),
+                                static_cast<std::uint64_t>(trajectory_seed)),
+                            static_cast<std::uint64_t>(trajectory_seed));
   ExperimentSpec long_spec = spec;
   const double period = spec.scene.at("timing").value("control_period", 1.0 / 60.0);
   long_spec.scene["timing"]["steps"] = static_cast<std::size_t>(std::llround(s.duration_s / period));
@@ -412,7 +463,7 @@ int main(int argc, char** argv) {
   online->add_option("--grid", grid, "grid nodes per weight for the best constant (0: none)")->capture_default_str()->check(CLI::Range(0, 200));
   online->add_option("--json", json, "write the numbers here");
   long long trajectory_seed = -1;
-  online->add_option("--trajectory-seed", trajectory_seed, "replaces the trajectory's seeds")->check(CLI::Range(0LL, 1LL << 62));
+  online->add_option("--trajectory-seed", trajectory_seed, "replaces the trajectory's seeds and the scene's spring-modulation seed")->check(CLI::Range(0LL, 1LL << 62));
   std::string blocks = "0,1;2,3;4,5", seeds = "1-5";
   std::size_t budget = 600, per_block = 50;
   double tolerance = 1.0;
