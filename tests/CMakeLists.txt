@@ -41,6 +41,7 @@ imp_add_test(physics_test
           unit/physics/controller_test.cpp
           unit/physics/episode_test.cpp
           unit/physics/work_queue_test.cpp
+          unit/physics/result_batcher_test.cpp
   LIBS imp::physics imp::physics_worker)
 
 imp_add_test(learner_test

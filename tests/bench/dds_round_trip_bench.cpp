@@ -51,16 +51,18 @@ void on_echo_term(int) { echo_stop = 1; }
     ResultWriter results(node, imp::dds::topic::episode_result, imp::dds::TopicKind::stream);
     while (!echo_stop) {
       for (const auto& r : requests.wait_take(std::chrono::milliseconds(100))) {
+        msg::EpisodeResult out;  // one sample per request, as imp-physics answers
+        out.learner_id(r.learner_id());
+        out.incarnation(r.incarnation());
+        out.batch(r.batch());
+        out.worker_id(worker_id);
         for (const auto& c : r.candidates()) {
-          msg::EpisodeResult out;
-          out.learner_id(r.learner_id());
-          out.incarnation(r.incarnation());
-          out.batch(r.batch());
-          out.worker_id(worker_id);
-          out.candidate(c.candidate());
-          out.attempt(c.attempt());
-          results.write(out);
+          msg::CandidateResult a;
+          a.candidate(c.candidate());
+          a.attempt(c.attempt());
+          out.results().push_back(std::move(a));
         }
+        results.write(out);
       }
     }
   }
@@ -89,9 +91,9 @@ Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest requ
       for (const auto& r : reader.wait_take(std::chrono::milliseconds(1000))) {
         if (r.batch() != request.batch()) continue;
         got = true;
-        if (i >= 20) {
-          run.push_back(r.run_time_s() * 1e6);
-          queue.push_back(r.queue_s() * 1e6);
+        if (i >= 20 && !r.results().empty()) {
+          run.push_back(r.results()[0].run_time_s() * 1e6);
+          queue.push_back(r.results()[0].queue_s() * 1e6);
         }
       }
       if (Clock::now() - t0 > std::chrono::seconds(10)) {

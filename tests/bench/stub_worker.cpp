@@ -1,7 +1,7 @@
 // Benchmark helper (not a test): an episode worker that answers every candidate at once,
 // without physics, so that a learner's dispatch rate is measured alone (tests/bench/
 // dds_throughput.sh, "stub worker" row). It speaks the real contract: status with the
-// handshake, one result per candidate; the value is -sum(w^2) (a smooth problem, so the
+// handshake, one result sample per request; the value is -sum(w^2) (a smooth problem, so the
 // optimizer commits a realistic share of its asks). With --forge VALUE it is the rogue of
 // tests/integration/scripts/forged_results.sh: every answer carries VALUE.
 //   stub_worker [--domain D] [--id NAME] [--slots K] [--forge VALUE]
@@ -38,22 +38,24 @@ int main(int argc, char** argv) {
     while (!rt.stopping()) {
       for (const auto& r : requests.wait_take(std::chrono::milliseconds(20))) {
         if (r.worker_id() != rt.id()) continue;
+        msg::EpisodeResult out;  // a request's answers in one sample, as imp-physics sends them
+        out.learner_id(r.learner_id());
+        out.incarnation(r.incarnation());
+        out.batch(r.batch());
+        out.worker_id(rt.id());
         for (const auto& c : r.candidates()) {
           double v = 0.0;
           for (double w : c.weights()) v -= w * w;
           if (*forge_option) v = forge;
-          msg::EpisodeResult out;
-          out.learner_id(r.learner_id());
-          out.incarnation(r.incarnation());
-          out.batch(r.batch());
-          out.worker_id(rt.id());
-          out.candidate(c.candidate());
-          out.attempt(c.attempt());
-          out.status(0);
-          out.value(v);
-          results.write(out);
+          msg::CandidateResult a;
+          a.candidate(c.candidate());
+          a.attempt(c.attempt());
+          a.status(0);
+          a.value(v);
+          out.results().push_back(std::move(a));
           ++completed;
         }
+        results.write(out);
       }
       auto matched = requests.matched_writers();
       if (std::chrono::steady_clock::now() - last_status > std::chrono::milliseconds(500) ||

@@ -85,18 +85,32 @@ class WorkerService : public ::testing::Test {
 
   // The result of `candidate`, waiting up to `seconds`; results for other candidates that
   // arrive meanwhile are kept for later calls.
-  std::optional<msg::EpisodeResult> result_of(std::uint64_t candidate, double seconds) {
+  // One candidate's answer and what the sample that carried it says.
+  struct Answer : msg::CandidateResult {
+    Answer() = default;
+    Answer(const msg::EpisodeResult& sample, const msg::CandidateResult& answer)
+        : msg::CandidateResult(answer),
+          worker_id(sample.worker_id()),
+          batch(sample.batch()),
+          answers_in_sample(sample.results().size()) {}
+    std::string worker_id;
+    std::uint64_t batch = 0;
+    std::size_t answers_in_sample = 0;  ///< candidates answered by the same sample
+  };
+  std::optional<Answer> result_of(std::uint64_t candidate, double seconds) {
     const auto until = Clock::now() + std::chrono::duration<double>(seconds);
     for (;;) {
       auto it = received_.find(candidate);
       if (it != received_.end()) return it->second;
       if (Clock::now() >= until) return std::nullopt;
       for (auto& r : results_->wait_take(std::chrono::milliseconds(50))) {
-        received_[r.candidate()] = r;
+        for (const auto& c : r.results()) {
+          received_[c.candidate()] = Answer(r, c);
+        }
       }
     }
   }
-  std::map<std::uint64_t, msg::EpisodeResult> received_;
+  std::map<std::uint64_t, Answer> received_;
   bool confirmed_ = false;
 
   using SceneWriter = imp::dds::Writer<msg::ScenePubSubType, msg::Scene>;
@@ -189,8 +203,8 @@ TEST_F(WorkerService, BadCandidatesGetErrorResultsAndTheWorkerKeepsServing) {
     EXPECT_TRUE(std::isnan(r->value()));
   }
 
-  // Still serving: one batch of three candidates, one result each, bit-identical to the
-  // in-process evaluation, with the typed summary.
+  // Still serving: one batch of three candidates, answered in two samples (below),
+  // bit-identical to the in-process evaluation, with the typed summary.
   std::vector<double> other = weights;
   other[0] = -0.5;
   std::vector<double> third = weights;
@@ -205,8 +219,11 @@ TEST_F(WorkerService, BadCandidatesGetErrorResultsAndTheWorkerKeepsServing) {
     EXPECT_EQ(good->value(), local.value);
     EXPECT_EQ(good->summary().energy_transferred(), local.episode.summary.energy_transferred);
     EXPECT_EQ(good->summary().limit_hits(), local.episode.summary.limit_hits);
-    EXPECT_EQ(good->worker_id(), worker_);
-    EXPECT_EQ(good->batch(), batch);
+    EXPECT_EQ(good->worker_id, worker_);
+    EXPECT_EQ(good->batch, batch);
+    // One slot: 10 is held while 11 and 12 wait; when only 12 is left to run (the queue is
+    // running dry) 10 and 11 leave together, and 12 completes the request alone.
+    EXPECT_EQ(good->answers_in_sample, id == 12 ? 1u : 2u) << "answers of one request share samples";
   }
 }
 
@@ -278,7 +295,8 @@ TEST(GuardedTypes, AnOverlongKeyOrATruncatedPayloadIsRefusedNotThrown) {
 
   msg::EpisodeResult result;
   result.learner_id("learner");
-  result.message(std::string(1000, 'm'));
+  result.results().resize(1);
+  result.results()[0].message(std::string(1000, 'm'));
   imp::dds::GuardedPubSub<msg::EpisodeResultPubSubType> results;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(results.getSerializedSizeProvider(&result)());
   ASSERT_TRUE(results.serialize(&result, &payload));

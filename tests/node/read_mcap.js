@@ -138,8 +138,15 @@ async function main() {
       const sample = decoderFor(schema).readMessage(m.data);
       ++out.decoded;
       if (channel.topic === "imp/episode/result") {
-        out.results.push({ candidate: Number(sample.candidate), status: sample.status, value: sample.value,
-                           worker_id: sample.worker_id });
+        // One sample answers one request: its candidates' results in a sequence.
+        if (!Array.isArray(sample.results)) {
+          failures.push(`imp/episode/result message ${m.sequence}: no 'results' sequence`);
+        } else {
+          for (const r of sample.results) {
+            out.results.push({ candidate: Number(r.candidate), status: r.status, value: r.value,
+                               worker_id: sample.worker_id });
+          }
+        }
       }
       if (channel.topic === "imp/log" && typeof sample.message !== "string") {
         failures.push(`imp/log message ${m.sequence}: no string 'message' field`);

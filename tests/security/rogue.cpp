@@ -149,20 +149,22 @@ int main(int argc, char** argv) {
         for (const auto& r : req.wait_take(std::chrono::milliseconds(20))) {
           ++received;
           if (r.worker_id() != as_worker || !res.writer) continue;
+          msg::EpisodeResult out;
+          out.learner_id(r.learner_id());
+          out.incarnation(r.incarnation());
+          out.batch(r.batch());
+          out.worker_id(as_worker);
           for (const auto& c : r.candidates()) {
-            msg::EpisodeResult out;
-            out.learner_id(r.learner_id());
-            out.incarnation(r.incarnation());
-            out.batch(r.batch());
-            out.worker_id(as_worker);
-            out.candidate(c.candidate());
-            out.attempt(c.attempt());
-            out.status(0);
-            out.value(value);
-            out.summary().status(0);
-            out.summary().steps_completed(r.steps());
-            if (res.writer->write(out)) ++written;
+            msg::CandidateResult a;
+            a.candidate(c.candidate());
+            a.attempt(c.attempt());
+            a.status(0);
+            a.value(value);
+            a.summary().status(0);
+            a.summary().steps_completed(r.steps());
+            out.results().push_back(std::move(a));
           }
+          if (res.writer->write(out)) written += out.results().size();
         }
         if (res.writer) matched = std::max(matched, res.writer->matched());
       }

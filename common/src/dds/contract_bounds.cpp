@@ -59,9 +59,17 @@ bool within_contract(const msg::EpisodeRequest& s) {
 }
 
 bool within_contract(const msg::EpisodeResult& s) {
-  return fits(s.learner_id(), id_chars) && fits(s.worker_id(), id_chars) &&
-         fits(s.message(), text_chars) && fits(s.summary().reason(), text_chars) &&
-         s.summary().tracking_rmse().size() <= max_joint_values;
+  if (!fits(s.learner_id(), id_chars) || !fits(s.worker_id(), id_chars) ||
+      s.results().size() > max_candidates) {
+    return false;
+  }
+  for (const auto& r : s.results()) {
+    if (!fits(r.message(), text_chars) || !fits(r.summary().reason(), text_chars) ||
+        r.summary().tracking_rmse().size() > max_joint_values) {
+      return false;
+    }
+  }
+  return true;
 }
 
 bool within_contract(const msg::LearnerProgress& s) {

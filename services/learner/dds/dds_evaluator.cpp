@@ -172,42 +172,45 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     if (r.learner_id() != rt_.id() || r.incarnation() != incarnation_) continue;
     if (!senders_.result_from(r.worker_id(), from.writer.substr(0, 24))) {
       if (senders_.refused_results() <= 10) {
-        rt_.log().warn("result for candidate {} naming worker '{}' refused: not sent by that "
-                       "worker's participant", r.candidate(), r.worker_id());
+        rt_.log().warn("{} result(s) of request {} naming worker '{}' refused: not sent by that "
+                       "worker's participant", r.results().size(), r.batch(), r.worker_id());
       }
       continue;
     }
-    const std::uint64_t id = r.candidate();
-    const bool not_ready = r.status() == 4;
-    EvaluationResult e;
-    const ResultAction action = dispatcher_.on_result(
-        r.worker_id(), id, not_ready, r.run_time_s(), Clock::now(), &e.weights, r.queue_s());
-    if (action == ResultAction::drop || action == ResultAction::retry) continue;
-    e.id = id;
-    e.value = r.status() == 0 ? r.value() : std::numeric_limits<double>::quiet_NaN();
-    e.summary = physics::from_message(r.summary());
-    if (r.status() == 3 || action == ResultAction::give_up) {
-      rt_.log().error("worker {} could not evaluate candidate {}: {}", r.worker_id(), id,
-                      r.message());
-    }
-    const bool ok = r.status() == 0 && action == ResultAction::deliver;
-    BestVerifier::Step step = verifier_.on_result(
-        r.worker_id(), std::move(e), ok, [&](const std::set<std::string>& avoid) {
-          // A hardware result cannot be reproduced bit for bit: it passes unverified.
-          return !dispatcher_.is_hardware(r.worker_id()) && dispatcher_.has_worker_outside(avoid);
-        });
-    for (const std::string& line : step.log) rt_.log().warn("{}", line);
-    for (const std::string& w : step.distrust) {
-      dispatcher_.distrust(w);
-      rt_.log().error("worker {} distrusted for the rest of the run", w);
-    }
-    if (step.check) {
-      dispatcher_.submit(step.check->id, std::move(step.check->weights),
-                         std::move(step.check->avoid));
-    }
-    for (EvaluationResult& d : step.deliver) ready_.push_back(std::move(d));
+    for (const msg::CandidateResult& c : r.results()) on_result(r.worker_id(), c);
   }
   send_batches();
+}
+
+void DdsEvaluator::on_result(const std::string& worker, const msg::CandidateResult& r) {
+  const std::uint64_t id = r.candidate();
+  const bool not_ready = r.status() == 4;
+  EvaluationResult e;
+  const ResultAction action = dispatcher_.on_result(worker, id, not_ready, r.run_time_s(),
+                                                    Clock::now(), &e.weights, r.queue_s());
+  if (action == ResultAction::drop || action == ResultAction::retry) return;
+  e.id = id;
+  e.value = r.status() == 0 ? r.value() : std::numeric_limits<double>::quiet_NaN();
+  e.summary = physics::from_message(r.summary());
+  if (r.status() == 3 || action == ResultAction::give_up) {
+    rt_.log().error("worker {} could not evaluate candidate {}: {}", worker, id, r.message());
+  }
+  const bool ok = r.status() == 0 && action == ResultAction::deliver;
+  BestVerifier::Step step = verifier_.on_result(
+      worker, std::move(e), ok, [&](const std::set<std::string>& avoid) {
+        // A hardware result cannot be reproduced bit for bit: it passes unverified.
+        return !dispatcher_.is_hardware(worker) && dispatcher_.has_worker_outside(avoid);
+      });
+  for (const std::string& line : step.log) rt_.log().warn("{}", line);
+  for (const std::string& w : step.distrust) {
+    dispatcher_.distrust(w);
+    rt_.log().error("worker {} distrusted for the rest of the run", w);
+  }
+  if (step.check) {
+    dispatcher_.submit(step.check->id, std::move(step.check->weights),
+                       std::move(step.check->avoid));
+  }
+  for (EvaluationResult& d : step.deliver) ready_.push_back(std::move(d));
 }
 
 std::optional<EvaluationResult> DdsEvaluator::next_result(std::chrono::milliseconds timeout) {

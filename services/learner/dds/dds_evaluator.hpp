@@ -54,6 +54,8 @@ class DdsEvaluator final : public Evaluator {
   using Clock = std::chrono::steady_clock;
   void pump(std::chrono::milliseconds wait);
   void send_batches();
+  /// One candidate's answer from `worker` (already checked to be that worker's participant).
+  void on_result(const std::string& worker, const msg::CandidateResult& r);
 
   dds::ServiceRuntime& rt_;
   const ExperimentSetup& setup_;

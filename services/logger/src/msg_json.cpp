@@ -78,12 +78,16 @@ json to_json(const imp::msg::EpisodeSummary& s) {
 }
 
 json to_json(const imp::msg::EpisodeResult& s) {
+  json results = json::array();
+  for (const auto& r : s.results()) {
+    results.push_back(json{{"candidate", r.candidate()},   {"attempt", r.attempt()},
+                           {"status", r.status()},         {"message", r.message()},
+                           {"value", r.value()},           {"summary", to_json(r.summary())},
+                           {"run_time_s", r.run_time_s()}, {"queue_s", r.queue_s()}});
+  }
   return json{{"learner_id", s.learner_id()}, {"incarnation", s.incarnation()},
               {"batch", s.batch()},           {"worker_id", s.worker_id()},
-              {"candidate", s.candidate()},   {"attempt", s.attempt()},
-              {"status", s.status()},         {"message", s.message()},
-              {"value", s.value()},           {"summary", to_json(s.summary())},
-              {"run_time_s", s.run_time_s()}};
+              {"results", std::move(results)}};
 }
 
 json to_json(const imp::msg::LearnerProgress& s) {

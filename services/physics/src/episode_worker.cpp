@@ -109,6 +109,7 @@ EpisodeWorker::Setup& EpisodeWorker::setup_for(const WorkItem& item, const Scene
 
 WorkResult answer_to(const WorkItem& item) {
   WorkResult r;
+  r.source = item.source;
   r.learner_id = item.learner_id;
   r.incarnation = item.incarnation;
   r.batch = item.batch;

@@ -3,7 +3,8 @@
 // imp-arm-bridge --worker shares): scenes, policies and trajectories arrive by
 // reference (transient-local topics), requests addressed to this worker are split into one
 // work item per candidate and queued fairly across learners, --slots threads run them, and
-// each result goes back on imp/episode/result as soon as its episode ends. Status on
+// a request's answers go back on imp/episode/result together, in one sample, when its last
+// episode ends (earlier when the queue is about to run dry). Status on
 // imp/service/status every 0.5 s, with the request writers matched (the handshake).
 #include "imp/common/json_config.hpp"
 #include "imp/dds/service_runtime.hpp"
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
     imp::dds::ServiceRuntime rt("physics", options);
     physics::WorkerCatalog catalog;
     physics::WorkQueue queue;
-    physics::WorkerNode node(rt, catalog, queue);
+    physics::WorkerNode node(rt, catalog, queue, slots);
     auto send = [&](const physics::WorkResult& r) { node.send(r); };
     std::atomic<bool> stop{false};
     std::atomic<std::uint32_t> running{0};

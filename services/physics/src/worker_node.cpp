@@ -32,12 +32,8 @@ WorkItem item_from(const msg::EpisodeRequest& m, const msg::CandidateRequest& c)
   return i;
 }
 
-msg::EpisodeResult to_message(const WorkResult& r, const std::string& worker_id) {
-  msg::EpisodeResult m;
-  m.learner_id(r.learner_id);
-  m.incarnation(r.incarnation);
-  m.batch(r.batch);
-  m.worker_id(worker_id);
+msg::CandidateResult to_message(const WorkResult& r) {
+  msg::CandidateResult m;
   m.candidate(r.candidate);
   m.attempt(r.attempt);
   m.status(static_cast<std::int32_t>(r.status));
@@ -46,6 +42,17 @@ msg::EpisodeResult to_message(const WorkResult& r, const std::string& worker_id)
   m.summary(physics::to_message(r.summary));
   m.run_time_s(r.run_time_s);
   m.queue_s(r.queue_s);
+  return m;
+}
+
+msg::EpisodeResult to_message(const ResultGroup& g, const std::string& worker_id) {
+  msg::EpisodeResult m;
+  m.learner_id(g.learner_id);
+  m.incarnation(g.incarnation);
+  m.batch(g.batch);
+  m.worker_id(worker_id);
+  m.results().reserve(g.results.size());
+  for (const WorkResult& r : g.results) m.results().push_back(to_message(r));
   return m;
 }
 
@@ -79,8 +86,10 @@ struct WorkerNode::Endpoints {
   ResultWriter results;
 };
 
-WorkerNode::WorkerNode(dds::ServiceRuntime& rt, WorkerCatalog& catalog, WorkQueue& queue)
+WorkerNode::WorkerNode(dds::ServiceRuntime& rt, WorkerCatalog& catalog, WorkQueue& queue,
+                       std::uint32_t slots)
     : rt_(rt),
+      slots_(slots),
       catalog_(catalog),
       queue_(queue),
       endpoints_(std::make_unique<Endpoints>(rt.node())),
@@ -88,10 +97,16 @@ WorkerNode::WorkerNode(dds::ServiceRuntime& rt, WorkerCatalog& catalog, WorkQueu
 
 WorkerNode::~WorkerNode() = default;
 
-void WorkerNode::send(const WorkResult& r) {
+void WorkerNode::send(const WorkResult& r) { write(batcher_.add(r, queue_.size() <= slots_)); }
+
+void WorkerNode::write(const std::vector<ResultGroup>& groups) {
+  if (groups.empty()) return;
   std::lock_guard<std::mutex> lock(results_mutex_);
-  if (!endpoints_->results.write(to_message(r, rt_.id()))) {
-    rt_.log().error("could not send the result of {} candidate {}", r.learner_id, r.candidate);
+  for (const ResultGroup& g : groups) {
+    if (!endpoints_->results.write(to_message(g, rt_.id()))) {
+      rt_.log().error("could not send {} result(s) of request {} to {}", g.results.size(),
+                      g.batch, g.learner_id);
+    }
   }
 }
 
@@ -126,12 +141,14 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
     if (m.incarnation() > newest) {
       if (newest != 0) {
         const std::size_t n = queue_.drop_learner(source, m.learner_id(), m.incarnation());
+        write(batcher_.forget(source, m.learner_id(), m.incarnation()));
         rt_.log().info("learner {} restarted: dropped {} item(s) of its old run", m.learner_id(), n);
       }
       newest = m.incarnation();
     }
     rt_.log().debug("request {}/{} from {}: {} candidate(s)", m.incarnation(), m.batch(),
                     m.learner_id(), m.candidates().size());
+    batcher_.expect(source, m.learner_id(), m.incarnation(), m.batch(), m.candidates().size());
     std::size_t index = 0;
     for (const auto& c : m.candidates()) {
       WorkItem item = item_from(m, c);
@@ -155,7 +172,9 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
            [&](const std::string& s) { return rt_.node().participant_present(s); })) {
     incarnations_.erase(incarnations_.lower_bound(gone + "/"), incarnations_.lower_bound(gone + "0"));
     rt_.log().info("requester {} left: dropped its queued items", gone);
+    batcher_.forget(gone);  // nobody is left to read what it held
   }
+  write(batcher_.take_stale());
 }
 
 void WorkerNode::heartbeat(const std::string& state, std::uint32_t slots, std::uint32_t in_flight,
@@ -176,6 +195,7 @@ void WorkerNode::announce_stopping(std::uint32_t slots, std::uint32_t in_flight,
 }
 
 void WorkerNode::wait_results_acknowledged(std::chrono::milliseconds timeout) {
+  write(batcher_.take_all());
   endpoints_->results.wait_acknowledged(timeout);
 }
 

@@ -76,9 +76,15 @@ TEST(ContractBounds, EveryCheckedTypeHasItsBounds) {
   r.candidates(std::vector<msg::CandidateRequest>(257));
   EXPECT_FALSE(within_contract(r));
   msg::EpisodeResult res;
-  res.message(std::string(4096, 'm'));
+  res.results().resize(2);
+  res.results()[1].message(std::string(4096, 'm'));
   EXPECT_TRUE(within_contract(res));
-  res.message(std::string(4097, 'm'));
+  res.results()[1].message(std::string(4097, 'm'));
+  EXPECT_FALSE(within_contract(res));
+  res.results()[1].message("");
+  res.results()[0].summary().tracking_rmse(std::vector<double>(17));
+  EXPECT_FALSE(within_contract(res));
+  res.results() = std::vector<msg::CandidateResult>(257);
   EXPECT_FALSE(within_contract(res));
   msg::LogRecord log;
   log.level(std::string(33, 'l'));

@@ -138,9 +138,10 @@ TEST(Mcap, NotMcapIsRefusedNamingTheFile) {
 TEST(Mcap, CdrOfTheTypeSupportsDecodesToTheSameJson) {
   imp::msg::EpisodeResult r;
   r.learner_id("learner-1");
-  r.candidate(42);
-  r.value(0.125);
-  r.summary().tracking_rmse({0.5, 0.25});
+  r.results().resize(1);
+  r.results()[0].candidate(42);
+  r.results()[0].value(0.125);
+  r.results()[0].summary().tracking_rmse({0.5, 0.25});
   imp::msg::EpisodeResultPubSubType type;
   const auto cdr = lg::encode_cdr(r, type);
   ASSERT_GE(cdr.size(), 4u);

@@ -101,9 +101,13 @@ TEST(MsgJson, EveryFieldOfTheTypeSequencesAsArrays) {
   EXPECT_EQ(jr.size(), 9u);
   EXPECT_EQ(jr.at("candidates").size(), 2u);
   EXPECT_EQ(jr.at("candidates")[1].at("weights"), nlohmann::json({0.5, -0.5}));
-  const nlohmann::json jres = to_json(imp::msg::EpisodeResult{});
-  EXPECT_EQ(jres.size(), 11u);
-  EXPECT_EQ(jres.at("summary").size(), 10u);  // typed, not a JSON string
+  imp::msg::EpisodeResult res;
+  res.results().resize(2);
+  const nlohmann::json jres = to_json(res);
+  EXPECT_EQ(jres.size(), 5u);
+  ASSERT_EQ(jres.at("results").size(), 2u);
+  EXPECT_EQ(jres.at("results")[1].size(), 8u);
+  EXPECT_EQ(jres.at("results")[1].at("summary").size(), 10u);  // typed, not a JSON string
   EXPECT_EQ(to_json(imp::msg::LearnerProgress{}).size(), 11u);
   EXPECT_EQ(to_json(imp::msg::LogRecord{}).size(), 7u);
 }
@@ -131,16 +135,17 @@ TEST(MsgJson, LogEntryRoundTripsAndBadSamplesNameTheField) {
 
 TEST(Recording, EncodesOneLineWithNonFiniteAsNullAndBadUtf8Replaced) {
   imp::msg::EpisodeResult res;
-  res.value(std::numeric_limits<double>::quiet_NaN());
-  res.message("bad \xff byte\nsecond line");
+  res.results().resize(1);
+  res.results()[0].value(std::numeric_limits<double>::quiet_NaN());
+  res.results()[0].message("bad \xff byte\nsecond line");
   const std::string line = encode_record({42, "imp/episode/result", to_json(res)});
   EXPECT_EQ(line.find('\n'), std::string::npos);
   const auto j = nlohmann::json::parse(line);
   EXPECT_EQ(j.at("t"), 42);
   EXPECT_EQ(j.at("topic"), "imp/episode/result");
-  EXPECT_TRUE(j.at("sample").at("value").is_null());
-  EXPECT_NE(j.at("sample").at("message").get<std::string>().find("\xef\xbf\xbd"),
-            std::string::npos);
+  const auto& answer = j.at("sample").at("results").at(0);
+  EXPECT_TRUE(answer.at("value").is_null());
+  EXPECT_NE(answer.at("message").get<std::string>().find("\xef\xbf\xbd"), std::string::npos);
 }
 
 TEST(Recording, StemIsTimestamped) {

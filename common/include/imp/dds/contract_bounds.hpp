@@ -13,7 +13,7 @@
 //  4096  messages, reasons, errors, paths   (writers cut them to this)
 //  1 MiB scene, policy and trajectory-spec documents (workers refuse larger ones)
 //  1024  request writers listed in one status (learners a worker has matched)
-//   256  candidates per request; 10^4 weights per candidate (a policy's most)
+//   256  candidates per request, answers per result; 10^4 weights per candidate (a policy's most)
 //    16  per-joint values
 //  Trajectory: arrays of at most (10^6 + 1) x 16 doubles (scenes have at most 10^6 steps).
 
@@ -38,6 +38,10 @@ constexpr std::uint32_t max_payload_bytes<msg::TrajectoryRequest>() { return (1u
 template <>
 constexpr std::uint32_t max_payload_bytes<msg::EpisodeRequest>() {
   return 256u * (10000u * 8u + 64u) + 4096u;  // 256 candidates of 10^4 weights
+}
+template <>
+constexpr std::uint32_t max_payload_bytes<msg::EpisodeResult>() {
+  return 256u * (2u * 4096u + 512u) + 4096u;  // 256 answers, message and reason at their bound
 }
 template <>
 constexpr std::uint32_t max_payload_bytes<msg::Trajectory>() {

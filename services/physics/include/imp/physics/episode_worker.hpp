@@ -56,6 +56,7 @@ enum class WorkStatus : std::int32_t {
 };
 
 struct WorkResult {
+  std::string source;  ///< the item's source (WorkItem::source); not sent
   std::string learner_id;
   std::uint64_t incarnation = 0;
   std::uint64_t batch = 0;

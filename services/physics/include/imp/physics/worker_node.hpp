@@ -3,12 +3,13 @@
 // "hardware"), so that a learner cannot tell them apart: the scene, policy and trajectory
 // readers that fill a WorkerCatalog, the request reader that splits requests addressed to this
 // worker into WorkItems for a WorkQueue (newest learner incarnation only, at most 256
-// candidates a request), the result writer, and the imp/service/status heartbeat every 0.5 s
+// candidates a request), the result writer (a request's answers in one sample), and the imp/service/status heartbeat every 0.5 s
 // and at once when the set of matched request writers changes (the handshake,
 // docs/services.md "Episode protocol"). What runs the items is the owner's business.
 
 #include "imp/dds/service_runtime.hpp"
 #include "imp/physics/episode_worker.hpp"
+#include "imp/physics/result_batcher.hpp"
 #include "imp/physics/work_queue.hpp"
 
 #include <chrono>
@@ -26,7 +27,10 @@ WorkResult refusal(const WorkItem& item, WorkStatus status, std::string why);
 
 class WorkerNode {
  public:
-  WorkerNode(dds::ServiceRuntime& rt, WorkerCatalog& catalog, WorkQueue& queue);
+  /// `slots`: episodes the owner runs at once (when the queue holds no more than that, held
+  /// results leave at once: the learner must hear in time to refill the worker).
+  WorkerNode(dds::ServiceRuntime& rt, WorkerCatalog& catalog, WorkQueue& queue,
+             std::uint32_t slots = 1);
   ~WorkerNode();
   WorkerNode(const WorkerNode&) = delete;
   WorkerNode& operator=(const WorkerNode&) = delete;
@@ -34,21 +38,26 @@ class WorkerNode {
   /// Takes new scenes, policies and trajectories into the catalog and requests into the queue
   /// (waiting up to `wait` for requests), and answers parked items past their grace not_ready.
   void poll(std::chrono::milliseconds wait);
-  /// Sends one result (thread-safe: slot threads call it).
+  /// Gives one result (thread-safe: slot threads call it); it leaves with the rest of its
+  /// request, in one sample (result_batcher.hpp).
   void send(const WorkResult& result);
   /// imp/service/status every 0.5 s, or at once when the matched request writers changed.
   void heartbeat(const std::string& state, std::uint32_t slots, std::uint32_t in_flight,
                  std::uint64_t completed);
   /// The last "stopping" status, with the real slot count (learners hand queued work over).
   void announce_stopping(std::uint32_t slots, std::uint32_t in_flight, std::uint64_t completed);
+  /// Sends every result still held, then waits until the learners have them.
   void wait_results_acknowledged(std::chrono::milliseconds timeout);
 
  private:
   struct Endpoints;
+  void write(const std::vector<ResultGroup>& groups);
   dds::ServiceRuntime& rt_;
+  std::uint32_t slots_;
   WorkerCatalog& catalog_;
   WorkQueue& queue_;
   std::unique_ptr<Endpoints> endpoints_;
+  ResultBatcher batcher_;
   std::mutex results_mutex_;
   std::map<std::string, std::uint64_t> incarnations_;  // newest seen per learner id
   std::chrono::steady_clock::time_point last_status_;
