@@ -5,18 +5,21 @@
 # time per committed episode); and the learner alone against a stub worker that answers at
 # once (tests/bench/stub_worker.cpp). Every rate counts committed evaluations only.
 # Targets (issue 7): 1 worker >= 0.95x embedded, 2 workers >= 1.7x, learner CPU <= 10 us per
-# committed episode, stub >= 20k episodes/s.
+# committed episode, stub >= 20k episodes/s. By default it runs twice: configuration 1 with DHC
+# (a sequential method: its speculative asks are partly discarded) and with CMA-ES (a
+# population: every evaluation is committed, and a population leaves in one request).
 #   tests/bench/dds_throughput.sh [--budget N] [--experiment FILE] [--bin BUILD_DIR] [--domain D]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-budget=1500 experiment="$here/deploy/experiments/config1-kp.json" bin="$here/build" domain=44
+budget=1500 bin="$here/build" domain=44
+experiments=("$here/deploy/experiments/config1-kp.json" "$here/deploy/experiments/config1-kp-cmaes.json")
 while [ $# -gt 0 ]; do
   case "$1" in
     --budget) budget=${2:?}; shift ;;
-    --experiment) experiment=${2:?}; shift ;;
+    --experiment) experiments=("${2:?}"); shift ;;
     --bin) bin=${2:?}; shift ;;
     --domain) domain=${2:?}; shift ;;
-    -h|--help) sed -n '2,6p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "dds_throughput.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
@@ -27,8 +30,12 @@ cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 
 trap cleanup EXIT
 field() { grep "\"$1\"" "$2" | head -1 | sed 's/.*: *//; s/,$//'; }
 
-"$bin/services/cli/imp" learn "$experiment" --budget "$budget" --out "$tmp/embedded" --quiet > "$tmp/embedded.json" 2>/dev/null
-embedded=$(field evaluations_per_s_last_process "$tmp/embedded.json")
+bench_one() {  # bench_one EXPERIMENT: the table for one experiment
+local experiment=$1 out
+out="$tmp/$(basename "$experiment" .json)"
+mkdir -p "$out"
+"$bin/services/cli/imp" learn "$experiment" --budget "$budget" --out "$out/embedded" --quiet > "$out/embedded.json" 2>/dev/null
+embedded=$(field evaluations_per_s_last_process "$out/embedded.json")
 
 run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET]] -> prints "rate cpu_us resent rows"
   local n=$1 worker=${2:-$bin/services/physics/imp-physics} b=${3:-$budget}
@@ -41,12 +48,12 @@ run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET]] -> prints "rate cpu_
   done
   sleep 1
   timeout 300 "$bin/services/learner/imp-learner" "$experiment" --budget "$b" --domain $d \
-    --out "$tmp/$tag" --log-level warn > "$tmp/$tag.json" 2>"$tmp/$tag.log"
+    --out "$out/$tag" --log-level warn > "$out/$tag.json" 2>"$out/$tag.log"
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
   local rows
-  rows=$(($(wc -l < "$(ls -d "$tmp/$tag"/*/ | head -1)evaluations.csv") - 1))
-  echo "$(field evaluations_per_s_last_process "$tmp/$tag.json") $(field learner_cpu_us_per_evaluation "$tmp/$tag.json") $(field sent_again "$tmp/$tag.json") $rows"
+  rows=$(($(wc -l < "$(ls -d "$out/$tag"/*/ | head -1)evaluations.csv") - 1))
+  echo "$(field evaluations_per_s_last_process "$out/$tag.json") $(field learner_cpu_us_per_evaluation "$out/$tag.json") $(field sent_again "$out/$tag.json") $rows"
 }
 read -r one cpu1 resent1 rows1 <<<"$(run_stack 1)"
 read -r two cpu2 resent2 rows2 <<<"$(run_stack 2)"
@@ -62,3 +69,9 @@ awk -v e="$embedded" -v r="$two" -v c="$cpu2" -v n="$rows2" -v b="$budget" 'BEGI
 awk -v r="$stub" -v c="$cpus" -v n="$rowss" -v b="$stub_budget" 'BEGIN { printf "| learner + stub worker, budget %d (target >= 20000/s) | %.1f | - | %.0f | %.2f |\n", b, r, c, n / b }'
 awk -v ep="$episode_us" -v c="$cpu2" 'BEGIN { printf "\nan episode takes about %d us here; one learner could keep about %.0f workers busy (episode time / learner CPU per episode)\n", ep, ep / c }'
 echo "requests sent again: $resent1 (1 worker), $resent2 (2 workers)"
+}
+
+for e in "${experiments[@]}"; do
+  bench_one "$e"
+  echo
+done

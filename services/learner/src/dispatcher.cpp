@@ -189,9 +189,13 @@ bool Dispatcher::usable(const Worker& w, Clock::time_point now) const {
 
 std::uint32_t Dispatcher::capacity(const Worker& w) const {
   // Enough queued at the worker to cover the round trip: slots x rtt / episode more.
+  // Episodes that take no measurable time (a stub worker, zero-step pings) need the deepest
+  // pipeline: every round trip the worker would otherwise wait for is pure loss.
   std::uint32_t ahead = options_.min_ahead;
-  if (episode_s_ > 0.0 && rtt_s_ > 0.0) {
-    const double need = std::ceil(static_cast<double>(w.slots) * rtt_s_ / episode_s_);
+  if (rtt_s_ > 0.0) {
+    const double need = episode_s_ > 0.0
+                            ? std::ceil(static_cast<double>(w.slots) * rtt_s_ / episode_s_)
+                            : 1e6;
     ahead = std::max(ahead, static_cast<std::uint32_t>(std::min(need, 1e6)));
   }
   return w.slots + std::min(ahead, options_.max_ahead);

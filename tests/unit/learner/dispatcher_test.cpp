@@ -10,6 +10,7 @@ namespace {
 
 using Clock = Dispatcher::Clock;
 using std::chrono::milliseconds;
+using std::chrono::microseconds;
 
 WorkerAnnouncement worker(const std::string& id, std::uint32_t slots, bool confirmed = true,
                           const std::string& state = "idle") {
@@ -79,6 +80,14 @@ TEST_F(DispatcherTest, PipelineDepthFollowsTheMeasuredRoundTrip) {
   // Episode 1 ms, answered after 6 ms: 5 ms of round trip to hide -> 5 ahead.
   EXPECT_EQ(d.on_result("w1", 1, false, 0.001, t0 + milliseconds(6)), ResultAction::deliver);
   EXPECT_EQ(d.capacity("w1"), 1u + 5u);
+}
+
+TEST_F(DispatcherTest, InstantEpisodesGetTheDeepestPipeline) {
+  d.on_status(worker("w1", 1), t0);
+  submit(1);
+  d.dispatch(t0);
+  EXPECT_EQ(d.on_result("w1", 1, false, 0.0, t0 + microseconds(150)), ResultAction::deliver);
+  EXPECT_EQ(d.capacity("w1"), 1u + 32u);  // max_ahead: nothing to hide the round trip behind
 }
 
 TEST_F(DispatcherTest, TimeQueuedAtTheWorkerIsNotRoundTrip) {
