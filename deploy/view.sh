@@ -6,7 +6,9 @@
 # --activate moves the arm to a target with `imp live` (when built); without it the arm is
 # inactive (torque off) and hangs under gravity. --no-sim starts only the viewer (for an
 # imp-arm-bridge or a live role already running on the domain). --ros2 also publishes the
-# state as ROS 2 sensor_msgs/JointState on /joint_states (docs/ros2.md).
+# state as ROS 2 sensor_msgs/JointState on /joint_states (docs/ros2.md). --trajectory gives
+# the simulated arm its partner (the scene's spring to the trajectory's lemniscate: the page
+# draws the body, the spring and the path) and the viewer the path to draw.
 # Binaries from $IMP_BUILD_DIR (default build/).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -25,7 +27,7 @@ while [ $# -gt 0 ]; do
     --activate) activate=1 ;;
     --ros2) ros2=(--ros2) ;;
     --no-sim) sim=0 ;;
-    -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "view.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -45,8 +47,11 @@ cleanup() {
 trap cleanup EXIT INT TERM
 
 if [ "$sim" = 1 ]; then
-  "$bin/services/physics/imp-physics" --role live --scene "$scene" --arm-config "$config" \
-    --domain "$domain" --log-level info "${ros2[@]}" 2> "$work/sim.log" &
+  sim_args=(--role live --scene "$scene" --arm-config "$config" --domain "$domain" --log-level info)
+  # With a trajectory the simulated arm also has its partner (a spring to the lemniscate's
+  # point, imp/arm/partner), which the page draws.
+  [ -n "$trajectory" ] && sim_args+=(--trajectory "$trajectory")
+  "$bin/services/physics/imp-physics" "${sim_args[@]}" "${ros2[@]}" 2> "$work/sim.log" &
   pids+=($!)
 fi
 viewer_args=(--scene "$scene" --address "$address" --port "$port" --domain "$domain")
