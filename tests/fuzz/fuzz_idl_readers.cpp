@@ -45,11 +45,12 @@ const std::vector<Reader> kReaders = {
     read_as<imp::msg::TrajectoryPubSubType>,      read_as<imp::msg::CandidateRequestPubSubType>,
     read_as<imp::msg::EpisodeRequestPubSubType>,  read_as<imp::msg::EpisodeSummaryPubSubType>,
     read_as<imp::msg::EpisodeResultPubSubType>,   read_as<imp::msg::LearnerProgressPubSubType>,
+    read_as<imp::msg::CandidateResultPubSubType>,
     read_as<imp::msg::LogRecordPubSubType>,
 #ifdef IMP_FUZZ_LIVE
     read_as<imp::msg::ArmStatePubSubType>,        read_as<imp::msg::ImpedanceCommandPubSubType>,
     read_as<imp::msg::SetpointPubSubType>,        read_as<imp::msg::EStopPubSubType>,
-    read_as<imp::msg::ArmStatusPubSubType>,
+    read_as<imp::msg::ArmStatusPubSubType>,       read_as<imp::msg::PartnerStatePubSubType>,
 #endif
 };
 
