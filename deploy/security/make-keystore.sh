@@ -4,6 +4,7 @@
 # identity, both S/MIME-signed by the CA. docs/security.md says how to use and rotate it.
 #   deploy/security/make-keystore.sh --out DIR [--host H] [--workers N]
 #        [--identity NAME=ROLE]... [--no-defaults] [--days D] [--force] [--new-ca]
+#        [--revoke NAME]...
 #   --out DIR            the keystore (created); rerunning with the same DIR keeps every key and
 #                        certificate and only adds what is missing (idempotent)
 #   --host H             the host of the default identities (default: this host's name)
@@ -15,6 +16,12 @@
 #   --force              replace the keys and certificates of the identities named (rotation)
 #   --new-ca             replace the CA too (then every identity named is issued anew; the
 #                        others no longer authenticate: name them all)
+#   --revoke NAME        put identity NAME's current certificate on the CA's revocation list
+#                        (repeatable; needs the CA key; naming one already revoked changes
+#                        nothing). It is revoked before --force issues NAME anew, so
+#                        "--revoke NAME --force --identity NAME=ROLE" replaces a stolen one.
+#                        Services read public/crl.pem when they start: copy public/ to every
+#                        host and restart its services (docs/security.md, Revoking an identity)
 # Default identities, matching deploy/up.sh's ids on host H: generator-H, logger-H, learner-H,
 # physics-H-1..N, arm-bridge-H (bridge), and for the tools imp-ps, imp-tail (observer) and
 # imp-live (operator).
@@ -22,13 +29,15 @@
 #   private/ca.key.pem            the CA's key: keep it off the lab's hosts (needed only here)
 #   public/ca.cert.pem            identity CA and permissions CA (one CA for both)
 #   public/governance.xml|.p7s    the domain rules (signed)
+#   public/crl.pem                the CA's certificate revocation list (signed; empty at first)
+#   private/revoked.txt           what it lists: openssl ca's database of revoked certificates
 #   identities/NAME/{cert.pem,key.pem,permissions.xml,permissions.p7s,role}
 # A host needs public/ and identities/NAME/ of the services it runs, nothing else.
 # Exit 0 done, 2 bad usage, 1 an openssl step failed.
 set -euo pipefail
 out="" host="" workers=4 defaults=1 days=365 force=0 renew_ca=0
-extra=()
-usage() { sed -n '2,27p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+extra=() revokes=()
+usage() { sed -n '2,36p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out=${2:?--out needs a directory}; shift ;;
@@ -39,6 +48,7 @@ while [ $# -gt 0 ]; do
     --days) days=${2:?--days needs a number}; shift ;;
     --force) force=1 ;;
     --new-ca) renew_ca=1 ;;
+    --revoke) revokes+=("${2:?--revoke needs an identity NAME}"); shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "make-keystore.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -71,7 +81,7 @@ if [ "$defaults" = 1 ]; then
   for i in $(seq 1 "$workers"); do identities+=("physics-$host-$i=worker"); done
 fi
 identities+=("${extra[@]}")
-[ "${#identities[@]}" -gt 0 ] || { echo "make-keystore.sh: no identities to make" >&2; exit 2; }
+[ "${#identities[@]}" -gt 0 ] || [ "${#revokes[@]}" -gt 0 ] || { echo "make-keystore.sh: no identities to make" >&2; exit 2; }
 for entry in "${identities[@]}"; do
   name=${entry%%=*} role=${entry#*=}
   [[ "$entry" == *=* && "$name" =~ ^[A-Za-z0-9._-]{1,64}$ ]] || {
@@ -79,6 +89,21 @@ for entry in "${identities[@]}"; do
   [ -n "${publish[$role]+x}" ] || {
     echo "make-keystore.sh: identity '$name': unknown role '$role' (learner worker generator logger bridge commander operator observer)" >&2; exit 2; }
 done
+for name in "${revokes[@]}"; do
+  [[ "$name" =~ ^[A-Za-z0-9._-]{1,64}$ ]] || {
+    echo "make-keystore.sh: --revoke '$name': expected a NAME of 1..64 letters, digits, . _ -" >&2; exit 2; }
+done
+if [ "${#revokes[@]}" -gt 0 ]; then
+  # A new CA already cuts off every certificate of the old one (and starts an empty list).
+  [ "$renew_ca" = 0 ] || { echo "make-keystore.sh: --revoke with --new-ca: the new CA already refuses every certificate of the old one; revoke nothing" >&2; exit 2; }
+  # Without this check a missing key would fall through to making a new CA below.
+  [ -f "$out/private/ca.key.pem" ] || {
+    echo "make-keystore.sh: --revoke: no CA key $out/private/ca.key.pem: revoke where the CA key is kept" >&2; exit 2; }
+  for name in "${revokes[@]}"; do
+    [ -f "$out/identities/$name/cert.pem" ] || {
+      echo "make-keystore.sh: --revoke: no identity '$name' in $out/identities (has: $(ls "$out/identities" 2>/dev/null | tr '\n' ' '))" >&2; exit 2; }
+  done
+fi
 
 umask 077
 mkdir -p "$out/private" "$out/public" "$out/identities"
@@ -153,6 +178,38 @@ EOF
 cmp -s "$tmp/governance.xml" "$gov" 2>/dev/null || { cp "$tmp/governance.xml" "$gov"; chmod 644 "$gov"; }
 sign_doc "$gov" "$out/public/governance.p7s"
 
+# Revocation: private/revoked.txt is openssl ca's database ("R" lines: expiry, revocation
+# date, serial, subject), kept because the certificates are issued with random serials and no
+# database. public/crl.pem always exists, so that every service loads a CRL and a later
+# revocation only means copying public/ again. Fast DDS then refuses, in each handshake, a
+# certificate on the list (and every certificate if the CRL is expired or not the CA's, hence
+# a next update at the CA's own expiry and a fresh list with a new CA).
+db="$out/private/revoked.txt" crl="$out/public/crl.pem"
+[ "$new_ca" = 0 ] || rm -f "$db" "$crl"
+touch "$db"
+revoked_now=0
+for name in "${revokes[@]}"; do
+  cert="$out/identities/$name/cert.pem"
+  openssl verify -CAfile "$ca_cert" "$cert" >/dev/null 2>&1 || {
+    echo "make-keystore.sh: --revoke $name: its certificate is not this CA's (already refused): nothing to revoke" >&2; continue; }
+  serial=$(openssl x509 -in "$cert" -noout -serial | cut -d= -f2)
+  if grep -q "^R	[^	]*	[^	]*	$serial	" "$db"; then continue; fi
+  expiry=$(date -u -d "$(openssl x509 -in "$cert" -noout -enddate | cut -d= -f2)" +%y%m%d%H%M%SZ)
+  printf 'R\t%s\t%s\t%s\tunknown\t/O=imp/CN=%s\n' "$expiry" "$(date -u +%y%m%d%H%M%SZ)" "$serial" "$name" >>"$db"
+  echo "make-keystore.sh: revoked identity $name (certificate serial $serial)" >&2
+  revoked_now=$((revoked_now + 1))
+done
+if [ ! -f "$crl" ] || [ "$revoked_now" -gt 0 ]; then
+  ca_end=$(date -u -d "$(openssl x509 -in "$ca_cert" -noout -enddate | cut -d= -f2)" +%s)
+  crl_days=$(( (ca_end - $(date -u +%s)) / 86400 ))
+  [ "$crl_days" -ge 1 ] || crl_days=1
+  printf '[ca]\ndefault_ca=imp\n[imp]\ndatabase=%s\ndefault_md=sha256\ndefault_crl_days=%s\n' \
+    "$db" "$crl_days" >"$tmp/ca.cnf"
+  ossl ca -gencrl -config "$tmp/ca.cnf" -cert "$ca_cert" -keyfile "$ca_key" -out "$tmp/crl.pem"
+  mv "$tmp/crl.pem" "$crl"
+fi
+chmod 644 "$crl"
+
 topics_xml() {  # topics_xml TOPIC...: <topic> elements
   local t
   for t in "$@"; do printf '            <topic>%s</topic>\n' "$t"; done
@@ -223,4 +280,4 @@ EOF
   chmod 644 "$d/permissions.xml"
   sign_doc "$d/permissions.xml" "$d/permissions.p7s"
 done
-echo "make-keystore.sh: $out: ${#identities[@]} identities ($made new, $kept kept), governance and permissions signed by $ca_cert" >&2
+echo "make-keystore.sh: $out: ${#identities[@]} identities ($made new, $kept kept), governance and permissions signed by $ca_cert, $(grep -c '^R' "$db" || true) certificate(s) revoked in $crl" >&2
