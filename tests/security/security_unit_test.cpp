@@ -97,6 +97,47 @@ TEST_F(Keystore, AFifoIsNotAKeyFile) {
   EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
 }
 
+// The value of QoS property `name`, or "<unset>".
+std::string property(const eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& name) {
+  for (const auto& p : qos.properties().properties()) {
+    if (p.name() == name) return p.value();
+  }
+  return "<unset>";
+}
+
+const std::string kCrlProperty = "dds.sec.auth.builtin.PKI-DH.identity_crl";
+
+TEST_F(Keystore, TheRevocationListIsUsedWhenTheKeystoreHasOne) {
+  // Without public/crl.pem (a keystore made before --revoke existed): no identity_crl, since
+  // Fast DDS would refuse to create the participant with a missing one.
+  auto f = resolve_security(root_.string(), "", "physics-a-1");
+  EXPECT_TRUE(f.crl.empty());
+  eprosima::fastdds::dds::DomainParticipantQos without;
+  imp::dds::apply_security(without, f);
+  EXPECT_EQ(property(without, kCrlProperty), "<unset>");
+  EXPECT_NE(property(without, "dds.sec.auth.builtin.PKI-DH.identity_ca"), "<unset>");  // the rest is set
+
+  touch(root_ / "public" / "crl.pem");
+  f = resolve_security(root_.string(), "", "physics-a-1");
+  EXPECT_EQ(f.crl, (root_ / "public" / "crl.pem").string());
+  eprosima::fastdds::dds::DomainParticipantQos with;
+  imp::dds::apply_security(with, f);
+  EXPECT_EQ(property(with, kCrlProperty), "file://" + (root_ / "public" / "crl.pem").string());
+}
+
+TEST_F(Keystore, ARevocationListThatIsThereMustBeAReadableFile) {
+  const fs::path crl = root_ / "public" / "crl.pem";
+  fs::create_directory(crl);  // not a file: revocation must not be silently off
+  std::string e = error_of(root_.string(), "", "physics-a-1");
+  EXPECT_NE(e.find("crl.pem"), std::string::npos) << e;
+  EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
+  fs::remove(crl);
+  fs::create_symlink(root_ / "public" / "gone.pem", crl);  // dangling
+  e = error_of(root_.string(), "", "physics-a-1");
+  EXPECT_NE(e.find("revocation list"), std::string::npos) << e;
+  EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
+}
+
 const auto always = [](const std::string&) { return true; };
 const auto never = [](const std::string&) { return false; };
 

@@ -103,6 +103,14 @@ SecurityFiles resolve_security(const std::string& dir_flag, const std::string& i
   require_file(f.certificate, "identity " + f.identity + "'s certificate", origin);
   require_file(f.key, "identity " + f.identity + "'s private key", origin);
   require_file(f.permissions, "identity " + f.identity + "'s signed permissions", origin);
+  // Optional, for keystores made before revocation existed; but one that is there must be
+  // usable (symlink_status: a dangling link is an error too), else revocation would be off
+  // without a word.
+  const fs::path crl = root / "public" / "crl.pem";
+  if (fs::exists(fs::symlink_status(crl, ec))) {
+    f.crl = crl.string();
+    require_file(f.crl, "the certificate revocation list", origin);
+  }
   return f;
 }
 
@@ -117,6 +125,7 @@ void apply_security(eprosima::fastdds::dds::DomainParticipantQos& qos, const Sec
   set(pki + "identity_ca", file_uri(f.ca));
   set(pki + "identity_certificate", file_uri(f.certificate));
   set(pki + "private_key", file_uri(f.key));
+  if (!f.crl.empty()) set(pki + "identity_crl", file_uri(f.crl));
   set("dds.sec.access.plugin", "builtin.Access-Permissions");
   set(perm + "permissions_ca", file_uri(f.ca));
   set(perm + "governance", file_uri(f.governance));

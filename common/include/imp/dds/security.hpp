@@ -8,6 +8,8 @@
 // The participant then authenticates with PKI-DH (DIR/identities/NAME/cert.pem, key.pem),
 // is access-controlled by the signed governance (DIR/public/governance.p7s) and its signed
 // permissions (DIR/identities/NAME/permissions.p7s), and encrypts with AES-GCM-GMAC.
+// When DIR/public/crl.pem exists (make-keystore.sh always writes one), PKI-DH also refuses
+// every certificate that CRL lists (make-keystore.sh --revoke): read once, at startup.
 // Missing or unreadable files are a configuration error naming the file (exit 2).
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -27,6 +29,7 @@ struct SecurityFiles {
   std::string certificate;  ///< this identity's certificate
   std::string key;          ///< its private key
   std::string permissions;  ///< its signed permissions
+  std::string crl;          ///< the CA's revocation list; "" when the keystore has none
 };
 
 /// The keystore files for `participant_name`, or an empty `dir` when security is off (`dir`
@@ -37,7 +40,7 @@ SecurityFiles resolve_security(const std::string& dir, const std::string& identi
                                const std::string& participant_name);
 
 /// Sets the dds.sec.* properties of the three builtin plugins (PKI-DH, Access-Permissions,
-/// AES-GCM-GMAC) for `files` on `qos`.
+/// AES-GCM-GMAC) for `files` on `qos`, and PKI-DH's identity_crl when `files.crl` is set.
 void apply_security(eprosima::fastdds::dds::DomainParticipantQos& qos, const SecurityFiles& files);
 
 /// The CN of a subject name as Fast DDS's identity token carries it ("/O=imp/CN=physics-1") or
