@@ -1,10 +1,11 @@
 # DDS-Security tests (docs/security.md): the rogue participant and the scripts that attack a
-# secured stack with it (tests/integration/scripts/security_*.sh, domains 141-143).
-add_executable(imp-rogue rogue.cpp)
+# secured stack with it (tests/integration/scripts/security_*.sh, domains 141-143), and the
+# hostile-field test of every topic and service (hostile_fields.sh, domain 193).
+add_executable(imp-rogue rogue.cpp rogue_hostile.cpp)
 target_link_libraries(imp-rogue PRIVATE imp::dds CLI11::CLI11 nlohmann_json::nlohmann_json)
 imp_set_warnings(imp-rogue)
 
-foreach(script IN ITEMS security_rogues)
+foreach(script IN ITEMS security_rogues hostile_fields)
   add_test(NAME integration.${script}
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/scripts/${script}.sh
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -9,6 +9,15 @@
 //                                                 announce a status as WORKER (--announce)
 //   imp-rogue forge-trajectory --seconds S       answer every trajectory request with a
 //                                                 trajectory of zeros under its id
+//   imp-rogue flood-requests --rate R --learner-ids K [--to WORKER] --seconds S
+//                                                 R episode requests/s (at most 20000), copies
+//                                                 of the first real request it sees, under K
+//                                                 spoofed learner ids (rogue_hostile.hpp)
+//   imp-rogue hostile-fields [--fake-worker] --seconds S
+//                                                 over-long, out-of-range and control-character
+//                                                 fields on every topic, 5 rounds a second
+//   imp-rogue hostile-raw --seconds S            undecodable and over-sized payloads under
+//                                                 every topic's type name, 5 rounds a second
 // Each runs for S seconds or until SIGTERM/SIGINT.
 // Prints one JSON line of what it managed: writer_created, matched_readers, written, received,
 // participants. Exit 0 whatever the outcome (the tests judge it), 2 on bad usage or a
@@ -17,6 +26,7 @@
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/participant.hpp"
 #include "imp/dds/topics.hpp"
+#include "rogue_hostile.hpp"
 
 #include <CLI/CLI.hpp>
 #include <imp/msg/impPubSubTypes.h>
@@ -82,7 +92,18 @@ int main(int argc, char** argv) {
   auto* listen = app.add_subcommand("listen", "subscribe to every topic and count what arrives");
   auto* forge = app.add_subcommand("forge-results", "answer requests addressed to another worker");
   auto* traj = app.add_subcommand("forge-trajectory", "answer trajectory requests with zeros");
-  for (auto* s : {listen, forge, traj}) {
+  auto* flood = app.add_subcommand("flood-requests", "flood a worker with copies of a real request");
+  auto* hostile = app.add_subcommand("hostile-fields", "hostile field values on every topic");
+  auto* raw = app.add_subcommand("hostile-raw", "undecodable payloads on every topic");
+  imp::rogue::FloodOptions flood_options;
+  flood->add_option("--rate", flood_options.rate, "requests per second")->check(CLI::Range(1.0, 20000.0));
+  flood->add_option("--learner-ids", flood_options.learner_ids, "spoofed learner ids")
+      ->check(CLI::Range(1, 100000));
+  flood->add_option("--to", flood_options.to, "the worker addressed (default: that of the first real request)");
+  bool fake_worker = false;
+  hostile->add_flag("--fake-worker", fake_worker,
+                    "also announce a worker with 100000 slots, stamped INT64_MAX, that never answers");
+  for (auto* s : {listen, forge, traj, flood, hostile, raw}) {
     s->add_option("--seconds", seconds, "how long")->check(CLI::Range(0.1, 600.0));
   }
   forge->add_option("--as", as_worker, "the worker id to answer as")->required();
@@ -169,6 +190,12 @@ int main(int argc, char** argv) {
         if (res.writer) matched = std::max(matched, res.writer->matched());
       }
       report["matched_readers"] = matched;
+    } else if (flood->parsed()) {
+      imp::rogue::flood_requests(node, flood_options, running, report);
+    } else if (hostile->parsed()) {
+      imp::rogue::hostile_fields(node, fake_worker, running, report);
+    } else if (raw->parsed()) {
+      imp::rogue::hostile_raw(node, running, report);
     } else {
       idds::Reader<msg::TrajectoryRequestPubSubType, msg::TrajectoryRequest> treq(node, idds::topic::trajectory_request, idds::TopicKind::state);
       MaybeWriter<msg::TrajectoryPubSubType, msg::Trajectory> tra(node, idds::topic::trajectory, idds::TopicKind::state);
@@ -192,8 +219,8 @@ int main(int argc, char** argv) {
       }
       report["matched_readers"] = matched;
     }
+    if (!report.contains("written")) report["written"] = written;
     report["received"] = received;
-    report["written"] = written;
     report["participants"] = discovery.count.load();
   } catch (const imp::config::ConfigError& e) {
     std::cerr << "imp-rogue: " << e.what() << "\n";

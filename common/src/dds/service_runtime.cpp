@@ -5,11 +5,13 @@
 #include "imp/dds/log_sink.hpp"
 #include "imp/dds/topics.hpp"
 
+#include <imp/msg/livePubSubTypes.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <csignal>
+#include <mutex>
 #include <stdexcept>
 
 namespace imp::dds {
@@ -17,6 +19,37 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 extern "C" void imp_service_on_stop_signal(int) { g_stop.store(true); }
+
+// Samples dropped by every reader of this process: GuardedPubSub counts per type, so this
+// sums the types of idl/imp.idl and idl/live.idl (those a service can read).
+std::uint64_t rejected_samples() {
+  namespace m = imp::msg;
+  return GuardedPubSub<m::ServiceStatusPubSubType>::rejected() +
+         GuardedPubSub<m::ScenePubSubType>::rejected() +
+         GuardedPubSub<m::PolicyPubSubType>::rejected() +
+         GuardedPubSub<m::TrajectoryRequestPubSubType>::rejected() +
+         GuardedPubSub<m::TrajectoryPubSubType>::rejected() +
+         GuardedPubSub<m::EpisodeRequestPubSubType>::rejected() +
+         GuardedPubSub<m::EpisodeResultPubSubType>::rejected() +
+         GuardedPubSub<m::LearnerProgressPubSubType>::rejected() +
+         GuardedPubSub<m::LogRecordPubSubType>::rejected() +
+         GuardedPubSub<m::ArmStatePubSubType>::rejected() +
+         GuardedPubSub<m::ImpedanceCommandPubSubType>::rejected() +
+         GuardedPubSub<m::SetpointPubSubType>::rejected() +
+         GuardedPubSub<m::EStopPubSubType>::rejected() +
+         GuardedPubSub<m::ArmStatusPubSubType>::rejected() +
+         GuardedPubSub<m::PartnerStatePubSubType>::rejected();
+}
+
+// The warning when the count grows: at most one per 10 s, so that a flood of bad samples
+// costs one log line per 10 s, not one per sample (the logger would drown in them).
+struct RejectedReport {
+  std::mutex mutex;
+  std::uint64_t reported = 0;
+  std::chrono::steady_clock::time_point last{};
+};
+RejectedReport g_rejected;
+constexpr std::chrono::seconds rejected_warn_interval{10};
 
 }  // namespace
 
@@ -125,7 +158,19 @@ void ServiceRuntime::publish_status(const std::string& state, std::uint32_t slot
                 std::chrono::system_clock::now().time_since_epoch())
                 .count());
   s.request_writers(request_writers);
+  const std::uint64_t rejected = rejected_samples();
+  s.rejected(rejected);
   status_->write(s);
+  std::lock_guard<std::mutex> lock(g_rejected.mutex);
+  const auto now = std::chrono::steady_clock::now();
+  if (rejected > g_rejected.reported &&
+      (g_rejected.reported == 0 || now - g_rejected.last >= rejected_warn_interval)) {
+    logger_->warn("dropped {} sample(s) since start that broke the contract's size bounds "
+                  "({} new; the senders are not named: docs/security.md)",
+                  rejected, rejected - g_rejected.reported);
+    g_rejected.reported = rejected;
+    g_rejected.last = now;
+  }
 }
 
 }  // namespace imp::dds

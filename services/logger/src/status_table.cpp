@@ -107,9 +107,13 @@ std::string format_services_table(const std::vector<imp::msg::ServiceStatus>& ro
     body.push_back({printable(s.kind()), printable(s.service_id()), printable(s.host()),
                     std::to_string(s.pid()), printable(s.state()),
                     std::to_string(s.slots()), std::to_string(s.in_flight()),
-                    std::to_string(s.completed()), fixed(std::max(age, 0.0), 1)});
+                    std::to_string(s.completed()), std::to_string(s.rejected()),
+                    fixed(std::max(age, 0.0), 1)});
   }
-  return table({"KIND", "ID", "HOST", "PID", "STATE", "SLOTS", "IN-FLIGHT", "DONE", "AGE"}, body);
+  // REJECTED: samples its readers dropped for breaking the contract: a service under
+  // attack, or a peer of another build, shows here first.
+  return table({"KIND", "ID", "HOST", "PID", "STATE", "SLOTS", "IN-FLIGHT", "DONE", "REJECTED", "AGE"},
+               body);
 }
 
 std::string format_learners_table(const std::vector<imp::msg::LearnerProgress>& rows) {
@@ -141,6 +145,7 @@ std::string format_ps_json(const std::vector<imp::msg::ServiceStatus>& services,
                                {"slots", s.slots()},
                                {"in_flight", s.in_flight()},
                                {"completed", s.completed()},
+                               {"rejected", s.rejected()},
                                {"age_s", std::round(age * 1000) / 1000},
                                {"build_id", printable(s.build_id())}});
   }

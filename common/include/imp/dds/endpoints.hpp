@@ -74,10 +74,19 @@ class GuardedPubSub final : public PubSub {
   bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
               bool force_md5) override {
     try {
-      return PubSub::getKey(data, handle, force_md5);
+      if (PubSub::getKey(data, handle, force_md5)) return true;
     } catch (...) {
-      return false;
     }
+    // A key that cannot be computed (over 255 characters: the generated code throws) gets a
+    // sentinel instance instead of a refusal: when a reliable reader's getKey fails, Fast DDS
+    // 2.9 later aborts the process on an assertion (DataReaderHistory::update_instance_nts,
+    // from a heartbeat; Debian builds keep assertions): one sample with a 300-character key
+    // from any participant killed imp-physics, imp-learner, imp-generator, imp-logger and
+    // imp ps (tests/integration/scripts/hostile_fields.sh). The sample is still dropped, when
+    // it is taken: deserialize refuses it (and counts it, the key breaking the contract's
+    // bounds, when the rest decodes).
+    for (std::size_t i = 0; i < 16; ++i) handle->value[i] = 0xFF;
+    return true;
   }
 
  private:

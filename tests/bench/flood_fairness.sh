@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Benchmark (not a test): a learning run next to a request flood (issue 10 item 1, target
+# <= 1.5x; docs/security.md, "Floods"). Two runs of the same experiment, one after the other,
+# each on a domain of its own, loopback only: imp-generator + one imp-physics worker +
+# imp-learner
+#   1. alone;
+#   2. while a rogue participant (tests/security/rogue.cpp flood-requests) sends RATE episode
+#      requests/s to the worker, copies of the learner's own first request (real scene, policy,
+#      trajectory and weights: each costs a real episode), under K spoofed learner ids.
+# Prints both wall times, the ratio, what the rogue managed (requests written, rate achieved)
+# and the worker's counts (episodes completed, queue refusals).
+#   tests/bench/flood_fairness.sh [--budget N] [--rate R] [--learner-ids K] [--experiment FILE]
+#                                 [--bin BUILD_DIR] [--domain D]   (uses D and D+1)
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+budget=600 rate=10000 ids=50 experiment="$here/deploy/experiments/config1-kp.json"
+bin="$here/build" domain=194
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --budget) budget=${2:?}; shift ;;
+    --rate) rate=${2:?}; shift ;;
+    --learner-ids) ids=${2:?}; shift ;;
+    --experiment) experiment=${2:?}; shift ;;
+    --bin) bin=${2:?}; shift ;;
+    --domain) domain=${2:?}; shift ;;
+    -h|--help) sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "flood_fairness.sh: unknown option '$1'" >&2; exit 2 ;;
+  esac
+  shift
+done
+case $budget$rate$ids$domain in *[!0-9]*) echo "flood_fairness.sh: --budget, --rate, --learner-ids and --domain are integers" >&2; exit 2 ;; esac
+[ "$domain" -le 231 ] || { echo "flood_fairness.sh: --domain at most 231 (it uses D and D+1)" >&2; exit 2; }
+[ -f "$experiment" ] || { echo "flood_fairness.sh: no experiment file $experiment" >&2; exit 2; }
+for b in services/learner/imp-learner services/physics/imp-physics services/generator/imp-generator \
+         tests/security/imp-rogue; do
+  [ -x "$bin/$b" ] || { echo "flood_fairness.sh: $bin/$b missing (build it)" >&2; exit 2; }
+done
+tmp=$(mktemp -d)
+pids=()
+stop_all() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; pids=(); }
+cleanup() { stop_all; if [ -n "${FLOOD_KEEP:-}" ]; then echo "kept $tmp" >&2; else rm -rf "$tmp"; fi; }
+trap cleanup EXIT
+now() { date +%s.%N; }
+
+# run TAG DOMAIN FLOOD(0/1) -> prints the learner's wall time in s
+run() {
+  local tag=$1 d=$2 flood=$3
+  timeout 600 "$bin/services/generator/imp-generator" --id gen --domain "$d" --log-level warn 2>"$tmp/$tag-gen.log" & pids+=($!)
+  timeout 600 "$bin/services/physics/imp-physics" --id w1 --slots 1 --domain "$d" --log-level info 2>"$tmp/$tag-w1.log" & pids+=($!)
+  if [ "$flood" = 1 ]; then
+    timeout 620 "$bin/tests/security/imp-rogue" --domain "$d" --name flooder flood-requests \
+      --rate "$rate" --learner-ids "$ids" --to w1 --seconds 600 >"$tmp/$tag-rogue.out" 2>"$tmp/$tag-rogue.log" & pids+=($!)
+  fi
+  sleep 2
+  local t0 rc=0
+  t0=$(now)
+  timeout 600 "$bin/services/learner/imp-learner" "$experiment" --id learner --budget "$budget" \
+    --domain "$d" --out "$tmp/$tag" --log-level warn >"$tmp/$tag.json" 2>"$tmp/$tag.log" || rc=$?
+  awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.2f\n", b - a }' >"$tmp/$tag.time"
+  stop_all
+  [ "$rc" = 0 ] || { echo "flood_fairness.sh: the $tag learner exited $rc: $(tail -n3 "$tmp/$tag.log")" >&2; exit 1; }
+  cat "$tmp/$tag.time"
+}
+best() { grep -m1 '"value"' "$1"/*/best.json | sed 's/.*: *//; s/,$//'; }
+
+echo "flood_fairness: $(basename "$experiment"), budget $budget, 1 worker; flood $rate requests/s under $ids learner ids"
+alone=$(run alone "$domain" 0)
+flooded=$(run flooded $((domain + 1)) 1)
+report=$(tail -n1 "$tmp/flooded-rogue.out")
+echo "| run | wall s | best |"
+echo "|---|---|---|"
+echo "| alone | $alone | $(best "$tmp/alone") |"
+echo "| next to the flood | $flooded | $(best "$tmp/flooded") |"
+awk -v a="$alone" -v b="$flooded" 'BEGIN { printf "ratio flooded / alone: %.2f (target <= 1.5)\n", b / a }'
+echo "rogue: $report"
+echo "worker (flooded run): $(grep -E "stopping: finishing" "$tmp/flooded-w1.log" | tail -n1)"

@@ -1,0 +1,39 @@
+#pragma once
+// The rogue's flooding and hostile-field modes (rogue.cpp is the program; docs/security.md).
+//   flood-requests: episode requests at a fixed rate, copied from a real one it has seen
+//     (real scene, policy, trajectory and weights, so each costs the worker a real episode),
+//     under `learner_ids` spoofed learner ids, addressed to one worker;
+//   hostile-fields: typed samples with over-long, out-of-range or control-character fields
+//     on every topic of idl/imp.idl and idl/live.idl (and, asked for, a fake worker);
+//   hostile-raw: undecodable or over-sized payloads under every topic's type name. To find
+//     which payload hurts: IMP_ROGUE_RAW_ONLY=i sends only the i-th of the list in
+//     hostile_raw, IMP_ROGUE_RAW_LEN=n sets the length of its over-long first string (1000);
+//     a first string over 255 characters was the one that killed services (endpoints.hpp).
+// Each fills `report` with what it did and returns when `running()` turns false.
+
+#include "imp/dds/participant.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace imp::rogue {
+
+struct FloodOptions {
+  double rate = 10000;           ///< requests per second
+  std::uint32_t learner_ids = 1; ///< spoofed learner ids, used in turn
+  std::string to;                ///< the worker addressed; empty: that of the first real request
+};
+
+void flood_requests(imp::dds::Node& node, const FloodOptions& options,
+                    const std::function<bool()>& running, nlohmann::json& report);
+/// `fake_worker`: also announce a worker "rogue-slots..." with 100000 slots, stamped
+/// INT64_MAX, that never answers (measured apart: docs/security.md).
+void hostile_fields(imp::dds::Node& node, bool fake_worker, const std::function<bool()>& running,
+                    nlohmann::json& report);
+void hostile_raw(imp::dds::Node& node, const std::function<bool()>& running,
+                 nlohmann::json& report);
+
+}  // namespace imp::rogue
