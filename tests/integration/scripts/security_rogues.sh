@@ -11,7 +11,11 @@
 #   (c) a genuine worker's certificate (w3) answers as w1 and announces itself as w1: it may
 #       write results, and does, but the learner refuses every such result and status (the
 #       result's sender is not the participant whose certificate says w1);
-#   (d) a worker certificate tries to answer the trajectory request: the writer is refused.
+#   (d) a worker certificate tries to answer the trajectory request: the writer is refused;
+#   (e) a revoked certificate (make-keystore.sh --revoke, an observer identity like the control
+#       of (a)), used from a copy of the keystore taken before the revocation (the thief's),
+#       listens: 0 writers matched, 0 samples; started from the current keystore it cannot
+#       even create its participant (exit 2).
 # The learner must complete with the embedded run's best weights and value, and its summary
 # must count the refused results (so the forgeries did reach it). Also: a keystore that is
 # missing, an identity it does not have, or an identity holding another subject's
@@ -33,7 +37,11 @@ KS=$TMP/keystore
 "$KEYSTORE_SH" --out "$KS" --no-defaults --days 2 \
   --identity gen=generator --identity w1=worker --identity w2=worker --identity w3=worker \
   --identity learner=learner --identity spy-logger=logger --identity spy-learner=learner \
-  --identity spy-observer=observer 2>"$TMP/keystore.log" || fail "make-keystore.sh failed: $(cat "$TMP/keystore.log")"
+  --identity spy-observer=observer --identity spy-revoked=observer 2>"$TMP/keystore.log" ||
+  fail "make-keystore.sh failed: $(cat "$TMP/keystore.log")"
+cp -r "$KS" "$TMP/stolen"  # spy-revoked's copy, with the CRL of before its revocation (empty)
+"$KEYSTORE_SH" --out "$KS" --no-defaults --revoke spy-revoked 2>>"$TMP/keystore.log" ||
+  fail "make-keystore.sh --revoke failed: $(tail -n1 "$TMP/keystore.log")"
 "$KEYSTORE_SH" --out "$TMP/other-ca" --no-defaults --days 2 --identity outsider=operator \
   2>>"$TMP/keystore.log" || fail "make-keystore.sh (other CA) failed"
 
@@ -49,6 +57,9 @@ cp "$KS/identities/spy-logger/cert.pem" "$KS/identities/spy-logger/key.pem" "$KS
 cp "$KS/identities/w1/permissions.p7s" "$KS/identities/swapped/"
 rc=0; IMP_DDS_SECURITY=$KS "$PHYS_BIN" --id swapped --domain "$DOMAIN" >"$TMP/err3.out" 2>"$TMP/err3.log" || rc=$?
 [ "$rc" = 2 ] && grep -q "identity 'swapped'" "$TMP/err3.log" || fail "swapped permissions: exit $rc, $(tail -n2 "$TMP/err3.log")"
+check "a revoked identity, with the keystore's current CRL, cannot create its participant: exit 2"
+rc=0; IMP_DDS_SECURITY=$KS timeout 20 "$PHYS_BIN" --id spy-revoked --domain "$DOMAIN" >"$TMP/err4.out" 2>"$TMP/err4.log" || rc=$?
+[ "$rc" = 2 ] && grep -q "identity 'spy-revoked'" "$TMP/err4.log" || fail "revoked identity: exit $rc, $(tail -n2 "$TMP/err4.log")"
 
 say "embedded reference: imp learn --budget $BUDGET"
 EMB=$(run_embedded "$TMP/embedded" --budget "$BUDGET")
@@ -69,6 +80,7 @@ rogue() { # NAME ENV... -- ARGS...: a rogue in the background; its JSON report i
 rogue nocert -u IMP_DDS_SECURITY -- listen --seconds "$ROGUE_S"
 rogue outsider IMP_DDS_SECURITY="$TMP/other-ca" IMP_DDS_IDENTITY=outsider -- listen --seconds "$ROGUE_S"
 rogue observer IMP_DDS_IDENTITY=spy-observer -- listen --seconds "$ROGUE_S"
+rogue revoked IMP_DDS_SECURITY="$TMP/stolen" IMP_DDS_IDENTITY=spy-revoked -- listen --seconds "$ROGUE_S"
 rogue as_logger IMP_DDS_IDENTITY=spy-logger -- forge-results --as w1 --announce --seconds "$ROGUE_S"
 rogue as_learner IMP_DDS_IDENTITY=spy-learner -- forge-results --as w1 --announce --seconds "$ROGUE_S"
 rogue other_worker IMP_DDS_IDENTITY=w3 -- forge-results --as w1 --announce --seconds "$ROGUE_S"
@@ -82,7 +94,7 @@ DIST=$(run_dir "$TMP/dist")
 expect_completed "$DIST" "$BUDGET" "secured"
 expect_same_best "$DIST" "$EMB" "secured, under attack"
 
-ROGUES=(nocert outsider observer as_logger as_learner other_worker trajectory)
+ROGUES=(nocert outsider observer revoked as_logger as_learner other_worker trajectory)
 for r in "${ROGUES[@]}"; do kill -TERM "${PID_OF[$r]}" 2>/dev/null || true; done  # timeout passes it on
 for r in "${ROGUES[@]}"; do
   wait "${PID_OF[$r]}" 2>/dev/null || true
@@ -113,4 +125,7 @@ statuses=$(sed -n 's/.*"statuses_refused": \([0-9]*\).*/\1/p' "$TMP/learner.out"
 say "  learner refused $refused forged result(s) and $statuses status(es)"
 check "(d) worker certificate: trajectory writer refused"
 [ "$(field trajectory writer_created)" = false ] || fail "a worker certificate got a trajectory writer: $(cat "$TMP/trajectory.json")"
+check "(e) a revoked certificate: 0 writers matched, 0 samples received (the control observer received some)"
+[ "$(field revoked matched_writers)" = 0 ] && [ "$(field revoked received)" = 0 ] ||
+  fail "rogue with a revoked certificate: $(cat "$TMP/revoked.json"): the CRL was not applied"
 say "PASS"
