@@ -101,7 +101,7 @@ if [ "${#revokes[@]}" -gt 0 ]; then
     echo "make-keystore.sh: --revoke: no CA key $out/private/ca.key.pem: revoke where the CA key is kept" >&2; exit 2; }
   for name in "${revokes[@]}"; do
     [ -f "$out/identities/$name/cert.pem" ] || {
-      echo "make-keystore.sh: --revoke: no identity '$name' in $out/identities (has: $(ls "$out/identities" 2>/dev/null | tr '\n' ' '))" >&2; exit 2; }
+      echo "make-keystore.sh: --revoke: no identity '$name' in $out/identities (has: $(ls "$out/identities" 2>/dev/null | paste -sd' ' -))" >&2; exit 2; }
   done
 fi
 
