@@ -440,7 +440,7 @@ Node::Node(const DdsConfig& config) {
     throw config::ConfigError("cannot create the DDS participant '" + config.name +
                               "' with DDS-Security identity '" + identity_ + "' of " +
                               security.dir + ": Fast DDS refused its certificate, key, "
-                              "governance or permissions (signed by another CA? expired? "
+                              "governance or permissions (signed by another CA? expired? revoked? "
                               "permissions of another subject?)");
   }
   if (!participant_) {
