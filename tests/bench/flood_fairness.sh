@@ -42,30 +42,31 @@ cleanup() { stop_all; if [ -n "${FLOOD_KEEP:-}" ]; then echo "kept $tmp" >&2; el
 trap cleanup EXIT
 now() { date +%s.%N; }
 
-# run TAG DOMAIN FLOOD(0/1) -> prints the learner's wall time in s
+# run TAG DOMAIN FLOOD(0/1): the learner's wall time in s goes to $tmp/TAG.time. Not run in a
+# subshell, so that the EXIT trap knows every process it started.
 run() {
   local tag=$1 d=$2 flood=$3
-  timeout 600 "$bin/services/generator/imp-generator" --id gen --domain "$d" --log-level warn 2>"$tmp/$tag-gen.log" & pids+=($!)
-  timeout 600 "$bin/services/physics/imp-physics" --id w1 --slots 1 --domain "$d" --log-level info 2>"$tmp/$tag-w1.log" & pids+=($!)
+  timeout -k 5 600 "$bin/services/generator/imp-generator" --id gen --domain "$d" --log-level warn 2>"$tmp/$tag-gen.log" & pids+=($!)
+  timeout -k 5 600 "$bin/services/physics/imp-physics" --id w1 --slots 1 --domain "$d" --log-level info 2>"$tmp/$tag-w1.log" & pids+=($!)
   if [ "$flood" = 1 ]; then
-    timeout 620 "$bin/tests/security/imp-rogue" --domain "$d" --name flooder flood-requests \
+    timeout -k 5 620 "$bin/tests/security/imp-rogue" --domain "$d" --name flooder flood-requests \
       --rate "$rate" --learner-ids "$ids" --to w1 --seconds 600 >"$tmp/$tag-rogue.out" 2>"$tmp/$tag-rogue.log" & pids+=($!)
   fi
   sleep 2
   local t0 rc=0
   t0=$(now)
-  timeout 600 "$bin/services/learner/imp-learner" "$experiment" --id learner --budget "$budget" \
+  timeout -k 5 600 "$bin/services/learner/imp-learner" "$experiment" --id learner --budget "$budget" \
     --domain "$d" --out "$tmp/$tag" --log-level warn >"$tmp/$tag.json" 2>"$tmp/$tag.log" || rc=$?
   awk -v a="$t0" -v b="$(now)" 'BEGIN { printf "%.2f\n", b - a }' >"$tmp/$tag.time"
   stop_all
   [ "$rc" = 0 ] || { echo "flood_fairness.sh: the $tag learner exited $rc: $(tail -n3 "$tmp/$tag.log")" >&2; exit 1; }
-  cat "$tmp/$tag.time"
 }
 best() { grep -m1 '"value"' "$1"/*/best.json | sed 's/.*: *//; s/,$//'; }
 
 echo "flood_fairness: $(basename "$experiment"), budget $budget, 1 worker; flood $rate requests/s under $ids learner ids"
-alone=$(run alone "$domain" 0)
-flooded=$(run flooded $((domain + 1)) 1)
+run alone "$domain" 0
+run flooded $((domain + 1)) 1
+alone=$(cat "$tmp/alone.time") flooded=$(cat "$tmp/flooded.time")
 report=$(tail -n1 "$tmp/flooded-rogue.out")
 echo "| run | wall s | best |"
 echo "|---|---|---|"
