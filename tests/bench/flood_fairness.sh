@@ -8,7 +8,9 @@
 #      requests/s to the worker, copies of the learner's own first request (real scene, policy,
 #      trajectory and weights: each costs a real episode), under K spoofed learner ids.
 # Prints both wall times, the ratio, what the rogue managed (requests written, rate achieved)
-# and the worker's counts (episodes completed, queue refusals).
+# and the worker's counts (episodes completed, queue refusals). FLOOD_TO=ID addresses the flood
+# to another worker id (a control: the same traffic, which the worker reads and ignores);
+# FLOOD_KEEP=1 keeps the logs.
 #   tests/bench/flood_fairness.sh [--budget N] [--rate R] [--learner-ids K] [--experiment FILE]
 #                                 [--bin BUILD_DIR] [--domain D]   (uses D and D+1)
 set -euo pipefail
@@ -50,7 +52,7 @@ run() {
   timeout -k 5 600 "$bin/services/physics/imp-physics" --id w1 --slots 1 --domain "$d" --log-level info 2>"$tmp/$tag-w1.log" & pids+=($!)
   if [ "$flood" = 1 ]; then
     timeout -k 5 620 "$bin/tests/security/imp-rogue" --domain "$d" --name flooder flood-requests \
-      --rate "$rate" --learner-ids "$ids" --to w1 --seconds 600 >"$tmp/$tag-rogue.out" 2>"$tmp/$tag-rogue.log" & pids+=($!)
+      --rate "$rate" --learner-ids "$ids" --to "${FLOOD_TO:-w1}" --seconds 600 >"$tmp/$tag-rogue.out" 2>"$tmp/$tag-rogue.log" & pids+=($!)
   fi
   sleep 2
   local t0 rc=0
