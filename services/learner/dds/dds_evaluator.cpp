@@ -1,6 +1,7 @@
 #include "dds_evaluator.hpp"
 
 #include "imp/common/hash.hpp"
+#include "imp/common/printable.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/security.hpp"
 #include "imp/dds/topics.hpp"
@@ -143,7 +144,7 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
         [&node](const std::string& p) { return node.participant_present(p); });
     if (verdict != WorkerSenders::Status::accepted) {
       if (senders_.refused_statuses() <= 10) {
-        rt_.log().warn("status for '{}' refused: {}", s.service_id(),
+        rt_.log().warn("status for '{}' refused: {}", text::printable(s.service_id(), 256),
                        verdict == WorkerSenders::Status::wrong_identity
                            ? "its sender's certificate is '" + node.participant_identity(prefix) + "'"
                            : std::string("another participant holds that id"));
@@ -157,12 +158,12 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     a.slots = s.slots();
     const auto& confirmed = s.request_writers();
     a.confirmed = std::find(confirmed.begin(), confirmed.end(), request_writer_) != confirmed.end();
-    for (const auto& line : dispatcher_.on_status(a, now)) rt_.log().info("{}", line);
+    for (const auto& line : dispatcher_.on_status(a, now)) rt_.log().info("{}", text::printable(line));
   }
-  for (const auto& line : dispatcher_.check(now)) rt_.log().warn("{}", line);
+  for (const auto& line : dispatcher_.check(now)) rt_.log().warn("{}", text::printable(line));
   for (std::uint64_t id : dispatcher_.take_unplaceable(now, options_.dispatch.deadline_s)) {
     BestVerifier::Step step = verifier_.on_check_abandoned(id);
-    for (const std::string& line : step.log) rt_.log().warn("{}", line);
+    for (const std::string& line : step.log) rt_.log().warn("{}", text::printable(line));
     for (EvaluationResult& d : step.deliver) ready_.push_back(std::move(d));
   }
   send_batches();
@@ -173,7 +174,8 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     if (!senders_.result_from(r.worker_id(), from.writer.substr(0, 24))) {
       if (senders_.refused_results() <= 10) {
         rt_.log().warn("{} result(s) of request {} naming worker '{}' refused: not sent by that "
-                       "worker's participant", r.results().size(), r.batch(), r.worker_id());
+                       "worker's participant", r.results().size(), r.batch(),
+                       text::printable(r.worker_id(), 256));
       }
       continue;
     }
@@ -193,7 +195,8 @@ void DdsEvaluator::on_result(const std::string& worker, const msg::CandidateResu
   e.value = r.status() == 0 ? r.value() : std::numeric_limits<double>::quiet_NaN();
   e.summary = physics::from_message(r.summary());
   if (r.status() == 3 || action == ResultAction::give_up) {
-    rt_.log().error("worker {} could not evaluate candidate {}: {}", worker, id, r.message());
+    rt_.log().error("worker {} could not evaluate candidate {}: {}", text::printable(worker, 256), id,
+                    text::printable(r.message(), 4096));
   }
   const bool ok = r.status() == 0 && action == ResultAction::deliver;
   BestVerifier::Step step = verifier_.on_result(
@@ -201,10 +204,10 @@ void DdsEvaluator::on_result(const std::string& worker, const msg::CandidateResu
         // A hardware result cannot be reproduced bit for bit: it passes unverified.
         return !dispatcher_.is_hardware(worker) && dispatcher_.has_worker_outside(avoid);
       });
-  for (const std::string& line : step.log) rt_.log().warn("{}", line);
+  for (const std::string& line : step.log) rt_.log().warn("{}", text::printable(line));
   for (const std::string& w : step.distrust) {
     dispatcher_.distrust(w);
-    rt_.log().error("worker {} distrusted for the rest of the run", w);
+    rt_.log().error("worker {} distrusted for the rest of the run", text::printable(w, 256));
   }
   if (step.check) {
     dispatcher_.submit(step.check->id, std::move(step.check->weights),

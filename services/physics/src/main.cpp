@@ -7,6 +7,7 @@
 // episode ends (earlier when the queue is about to run dry). Status on
 // imp/service/status every 0.5 s, with the request writers matched (the handshake).
 #include "imp/common/json_config.hpp"
+#include "imp/common/printable.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/physics/episode_worker.hpp"
 #include "imp/physics/live_role.hpp"
@@ -51,8 +52,9 @@ int main(int argc, char** argv) {
           ++running;
           const physics::WorkResult result = worker.run(item);
           if (result.status == physics::WorkStatus::bad_request) {
-            rt.log().warn("bad request from {} (candidate {}): {}", item.learner_id,
-                          item.candidate, result.message);
+            rt.log().warn("bad request from {} (candidate {}): {}",
+                          imp::text::printable(item.learner_id, 256), item.candidate,
+                          imp::text::printable(result.message, 4096));
           }
           send(result);
           --running;

@@ -36,13 +36,18 @@ std::vector<ResultGroup> ResultBatcher::add(WorkResult result, bool running_dry,
     if (o.outstanding == 0) {
       out.push_back(group_of(key, std::move(o.held)));
       open_.erase(it);
+      holding_.erase(key);
+    } else {
+      holding_.insert(key);
     }
   }
   if (running_dry) {
-    for (auto& [k, o] : open_) {
-      if (!o.held.empty()) out.push_back(group_of(k, std::move(o.held)));
+    for (const Key& k : holding_) {
+      Open& o = open_.at(k);
+      out.push_back(group_of(k, std::move(o.held)));
       o.held.clear();
     }
+    holding_.clear();
   }
   return out;
 }
@@ -50,10 +55,15 @@ std::vector<ResultGroup> ResultBatcher::add(WorkResult result, bool running_dry,
 std::vector<ResultGroup> ResultBatcher::take_stale(Clock::time_point now) {
   std::vector<ResultGroup> out;
   std::lock_guard<std::mutex> lock(mutex_);
-  for (auto& [key, o] : open_) {
-    if (o.held.empty() || now - o.oldest < max_hold_) continue;
-    out.push_back(group_of(key, std::move(o.held)));
+  for (auto k = holding_.begin(); k != holding_.end();) {
+    Open& o = open_.at(*k);
+    if (now - o.oldest < max_hold_) {
+      ++k;
+      continue;
+    }
+    out.push_back(group_of(*k, std::move(o.held)));
     o.held.clear();  // the rest of the request follows in a later group
+    k = holding_.erase(k);
   }
   return out;
 }
@@ -65,6 +75,7 @@ std::vector<ResultGroup> ResultBatcher::take_all() {
     if (!o.held.empty()) out.push_back(group_of(key, std::move(o.held)));
   }
   open_.clear();
+  holding_.clear();
   return out;
 }
 
@@ -81,6 +92,7 @@ std::vector<ResultGroup> ResultBatcher::forget(const std::string& source,
       continue;
     }
     if (!it->second.held.empty()) out.push_back(group_of(key, std::move(it->second.held)));
+    holding_.erase(key);
     it = open_.erase(it);
   }
   return out;
@@ -92,6 +104,7 @@ std::vector<ResultGroup> ResultBatcher::forget(const std::string& source) {
   for (auto it = open_.lower_bound(Key{source, "", 0, 0});
        it != open_.end() && std::get<0>(it->first) == source;) {
     if (!it->second.held.empty()) out.push_back(group_of(it->first, std::move(it->second.held)));
+    holding_.erase(it->first);
     it = open_.erase(it);
   }
   return out;

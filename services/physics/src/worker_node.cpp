@@ -1,5 +1,6 @@
 #include "imp/physics/worker_node.hpp"
 
+#include "imp/common/printable.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/topics.hpp"
 #include "imp/generator/trajectory_message.hpp"
@@ -105,7 +106,7 @@ void WorkerNode::write(const std::vector<ResultGroup>& groups) {
   for (const ResultGroup& g : groups) {
     if (!endpoints_->results.write(to_message(g, rt_.id()))) {
       rt_.log().error("could not send {} result(s) of request {} to {}", g.results.size(),
-                      g.batch, g.learner_id);
+                      g.batch, text::printable(g.learner_id, 256));
     }
   }
 }
@@ -125,7 +126,8 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
     try {
       catalog_.add_trajectory(t.trajectory_id(), gen::from_message(t));
     } catch (const std::invalid_argument& ex) {
-      rt_.log().error("rejected trajectory {}: {}", t.trajectory_id(), ex.what());
+      rt_.log().error("rejected trajectory {}: {}", text::printable(t.trajectory_id(), 256),
+                      ex.what());
     }
   }
   auto ready = [&](const WorkItem& i) { return catalog_.missing(i).empty(); };
@@ -142,12 +144,13 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
       if (newest != 0) {
         const std::size_t n = queue_.drop_learner(source, m.learner_id(), m.incarnation());
         write(batcher_.forget(source, m.learner_id(), m.incarnation()));
-        rt_.log().info("learner {} restarted: dropped {} item(s) of its old run", m.learner_id(), n);
+        rt_.log().info("learner {} restarted: dropped {} item(s) of its old run",
+                       text::printable(m.learner_id(), 256), n);
       }
       newest = m.incarnation();
     }
     rt_.log().debug("request {}/{} from {}: {} candidate(s)", m.incarnation(), m.batch(),
-                    m.learner_id(), m.candidates().size());
+                    text::printable(m.learner_id(), 256), m.candidates().size());
     batcher_.expect(source, m.learner_id(), m.incarnation(), m.batch(), m.candidates().size());
     std::size_t index = 0;
     for (const auto& c : m.candidates()) {

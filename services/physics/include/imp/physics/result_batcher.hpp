@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -73,6 +74,10 @@ class ResultBatcher {
   std::chrono::milliseconds max_hold_;
   mutable std::mutex mutex_;
   std::map<Key, Open> open_;
+  // The requests holding answers now (a few: those partly answered). The stale and running-dry
+  // flushes walk only these: under a flood of one-candidate requests `open_` holds thousands,
+  // and walking it on every poll was 16% of a flooded worker's time.
+  std::set<Key> holding_;
 };
 
 }  // namespace imp::physics
