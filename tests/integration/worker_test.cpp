@@ -290,8 +290,16 @@ TEST(GuardedTypes, AnOverlongKeyOrATruncatedPayloadIsRefusedNotThrown) {
   msg::EpisodeRequestPubSubType raw;
   EXPECT_ANY_THROW(raw.getKey(&request, &handle, false)) << "the unguarded type no longer throws: "
                                                             "this test shows nothing";
+  // A key that cannot be computed maps to a placeholder instance (a false return makes Fast DDS
+  // 2.9's reliable reader abort the process); the sample itself is refused when decoded.
   imp::dds::GuardedPubSub<msg::EpisodeRequestPubSubType> guarded;
-  EXPECT_FALSE(guarded.getKey(&request, &handle, false));
+  ASSERT_TRUE(guarded.getKey(&request, &handle, false));
+  for (std::size_t i = 0; i < 16; ++i) EXPECT_EQ(handle.value[i], 0xFF) << "byte " << i;
+  eprosima::fastrtps::rtps::SerializedPayload_t request_payload(
+      guarded.getSerializedSizeProvider(&request)());
+  ASSERT_TRUE(guarded.serialize(&request, &request_payload));
+  msg::EpisodeRequest decoded;
+  EXPECT_FALSE(guarded.deserialize(&request_payload, &decoded)) << "an id over its bound was taken";
 
   msg::EpisodeResult result;
   result.learner_id("learner");
