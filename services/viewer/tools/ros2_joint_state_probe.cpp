@@ -224,9 +224,10 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     // What is still pending matched no imp/arm/state sample. imp/arm/state is best-effort and
-    // its reader may match a little later than these, so a few unmatched samples are allowed
-    // (at most 2 or 5 %); more means the positions are not the arm's angles.
-    const std::size_t allowed = std::max<std::size_t>(2, checked / 20);
+    // its reader may match a little later than these (6 of ~100 seen in CI under load), so some
+    // unmatched samples are allowed (at most 10 or 10 %); positions that are not the arm's
+    // angles leave nearly all of them unmatched.
+    const std::size_t allowed = std::max<std::size_t>(10, checked / 10);
     if (pending_typed.size() > allowed || pending_raw.size() > allowed) {
       fail(std::to_string(pending_typed.size()) + " typed and " + std::to_string(pending_raw.size()) +
            " raw positions match no imp/arm/state q (allowed " + std::to_string(allowed) + ")");
