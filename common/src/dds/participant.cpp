@@ -474,6 +474,8 @@ std::string Node::participant_identity(const std::string& prefix) const {
   return directory_->identity_of(prefix);
 }
 
+std::uint64_t Node::discoveries() const { return directory_->discoveries(); }
+
 Topic* Node::topic(const std::string& name, TypeSupport type) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = topics_.find(name);

@@ -183,6 +183,9 @@ void ParticipantDirectory::on_participant_discovery(eprosima::fastdds::dds::Doma
     std::lock_guard<std::mutex> lock(mutex_);
     switch (info.status) {
       case ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT:
+        ++discoveries_;
+        identities_[prefix] = cn;
+        break;
       case ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT:
         identities_[prefix] = cn;
         break;
@@ -212,6 +215,7 @@ void ParticipantDirectory::on_subscriber_discovery(eprosima::fastdds::dds::Domai
 
 void ParticipantDirectory::on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* p,
                                                   eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  if (info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER) ++discoveries_;
   if (next_) next_->on_publisher_discovery(p, std::move(info));
 }
 

@@ -133,6 +133,10 @@ void DdsEvaluator::send_batches() {
 
 void DdsEvaluator::pump(std::chrono::milliseconds wait) {
   const auto now = Clock::now();
+  if (const std::uint64_t d = rt_.node().discoveries(); d != discoveries_) {
+    discoveries_ = d;
+    dispatcher_.on_discovery(now);
+  }
   for (const auto& from : io_->status.wait_take_from(std::chrono::milliseconds(0))) {
     const msg::ServiceStatus& s = from.sample;
     // Only the participant that may speak for this id (worker_senders.hpp).

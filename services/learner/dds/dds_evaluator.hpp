@@ -67,6 +67,7 @@ class DdsEvaluator final : public Evaluator {
   std::unique_ptr<Endpoints> io_;
   std::string request_writer_;  ///< our request writer's GUID, for the handshake
   std::string own_prefix_;      ///< our participant's GUID prefix (24 hex digits)
+  std::uint64_t discoveries_ = 0;  ///< Node::discoveries() when last looked at
   Dispatcher dispatcher_;
   BestVerifier verifier_;
   WorkerSenders senders_;

@@ -21,10 +21,14 @@ bool is_episode_worker(const std::string& kind) { return kind == "physics" || ki
 }  // namespace
 
 Dispatcher::Dispatcher(DispatcherOptions options, Clock::time_point start)
-    : options_(options), start_(start) {}
+    : options_(options), start_(start), last_discovery_(start) {}
+
+void Dispatcher::on_discovery(Clock::time_point now) { last_discovery_ = std::max(last_discovery_, now); }
 
 std::vector<std::string> Dispatcher::on_status(const WorkerAnnouncement& a, Clock::time_point now) {
   std::vector<std::string> log;
+  // Bounded: only before the first request does anyone ask whether a service is new.
+  if (!started_ && services_seen_.size() < 4096 && services_seen_.insert(a.id).second) on_discovery(now);
   if (a.kind == "logger") {
     recorders_[a.id] = a.confirmed;
     return log;
@@ -211,7 +215,8 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
   if (!started_) {
     const bool recorders_ready = std::all_of(recorders_.begin(), recorders_.end(),
                                              [](const auto& r) { return r.second; });
-    if (!recorders_ready && now - start_ < seconds(options_.recorder_wait_s)) return out;
+    const bool settled = now - last_discovery_ >= seconds(options_.discovery_quiet_s);
+    if (!(recorders_ready && settled) && now - start_ < seconds(options_.recorder_wait_s)) return out;
   }
   std::map<std::string, std::size_t> batch_of;
   std::deque<std::uint64_t> skipped;  // checks whose only free workers are those to avoid

@@ -157,7 +157,7 @@ int run_live_role(int argc, char** argv) {
       rt.log().info("partner: spring_to_path (k {} N/m, body {} kg) on the lemniscate of {}; "
                     "state on {}", scene.partner.stiffness, scene.partner.body.mass,
                     trajectory_file, dds::topic::arm_partner);
-      run.after_cycle = [&partner, &arm, &cfg](const arm_bridge::StateSample& s) {
+      run.after_cycle = [&partner, &arm, &cfg](const arm_bridge::StateSample& s, std::int64_t) {
         partner->write(partner_message(arm.partner(), cfg.arm_id, s.sequence));
       };
     }

@@ -6,8 +6,9 @@
 //   raw    the bytes of each sample under the same type name, decoded here by hand following
 //          ROS 2 Humble's CDR layout (encapsulation CDR_LE, Header{Time{int32, uint32},
 //          string}, string[], float64[] x 3), independent of the generated code.
-// Every sample's names must be --names, and its positions exactly (bit for bit) the q of an
-// imp/arm/state sample this probe also received; typed and raw must decode alike.
+// Every sample's names must be --names, and its positions exactly (bit for bit) the q of the
+// imp/arm/state sample with the same stamp (header.stamp = time_ns); typed and raw must decode
+// alike. A sample whose state never arrived counts only where a state was lost.
 // Exit 0 when --count samples passed, 1 on a mismatch or when too few arrived in --duration.
 #include "imp/common/version.hpp"
 #include "imp/dds/domain.hpp"
@@ -25,6 +26,7 @@
 #include <chrono>
 #include <cstring>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -174,16 +176,31 @@ int main(int argc, char** argv) {
     DataReader* raw = raw_node.subscriber()->create_datareader(raw_topic, imp::ros2::reader_qos());
     if (!typed || !raw) throw std::runtime_error("cannot create the rt/joint_states readers");
 
-    std::set<std::vector<double>> seen_q;  // every q imp/arm/state carried
+    // Every imp/arm/state sample by its stamp: a JointState's header.stamp is the time_ns of
+    // the state it was made from, so each JointState names the one state it must equal.
+    std::map<std::int64_t, std::vector<double>> state_q;
+    std::uint64_t first_seq = 0, last_seq = 0, states_received = 0;
+    struct Position {
+      std::int64_t stamp_ns;
+      std::vector<double> q;
+    };
+    std::vector<Position> pending_typed, pending_raw;
     std::vector<std::vector<double>> typed_positions, raw_positions;
     std::size_t failures = 0, checked = 0;
     auto fail = [&](const std::string& why) {
       if (failures++ < 5) std::cerr << "imp-ros2-probe: " << why << "\n";
     };
+    auto stamp_ns = [](std::int32_t sec, std::uint32_t nanosec) {
+      return static_cast<std::int64_t>(sec) * 1000000000 + static_cast<std::int64_t>(nanosec);
+    };
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration);
-    std::vector<std::vector<double>> pending_typed, pending_raw;
     while (checked < count && std::chrono::steady_clock::now() < end) {
-      for (const auto& s : states.take()) seen_q.insert(s.q());
+      for (const auto& s : states.take()) {
+        state_q[s.time_ns()] = s.q();
+        if (states_received++ == 0) first_seq = s.sequence_number();
+        first_seq = std::min(first_seq, s.sequence_number());
+        last_seq = std::max(last_seq, s.sequence_number());
+      }
       SampleInfo info;
       sensor_msgs::msg::JointState js;
       while (typed->take_next_sample(&js, &info) == ReturnCode_t::RETCODE_OK) {
@@ -193,7 +210,8 @@ int main(int argc, char** argv) {
           fail("typed: velocity/effort not one per joint");
         }
         if (js.header().stamp().nanosec() >= 1000000000u) fail("typed: nanosec out of range");
-        pending_typed.push_back(js.position());
+        pending_typed.push_back({stamp_ns(js.header().stamp().sec(), js.header().stamp().nanosec()),
+                                 js.position()});
       }
       Bytes bytes;
       while (raw->take_next_sample(&bytes, &info) == ReturnCode_t::RETCODE_OK) {
@@ -202,38 +220,58 @@ int main(int argc, char** argv) {
           const Decoded d = decode(bytes);
           if (d.name != expected_names) fail("raw: names " + join(d.name) + ", expected " + names_arg);
           if (!d.frame_id.empty()) fail("raw: frame_id '" + d.frame_id + "', expected empty");
-          pending_raw.push_back(d.position);
+          pending_raw.push_back({stamp_ns(d.sec, d.nanosec), d.position});
         } catch (const std::exception& e) {
           fail(std::string("raw: ") + e.what());
         }
       }
-      // A position is checked once the state with that q has arrived (they travel apart).
-      auto settle = [&](std::vector<std::vector<double>>& pending, std::vector<std::vector<double>>& done) {
+      // A position is checked once the state with its stamp has arrived (they travel apart):
+      // then it must equal that state's q bit for bit.
+      auto settle = [&](const char* reader, std::vector<Position>& pending,
+                        std::vector<std::vector<double>>& done) {
         for (auto it = pending.begin(); it != pending.end();) {
-          if (seen_q.count(*it)) {
-            done.push_back(*it);
-            it = pending.erase(it);
-          } else {
+          const auto state = state_q.find(it->stamp_ns);
+          if (state == state_q.end()) {
             ++it;
+            continue;
           }
+          if (state->second != it->q) {
+            fail(std::string(reader) + ": the positions stamped " + std::to_string(it->stamp_ns) +
+                 " differ from the q of imp/arm/state with that time_ns");
+          } else {
+            done.push_back(it->q);
+          }
+          it = pending.erase(it);
         }
       };
-      settle(pending_typed, typed_positions);
-      settle(pending_raw, raw_positions);
+      settle("typed", pending_typed, typed_positions);
+      settle("raw", pending_raw, raw_positions);
       checked = std::min(typed_positions.size(), raw_positions.size());
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    // What is still pending matched no imp/arm/state sample. imp/arm/state is best-effort and
-    // its reader may match a little later than these (6 of ~100 seen in CI under load), so some
-    // unmatched samples are allowed (at most 10 or 10 %); positions that are not the arm's
-    // angles leave nearly all of them unmatched.
-    const std::size_t allowed = std::max<std::size_t>(10, checked / 10);
-    if (pending_typed.size() > allowed || pending_raw.size() > allowed) {
-      fail(std::to_string(pending_typed.size()) + " typed and " + std::to_string(pending_raw.size()) +
-           " raw positions match no imp/arm/state q (allowed " + std::to_string(allowed) + ")");
+    // What is still pending met no imp/arm/state sample with its stamp. imp/arm/state is
+    // best-effort keep-last 1, so states are lost (gaps in its sequence numbers) and its reader
+    // may match the writer later or earlier than the JointState readers: a stamp outside the
+    // span of the states received is not evidence, one inside it is excused only by a lost state.
+    const std::uint64_t states_lost = states_received == 0 ? 0 : (last_seq - first_seq + 1) - states_received;
+    auto unexplained = [&](const std::vector<Position>& pending) {
+      std::size_t n = 0;
+      if (state_q.empty()) return pending.size();
+      for (const auto& p : pending) {
+        n += p.stamp_ns > state_q.begin()->first && p.stamp_ns < state_q.rbegin()->first;
+      }
+      return n;
+    };
+    const std::size_t typed_unexplained = unexplained(pending_typed);
+    const std::size_t raw_unexplained = unexplained(pending_raw);
+    if (typed_unexplained > states_lost || raw_unexplained > states_lost) {
+      fail(std::to_string(typed_unexplained) + " typed and " + std::to_string(raw_unexplained) +
+           " raw samples carry a stamp between imp/arm/state samples received, but only " +
+           std::to_string(states_lost) + " states were lost");
     }
     // The two readers match the writer at slightly different times, so their first samples may
     // differ; past that they get the same samples (reliable): the sets must overlap but for a few.
+    const std::size_t allowed = std::max<std::size_t>(10, checked / 10);
     const std::set<std::vector<double>> typed_set(typed_positions.begin(), typed_positions.end());
     std::size_t common = 0;
     for (const auto& p : raw_positions) common += typed_set.count(p);
@@ -242,9 +280,12 @@ int main(int argc, char** argv) {
       fail("typed and raw readers share only " + std::to_string(common) + " of " +
            std::to_string(smaller) + " positions");
     }
+    std::set<std::vector<double>> distinct_q;
+    for (const auto& [stamp, q] : state_q) distinct_q.insert(q);
     std::cout << "imp-ros2-probe: " << typed_positions.size() << " typed and " << raw_positions.size()
-              << " raw JointState samples equal to imp/arm/state (" << seen_q.size()
-              << " states seen), " << failures << " problems\n";
+              << " raw JointState samples equal to the imp/arm/state of their stamp ("
+              << states_received << " states received, " << states_lost << " lost, "
+              << distinct_q.size() << " distinct), " << failures << " problems\n";
     if (failures > 0) return 1;
     if (checked < count) {
       std::cerr << "imp-ros2-probe: only " << checked << " of " << count << " samples in " << duration << " s\n";

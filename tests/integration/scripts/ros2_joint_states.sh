@@ -51,7 +51,7 @@ start_bg bridge 60 "$BRIDGE_BIN" --arm-config "$TMP/bridge-config.json" --device
 timeout 30 "$PROBE_BIN" --domain "$DOMAIN" --names joint2,joint3,joint4 --count 100 --duration 20 \
   > "$TMP/probe3.out" 2> "$TMP/probe3.log" || fail "the ROS 2 probe failed against the bridge: $(tail -n 3 "$TMP/probe3.log")"
 cat "$TMP/probe3.out"
-seen=$(sed -n 's/.*(\([0-9]*\) states seen).*/\1/p' "$TMP/probe3.out")
+seen=$(sed -n 's/.* \([0-9]*\) distinct).*/\1/p' "$TMP/probe3.out")
 [ "${seen:-0}" -ge 20 ] || fail "the emulated arm took ${seen:-0} distinct states: not moving"
 grep -q "ROS 2: publishing sensor_msgs/JointState" "$TMP/bridge.log" || fail "imp-arm-bridge did not log its ROS 2 writer"
 say "PASS"

@@ -212,7 +212,8 @@ TEST(DispatcherRecorders, TheFirstRequestWaitsForKnownRecordersBounded) {
   d.submit(1, {1.0});
   EXPECT_TRUE(d.dispatch(t0 + milliseconds(100)).empty());
   d.on_status(WorkerAnnouncement{"logger-1", "logger", "idle", 0, true}, t0 + milliseconds(200));
-  EXPECT_EQ(total_sends(d.dispatch(t0 + milliseconds(200))), 1u);
+  EXPECT_TRUE(d.dispatch(t0 + milliseconds(400)).empty());  // discovery not quiet for 0.5 s yet
+  EXPECT_EQ(total_sends(d.dispatch(t0 + milliseconds(500))), 1u);
 
   Dispatcher late(o, t0);  // a logger that never confirms delays the start by 3 s at most
   late.on_status(WorkerAnnouncement{"logger-2", "logger", "idle", 0, false}, t0);
@@ -220,6 +221,41 @@ TEST(DispatcherRecorders, TheFirstRequestWaitsForKnownRecordersBounded) {
   late.submit(1, {1.0});
   EXPECT_TRUE(late.dispatch(t0 + milliseconds(2900)).empty());
   EXPECT_EQ(total_sends(late.dispatch(t0 + milliseconds(3100))), 1u);
+}
+
+// The race the rule above missed: the learner knew a worker and no recorder yet, so it had no
+// recorder to wait for. A recorder discovered during the quiet spell is waited for.
+TEST(DispatcherRecorders, TheFirstRequestWaitsForDiscoveryToSettle) {
+  DispatcherOptions o;
+  o.recorder_wait_s = 3.0;
+  o.discovery_quiet_s = 0.5;
+  const auto t0 = Clock::now();
+  Dispatcher d(o, t0);
+  d.on_status(worker("w", 1), t0 + milliseconds(100));
+  d.submit(1, {1.0});
+  EXPECT_TRUE(d.dispatch(t0 + milliseconds(400)).empty());
+  d.on_discovery(t0 + milliseconds(450));  // a participant, not identified yet
+  EXPECT_TRUE(d.dispatch(t0 + milliseconds(700)).empty());  // 0.25 s after it: not quiet yet
+  d.on_status(WorkerAnnouncement{"logger-1", "logger", "idle", 0, false}, t0 + milliseconds(800));
+  EXPECT_TRUE(d.dispatch(t0 + milliseconds(1400)).empty());  // quiet, but the logger has not confirmed
+  d.on_status(WorkerAnnouncement{"logger-1", "logger", "idle", 0, true}, t0 + milliseconds(1500));
+  EXPECT_EQ(total_sends(d.dispatch(t0 + milliseconds(1500))), 1u);
+
+  // Discovery that never settles (a busy network) delays the start by recorder_wait_s at most.
+  Dispatcher busy(o, t0);
+  busy.on_status(worker("w", 1), t0);
+  busy.submit(1, {1.0});
+  for (int ms = 0; ms < 3000; ms += 100) {
+    busy.on_discovery(t0 + milliseconds(ms));
+    EXPECT_TRUE(busy.dispatch(t0 + milliseconds(ms)).empty()) << ms;
+  }
+  EXPECT_EQ(total_sends(busy.dispatch(t0 + milliseconds(3000))), 1u);
+
+  // After the first request, discovery no longer holds anything back.
+  busy.submit(2, {2.0});
+  busy.on_discovery(t0 + milliseconds(3001));
+  busy.on_status(worker("w2", 1), t0 + milliseconds(3001));
+  EXPECT_EQ(total_sends(busy.dispatch(t0 + milliseconds(3001))), 1u);
 }
 
 }  // namespace

@@ -131,6 +131,8 @@ class Node {
   bool participant_present(const std::string& prefix) const;
   /// The authenticated CN of that participant's certificate ("" unknown or unsecured).
   std::string participant_identity(const std::string& prefix) const;
+  /// Remote participants and writers discovered so far (grows while discovery goes on).
+  std::uint64_t discoveries() const;
 
  private:
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;

@@ -15,6 +15,8 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
+#include <atomic>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <string>
@@ -60,6 +62,9 @@ class ParticipantDirectory final : public eprosima::fastdds::dds::DomainParticip
   bool present(const std::string& prefix) const;
   /// The CN of its certificate ("" when unknown or unsecured).
   std::string identity_of(const std::string& prefix) const;
+  /// How many remote participants and remote writers have been discovered so far: while it
+  /// grows, discovery is still going on.
+  std::uint64_t discoveries() const { return discoveries_.load(); }
 
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* p,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
@@ -77,6 +82,7 @@ class ParticipantDirectory final : public eprosima::fastdds::dds::DomainParticip
   eprosima::fastdds::dds::DomainParticipantListener* next_;
   mutable std::mutex mutex_;
   std::map<std::string, std::string> identities_;  ///< prefix -> CN ("" unsecured)
+  std::atomic<std::uint64_t> discoveries_{0};
 };
 
 /// A GUID prefix as 24 hex digits (the first 24 of handle_hex()).

@@ -17,11 +17,6 @@ using CommandReader = dds::Reader<msg::ImpedanceCommandPubSubType, msg::Impedanc
 using SetpointReader = dds::Reader<msg::SetpointPubSubType, msg::Setpoint>;
 using EStopReader = dds::Reader<msg::EStopPubSubType, msg::EStop>;
 
-std::int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 const char* mode_name(DriveMode m) { return m == DriveMode::servo_pd ? "servo_pd" : "host_torque"; }
 
@@ -41,11 +36,11 @@ ImpedanceCommand from_message(const msg::ImpedanceCommand& m) {
   return c;
 }
 
-msg::ArmState to_message(const StateSample& s, const BridgeConfig& cfg) {
+msg::ArmState to_message(const StateSample& s, const BridgeConfig& cfg, std::int64_t time_ns) {
   msg::ArmState m;
   m.arm_id(cfg.arm_id);
   m.sequence_number(s.sequence);
-  m.time_ns(wall_ns());
+  m.time_ns(time_ns);
   m.cycle(s.cycle);
   m.mode(cfg.mode == DriveMode::servo_pd ? 0 : 1);
   m.lifecycle(static_cast<std::uint8_t>(s.lifecycle));
@@ -69,7 +64,7 @@ msg::ArmStatus to_message(const StatusReport& s, const BridgeConfig& cfg, const 
   m.faults(faults);
   m.last_error(s.last_error.substr(0, 255));
   m.estop_operator(s.estop_operator.substr(0, 63));
-  m.time_ns(wall_ns());
+  m.time_ns(wall_clock_ns());
   m.control_rate_hz(cfg.control_rate_hz);
   m.ramp_progress(s.ramp_progress);
   m.cycles(s.counters.cycles);
@@ -171,9 +166,9 @@ void LiveNode::take_inputs(double now, bool accept_commands) {
   }
 }
 
-void LiveNode::published(const StateSample& sample, double now) {
+void LiveNode::published(const StateSample& sample, double now, std::int64_t time_ns) {
   const BridgeConfig& cfg = bridge_.config();
-  endpoints_->state.write(to_message(sample, cfg));
+  endpoints_->state.write(to_message(sample, cfg, time_ns));
   const StatusReport report = bridge_.status();
   if (report.lifecycle != last_lifecycle_ || report.last_error != last_error_) {
     if (report.lifecycle != last_lifecycle_) {
@@ -206,6 +201,12 @@ void LiveNode::finish(bool stopped) {
   endpoints_->status.wait_acknowledged(std::chrono::milliseconds(300));
 }
 
+std::int64_t wall_clock_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
 LiveRunResult run_live(dds::ServiceRuntime& rt, ArmBridge& bridge, const std::atomic<bool>& stop,
                        const LiveRunOptions& options) {
   LiveNode node(rt, bridge, options.status_period_s);
@@ -215,8 +216,9 @@ LiveRunResult run_live(dds::ServiceRuntime& rt, ArmBridge& bridge, const std::at
     const double now = loop.now_s();
     node.take_inputs(now, true);
     const StateSample& sample = bridge.cycle(now);
-    node.published(sample, now);
-    if (options.after_cycle) options.after_cycle(sample);
+    const std::int64_t read_ns = wall_clock_ns();  // one stamp for the state on every topic
+    node.published(sample, now, read_ns);
+    if (options.after_cycle) options.after_cycle(sample, read_ns);
     ++result.cycles;
     bridge.add_overruns(loop.wait_next());
   }

@@ -1,6 +1,5 @@
 #include "imp/arm_bridge/ros2_joint_states.hpp"
 
-#include <chrono>
 #include <cstdlib>
 #include <string>
 #include <utility>
@@ -21,11 +20,10 @@ std::unique_ptr<ros2::JointStatePublisher> add_ros2_joint_states(dds::ServiceRun
   rt.log().info("ROS 2: publishing sensor_msgs/JointState on /joint_states (DDS rt/joint_states, "
                 "domain {})", rt.node().participant()->get_domain_id());
   ros2::JointStatePublisher* p = publisher.get();
-  run.after_cycle = [p, before = std::move(run.after_cycle)](const StateSample& s) {
-    if (before) before(s);
-    const auto now = std::chrono::system_clock::now().time_since_epoch();
-    p->publish(s.q, s.qd, s.effort,
-               std::chrono::duration_cast<std::chrono::nanoseconds>(now).count());
+  // The JointState's header.stamp is the imp/arm/state sample's time_ns: the same reading.
+  run.after_cycle = [p, before = std::move(run.after_cycle)](const StateSample& s, std::int64_t time_ns) {
+    if (before) before(s, time_ns);
+    p->publish(s.q, s.qd, s.effort, time_ns);
   };
   return publisher;
 }

@@ -32,7 +32,7 @@ int run_worker(dds::ServiceRuntime& rt, ArmBridge& bridge, const physics::Scene&
     FixedRateLoop loop(bridge.config().control_rate_hz);
     auto on_cycle = [&](const StateSample& s) {
       const double now = loop.now_s();
-      live.published(s, now);
+      live.published(s, now, wall_clock_ns());
       lifecycle = static_cast<std::uint8_t>(s.lifecycle);
       live.take_inputs(now, false);  // an e-stop acts at the next cycle, before anything else
     };

@@ -41,9 +41,12 @@ struct DispatcherOptions {
   double not_ready_backoff_s = 0.1; ///< a worker that answered "not ready" rests this long
   std::uint32_t demote_after = 2;   ///< deadlines missed in a row by a worker that never answered
   double demotion_s = 30.0;
-  /// Before the first request, wait this long at most for every known recorder (logger)
-  /// to confirm the handshake, so that recordings hold a run from its first request.
+  /// Before the first request, wait this long at most for discovery to settle and every known
+  /// recorder (logger) to confirm the handshake, so that recordings hold a run from its first
+  /// request: a recorder this learner has not discovered yet cannot be waited for by name.
   double recorder_wait_s = 3.0;
+  /// Discovery has settled once nothing new (participant, writer, service) was seen this long.
+  double discovery_quiet_s = 0.5;
 };
 
 /// One service's status, as far as dispatching is concerned.
@@ -92,6 +95,9 @@ class Dispatcher {
 
   /// Returns log lines for what changed (worker joined, lost, stopped).
   std::vector<std::string> on_status(const WorkerAnnouncement& a, Clock::time_point now);
+  /// Something new was discovered on the bus (a participant, a writer): the first request
+  /// waits for a quiet spell of `discovery_quiet_s` after the last one.
+  void on_discovery(Clock::time_point now);
   void submit(std::uint64_t candidate, std::vector<double> weights);
   /// The same, never to the workers in `avoid` (a check of another worker's result).
   void submit(std::uint64_t candidate, std::vector<double> weights, std::set<std::string> avoid);
@@ -154,6 +160,8 @@ class Dispatcher {
   DispatcherOptions options_;
   Clock::time_point start_;
   bool started_ = false;  ///< the first request has gone out
+  Clock::time_point last_discovery_;  ///< the last time something new was discovered
+  std::set<std::string> services_seen_;
   std::map<std::string, Worker> workers_;
   std::map<std::string, bool> recorders_;  ///< logger id -> confirmed
   std::set<std::string> distrusted_;

@@ -19,9 +19,14 @@ namespace imp::arm_bridge {
 struct LiveRunOptions {
   std::uint64_t max_cycles = 0;  // 0: until stopped
   double status_period_s = 0.1;
-  /// Called after every cycle with the sample just published (e.g. the live role's extras).
-  std::function<void(const StateSample&)> after_cycle;
+  /// Called after every cycle with the sample just published (e.g. the live role's extras) and
+  /// the wall-clock time it was stamped with on imp/arm/state (ns since the Unix epoch), so that
+  /// every topic derived from the sample carries the same stamp.
+  std::function<void(const StateSample&, std::int64_t time_ns)> after_cycle;
 };
+
+/// The wall clock, ns since the Unix epoch: the stamp of imp/arm/state and what derives from it.
+std::int64_t wall_clock_ns();
 
 struct LiveRunResult {
   std::uint64_t cycles = 0;
@@ -44,8 +49,9 @@ class LiveNode {
   /// E-stops for this arm (or "*") always; commands and setpoints only when `commands`
   /// (an episode worker drives the arm itself and ignores them, counted in ignored()).
   void take_inputs(double now_s, bool commands);
-  /// After a cycle: the state, the status on a lifecycle or error change and every period.
-  void published(const StateSample& sample, double now_s);
+  /// After a cycle: the state (stamped `time_ns`), the status on a lifecycle or error change
+  /// and every period.
+  void published(const StateSample& sample, double now_s, std::int64_t time_ns);
   /// On stop: torque off (when `stopped`), the last status, acknowledged.
   void finish(bool stopped);
   std::uint64_t ignored() const { return ignored_; }
