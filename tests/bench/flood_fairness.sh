@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Benchmark (not a test): a learning run next to a request flood (issue 10 item 1, target
 # <= 1.5x; docs/security.md, "Floods"). Two runs of the same experiment, one after the other,
-# each on a domain of its own, loopback only: imp-generator + one imp-physics worker +
+# each on a domain of its own, loopback only: imp-generator + one imp-physics worker (--slots, default 1) +
 # imp-learner
 #   1. alone;
 #   2. while a rogue participant (tests/security/rogue.cpp flood-requests) sends RATE episode
@@ -12,11 +12,11 @@
 # to another worker id (a control: the same traffic, which the worker reads and ignores);
 # FLOOD_KEEP=1 keeps the logs.
 #   tests/bench/flood_fairness.sh [--budget N] [--rate R] [--learner-ids K] [--experiment FILE]
-#                                 [--bin BUILD_DIR] [--domain D]   (uses D and D+1)
+#                                 [--slots N] [--bin BUILD_DIR] [--domain D]   (uses D and D+1)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 budget=600 rate=10000 ids=50 experiment="$here/deploy/experiments/config1-kp.json"
-bin="$here/build" domain=194
+bin="$here/build" domain=194 slots=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --budget) budget=${2:?}; shift ;;
@@ -25,12 +25,13 @@ while [ $# -gt 0 ]; do
     --experiment) experiment=${2:?}; shift ;;
     --bin) bin=${2:?}; shift ;;
     --domain) domain=${2:?}; shift ;;
+    --slots) slots=${2:?}; shift ;;
     -h|--help) sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "flood_fairness.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
 done
-case $budget$rate$ids$domain in *[!0-9]*) echo "flood_fairness.sh: --budget, --rate, --learner-ids and --domain are integers" >&2; exit 2 ;; esac
+case $budget$rate$ids$domain$slots in *[!0-9]*) echo "flood_fairness.sh: --budget, --rate, --learner-ids, --slots and --domain are integers" >&2; exit 2 ;; esac
 [ "$domain" -le 231 ] || { echo "flood_fairness.sh: --domain at most 231 (it uses D and D+1)" >&2; exit 2; }
 [ -f "$experiment" ] || { echo "flood_fairness.sh: no experiment file $experiment" >&2; exit 2; }
 for b in services/learner/imp-learner services/physics/imp-physics services/generator/imp-generator \
@@ -49,7 +50,7 @@ now() { date +%s.%N; }
 run() {
   local tag=$1 d=$2 flood=$3
   timeout -k 5 600 "$bin/services/generator/imp-generator" --id gen --domain "$d" --log-level warn 2>"$tmp/$tag-gen.log" & pids+=($!)
-  timeout -k 5 600 "$bin/services/physics/imp-physics" --id w1 --slots 1 --domain "$d" --log-level info 2>"$tmp/$tag-w1.log" & pids+=($!)
+  timeout -k 5 600 "$bin/services/physics/imp-physics" --id w1 --slots "$slots" --domain "$d" --log-level info 2>"$tmp/$tag-w1.log" & pids+=($!)
   if [ "$flood" = 1 ]; then
     timeout -k 5 620 "$bin/tests/security/imp-rogue" --domain "$d" --name flooder flood-requests \
       --rate "$rate" --learner-ids "$ids" --to "${FLOOD_TO:-w1}" --seconds 600 >"$tmp/$tag-rogue.out" 2>"$tmp/$tag-rogue.log" & pids+=($!)
@@ -65,7 +66,7 @@ run() {
 }
 best() { grep -m1 '"value"' "$1"/*/best.json | sed 's/.*: *//; s/,$//'; }
 
-echo "flood_fairness: $(basename "$experiment"), budget $budget, 1 worker; flood $rate requests/s under $ids learner ids"
+echo "flood_fairness: $(basename "$experiment"), budget $budget, 1 worker with $slots slot(s); flood $rate requests/s under $ids learner ids"
 run alone "$domain" 0
 run flooded $((domain + 1)) 1
 alone=$(cat "$tmp/alone.time") flooded=$(cat "$tmp/flooded.time")

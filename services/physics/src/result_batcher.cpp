@@ -52,6 +52,22 @@ std::vector<ResultGroup> ResultBatcher::add(WorkResult result, bool running_dry,
   return out;
 }
 
+std::vector<ResultGroup> ResultBatcher::abandon(const WorkItem& item) {
+  std::vector<ResultGroup> out;
+  const Key key{item.source, item.learner_id, item.incarnation, item.batch};
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = open_.find(key);
+  if (it == open_.end()) return out;
+  Open& o = it->second;
+  if (o.outstanding > 0) --o.outstanding;
+  if (o.outstanding == 0) {
+    if (!o.held.empty()) out.push_back(group_of(key, std::move(o.held)));
+    open_.erase(it);
+    holding_.erase(key);
+  }
+  return out;
+}
+
 std::vector<ResultGroup> ResultBatcher::take_stale(Clock::time_point now) {
   std::vector<ResultGroup> out;
   std::lock_guard<std::mutex> lock(mutex_);

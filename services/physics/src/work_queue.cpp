@@ -4,13 +4,15 @@
 
 namespace imp::physics {
 
-bool WorkQueue::push(WorkItem item, bool ready, Clock::time_point now) {
+bool WorkQueue::push(WorkItem item, bool ready, Clock::time_point now,
+                     std::vector<WorkItem>* evicted) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (limits_.max_per_learner == 0 || limits_.max_per_source == 0 || limits_.max_learners == 0 ||
-      queued_ + parked_.size() >= limits_.max_items) {
+      limits_.max_items == 0) {
     return false;
   }
   auto s = sources_.find(item.source);
+  const std::size_t held = s == sources_.end() ? 0 : s->second.held;
   if (s == sources_.end()) {
     if (sources_.size() >= limits_.max_sources) return false;
   } else {
@@ -22,6 +24,12 @@ bool WorkQueue::push(WorkItem item, bool ready, Clock::time_point now) {
       return false;
     }
   }
+  if (queued_ + parked_.size() >= limits_.max_items) {
+    // Full: room only by evicting from a source that holds more than this one would.
+    const std::string largest = largest_source(item.source);
+    if (largest.empty() || sources_.at(largest).held <= held + 1) return false;
+    if (!evict_newest(largest, evicted)) return false;
+  }
   Source& src = sources_[item.source];
   ++src.held;
   ++src.held_by[item.learner_id];
@@ -30,6 +38,73 @@ bool WorkQueue::push(WorkItem item, bool ready, Clock::time_point now) {
     return true;
   }
   enqueue(std::move(item));
+  return true;
+}
+
+bool WorkQueue::admits(const std::string& source, const std::string& learner_id,
+                       std::size_t n) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (limits_.max_per_learner == 0 || limits_.max_per_source == 0 || limits_.max_learners == 0 ||
+      limits_.max_items == 0) {
+    return false;
+  }
+  std::size_t held = 0;
+  auto s = sources_.find(source);
+  if (s == sources_.end()) {
+    if (sources_.size() >= limits_.max_sources) return false;
+    if (n > limits_.max_per_learner) return false;
+  } else {
+    const Source& src = s->second;
+    held = src.held;
+    const auto l = src.held_by.find(learner_id);
+    if (l == src.held_by.end() ? src.held_by.size() >= limits_.max_learners
+                               : l->second + n > limits_.max_per_learner) {
+      return false;
+    }
+  }
+  if (held + n > limits_.max_per_source) return false;
+  if (queued_ + parked_.size() + n <= limits_.max_items) return true;
+  const std::string largest = largest_source(source);
+  return !largest.empty() && sources_.at(largest).held > held + n;
+}
+
+std::string WorkQueue::largest_source(const std::string& except) const {
+  std::string best;
+  std::size_t most = 0;
+  for (const auto& [id, src] : sources_) {
+    if (id != except && src.held > most) {
+      most = src.held;
+      best = id;
+    }
+  }
+  return best;
+}
+
+bool WorkQueue::evict_newest(const std::string& source, std::vector<WorkItem>* evicted) {
+  auto s = sources_.find(source);
+  if (s == sources_.end()) return false;
+  Source& src = s->second;
+  // The longest of its learners' queues gives up its newest item.
+  auto longest = src.queues.end();
+  for (auto q = src.queues.begin(); q != src.queues.end(); ++q) {
+    if (longest == src.queues.end() || q->second.size() > longest->second.size()) longest = q;
+  }
+  WorkItem out;
+  if (longest != src.queues.end()) {
+    out = std::move(longest->second.back());
+    longest->second.pop_back();
+    --queued_;
+    if (longest->second.empty()) src.queues.erase(longest);
+  } else {
+    auto p = std::find_if(parked_.rbegin(), parked_.rend(),
+                          [&](const Parked& x) { return x.item.source == source; });
+    if (p == parked_.rend()) return false;
+    out = std::move(p->item);
+    parked_.erase(std::next(p).base());
+  }
+  const std::string learner = out.learner_id;
+  if (evicted) evicted->push_back(std::move(out));
+  release(source, learner);  // may free `src`
   return true;
 }
 

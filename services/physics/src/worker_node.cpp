@@ -8,6 +8,7 @@
 
 #include <imp/msg/impPubSubTypes.h>
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -103,12 +104,67 @@ void WorkerNode::send(const WorkResult& r) { write(batcher_.add(r, queue_.size()
 void WorkerNode::write(const std::vector<ResultGroup>& groups) {
   if (groups.empty()) return;
   std::lock_guard<std::mutex> lock(results_mutex_);
+  const auto now = Clock::now();
   for (const ResultGroup& g : groups) {
     if (!endpoints_->results.write(to_message(g, rt_.id()))) {
       rt_.log().error("could not send {} result(s) of request {} to {}", g.results.size(),
                       g.batch, text::printable(g.learner_id, 256));
     }
+    result_instances_[g.learner_id] = now;
   }
+  retire_result_instances();
+}
+
+void WorkerNode::retire_result_instances() {
+  // Past `high`, the least recently answered learners' instances are unregistered down to
+  // `low` (a learner answered again later simply registers anew; what it was sent stays sent).
+  constexpr std::size_t high = 128, low = 96;
+  if (result_instances_.size() <= high) return;
+  std::vector<std::pair<Clock::time_point, std::string>> by_age;
+  by_age.reserve(result_instances_.size());
+  for (const auto& [learner, last] : result_instances_) by_age.emplace_back(last, learner);
+  std::sort(by_age.begin(), by_age.end());
+  const std::size_t retire = result_instances_.size() - low;
+  for (std::size_t i = 0; i < retire; ++i) {
+    msg::EpisodeResult key;
+    key.learner_id(by_age[i].second);
+    endpoints_->results.unregister(key);
+    result_instances_.erase(by_age[i].second);
+  }
+}
+
+void WorkerNode::refuse_over_share(const std::string& source, const msg::EpisodeRequest& m) {
+  ++refused_requests_;
+  const auto now = Clock::now();
+  if (refusals_.size() > 1024) {  // bounded: forget sources not refused for a while
+    for (auto it = refusals_.begin(); it != refusals_.end();) {
+      it = now - it->second.last_answer > std::chrono::seconds(10) ? refusals_.erase(it) : std::next(it);
+    }
+  }
+  OverShare& o = refusals_[source];
+  ++o.refused;
+  // One answer a second per source: it tells a real learner that overran its share why its
+  // requests go unanswered; answering every request of a flood would flood the learners.
+  if (o.last_answer != Clock::time_point{} && now - o.last_answer < std::chrono::seconds(1)) return;
+  o.last_answer = now;
+  ResultGroup g;
+  g.learner_id = m.learner_id();
+  g.incarnation = m.incarnation();
+  g.batch = m.batch();
+  const std::size_t n = std::min(m.candidates().size(), max_candidates_per_request);
+  for (std::size_t i = 0; i < n; ++i) {
+    WorkItem item = item_from(m, m.candidates()[i]);
+    item.source = source;
+    g.results.push_back(refusal(item, WorkStatus::not_ready,
+                                "worker queue full for this requester (its share of the queue is "
+                                "used up; requests over it are dropped, one answered a second)"));
+  }
+  write({g});
+  if (o.last_log != Clock::time_point{} && now - o.last_log < std::chrono::seconds(10)) return;
+  o.last_log = now;
+  rt_.log().warn("requester {} is over its share of the queue: {} request(s) refused so far, "
+                 "{} of its items evicted to make room for others",
+                 source, o.refused, evicted_);
 }
 
 void WorkerNode::poll(std::chrono::milliseconds wait) {
@@ -151,8 +207,14 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
     }
     rt_.log().debug("request {}/{} from {}: {} candidate(s)", m.incarnation(), m.batch(),
                     text::printable(m.learner_id(), 256), m.candidates().size());
+    const std::size_t wanted = std::min(m.candidates().size(), max_candidates_per_request);
+    if (!queue_.admits(source, m.learner_id(), wanted)) {
+      refuse_over_share(source, m);
+      continue;
+    }
     batcher_.expect(source, m.learner_id(), m.incarnation(), m.batch(), m.candidates().size());
     std::size_t index = 0;
+    std::vector<WorkItem> evicted;
     for (const auto& c : m.candidates()) {
       WorkItem item = item_from(m, c);
       item.source = source;
@@ -163,8 +225,14 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
         continue;
       }
       const bool is_ready = ready(item);
-      if (!queue_.push(item, is_ready)) send(refusal(item, WorkStatus::not_ready, "worker queue full"));
+      if (!queue_.push(item, is_ready, Clock::now(), &evicted)) {
+        send(refusal(item, WorkStatus::not_ready, "worker queue full"));
+      }
     }
+    // Items of the largest source that made room for this one: unanswered (that source is
+    // over its share, and answering each would be a flood of our own), only counted.
+    for (const WorkItem& e : evicted) write(batcher_.abandon(e));
+    evicted_ += evicted.size();
   }
   for (const auto& item : queue_.recheck(ready)) {
     send(refusal(item, WorkStatus::not_ready, catalog_.missing(item)));

@@ -12,6 +12,7 @@ set(IMP_INTEGRATION_SCRIPTS
   logger_first_request
   two_learners
   forged_results
+  flood_learner_ids
   no_leak_on_eth0
   mcap_third_party_readers
   mcap_kill9

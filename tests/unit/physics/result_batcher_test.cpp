@@ -115,3 +115,37 @@ TEST(ResultBatcher, ForgettingHandsOutWhatWasHeldAndFreesTheRequests) {
 
 }  // namespace
 }  // namespace imp::physics
+
+namespace imp::physics {
+namespace {
+
+WorkItem evicted_item(const std::string& learner, std::uint64_t batch, std::uint64_t candidate) {
+  WorkItem i;
+  i.source = "src";
+  i.learner_id = learner;
+  i.incarnation = 1;
+  i.batch = batch;
+  i.candidate = candidate;
+  return i;
+}
+
+// An item evicted from a full queue is never answered: its request must still complete (and
+// be forgotten), or every evicted flood request would stay open for ever.
+TEST(ResultBatcher, AnAbandonedAnswerCompletesItsRequest) {
+  ResultBatcher b;
+  const auto t = Clock::now();
+  b.expect("src", "L", 1, 3, 2);
+  EXPECT_TRUE(b.add(answer("L", 3, 1), false, t).empty());
+  const auto out = b.abandon(evicted_item("L", 3, 2));
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(candidates(out[0]), (std::vector<std::uint64_t>{1}));
+  EXPECT_EQ(b.open_requests(), 0u);
+
+  b.expect("src", "L", 1, 4, 1);  // nothing held: abandoned, nothing to send, nothing kept
+  EXPECT_TRUE(b.abandon(evicted_item("L", 4, 9)).empty());
+  EXPECT_EQ(b.open_requests(), 0u);
+  EXPECT_TRUE(b.abandon(evicted_item("L", 5, 9)).empty());  // unknown request: no effect
+}
+
+}  // namespace
+}  // namespace imp::physics

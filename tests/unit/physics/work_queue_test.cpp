@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 namespace imp::physics {
 namespace {
 
@@ -134,6 +136,51 @@ TEST(WorkQueue, BoundedPerSourceInSourcesAndInAll) {
   WorkItem out;
   ASSERT_TRUE(q.pop(out, milliseconds(0)));
   EXPECT_TRUE(q.push(item("b", 13, 1, "s2"), true));  // a slot freed
+}
+
+// A flooder that filled the whole queue cannot shut a newcomer out: the newcomer takes the
+// flooder's newest items until both hold the same share.
+TEST(WorkQueue, AFullQueueMakesRoomForASmallerSourceByEvictingTheLargestsNewest) {
+  WorkQueueLimits limits;
+  limits.max_items = 6;
+  limits.max_per_source = 6;
+  WorkQueue q(limits);
+  for (std::uint64_t c = 1; c <= 6; ++c) ASSERT_TRUE(q.push(item("f" + std::to_string(c % 2), c, 1, "flood"), true));
+  EXPECT_FALSE(q.admits("flood", "f0", 1));  // the flooder itself: full
+  EXPECT_TRUE(q.admits("real", "a", 1));
+  std::vector<WorkItem> evicted;
+  EXPECT_TRUE(q.push(item("a", 100, 1, "real"), true, WorkQueue::Clock::now(), &evicted));
+  EXPECT_TRUE(q.push(item("a", 101, 1, "real"), true, WorkQueue::Clock::now(), &evicted));
+  EXPECT_TRUE(q.push(item("a", 102, 1, "real"), true, WorkQueue::Clock::now(), &evicted));
+  EXPECT_FALSE(q.admits("real", "a", 1));  // 3 and 3: a fair share each
+  EXPECT_FALSE(q.push(item("a", 103, 1, "real"), true, WorkQueue::Clock::now(), &evicted));
+  ASSERT_EQ(evicted.size(), 3u);
+  for (const WorkItem& e : evicted) EXPECT_EQ(e.source, "flood");
+  EXPECT_EQ(evicted[0].candidate, 6u);  // the newest of the longest learner queue first
+  EXPECT_EQ(q.size(), 6u);
+  // What is left: the flooder's three oldest and the newcomer's three, served in turns.
+  std::map<std::string, int> served;
+  WorkItem out;
+  while (q.pop(out, milliseconds(0))) ++served[out.source];
+  EXPECT_EQ(served["flood"], 3);
+  EXPECT_EQ(served["real"], 3);
+  EXPECT_EQ(q.sources(), 0u);
+}
+
+TEST(WorkQueue, AdmitsChecksAWholeRequestAgainstTheLimits) {
+  WorkQueueLimits limits;
+  limits.max_per_learner = 4;
+  limits.max_per_source = 6;
+  limits.max_learners = 2;
+  WorkQueue q(limits);
+  EXPECT_TRUE(q.admits("s", "a", 4));
+  EXPECT_FALSE(q.admits("s", "a", 5));
+  for (std::uint64_t c = 0; c < 4; ++c) ASSERT_TRUE(q.push(item("a", c, 1, "s"), true));
+  EXPECT_FALSE(q.admits("s", "a", 1));
+  EXPECT_TRUE(q.admits("s", "b", 2));
+  EXPECT_FALSE(q.admits("s", "b", 3));  // 6 per source
+  ASSERT_TRUE(q.push(item("b", 9, 1, "s"), true));
+  EXPECT_FALSE(q.admits("s", "c", 1));  // 2 learners per source
 }
 
 TEST(WorkQueue, AnotherSourceNamingTheSameLearnerCannotDropItsItems) {

@@ -113,6 +113,14 @@ class Writer {
   bool write(const Data& sample) {
     return writer_->write(const_cast<Data*>(&sample));
   }
+  /// Unregisters the instance of `key_sample`'s key: once every reader has acknowledged that,
+  /// Fast DDS frees the instance (a writer holds a bounded number; writing registers one).
+  /// False when it was not registered.
+  bool unregister(const Data& key_sample) {
+    return writer_->unregister_instance(const_cast<Data*>(&key_sample),
+                                        eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) ==
+           ReturnCode_t::RETCODE_OK;
+  }
   /// Blocks until every matched reader acknowledged what was written, or `timeout`.
   void wait_acknowledged(std::chrono::milliseconds timeout) {
     const auto ms = timeout.count();

@@ -47,6 +47,9 @@ class ResultBatcher {
   /// so that the learner can refill the worker before it idles.
   std::vector<ResultGroup> add(WorkResult result, bool running_dry = false,
                                Clock::time_point now = Clock::now());
+  /// An expected answer that will never be given (its item was evicted from a full queue):
+  /// returns the request's held answers if that was the last one outstanding.
+  std::vector<ResultGroup> abandon(const WorkItem& item);
   /// Groups whose oldest answer has waited `max_hold`, to send without the rest.
   std::vector<ResultGroup> take_stale(Clock::time_point now = Clock::now());
   /// Everything held, complete or not (the worker is stopping).

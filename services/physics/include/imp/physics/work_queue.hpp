@@ -10,7 +10,9 @@
 // holds at most `max_per_learner` items, a source at most `max_per_source` items and
 // `max_learners` learners, at most `max_sources` sources are queued at once and at most
 // `max_items` items in all; a learner's and a source's queues are freed when they empty.
-// Thread-safe.
+// When the whole queue is full, a source holding less than the largest one still gets in: the
+// largest source's newest item makes room (evicted), so that a few flooding participants
+// together cannot shut a newcomer out. Thread-safe.
 
 #include "imp/physics/episode_worker.hpp"
 
@@ -42,8 +44,14 @@ class WorkQueue {
   using Clock = std::chrono::steady_clock;
   explicit WorkQueue(WorkQueueLimits limits = {}) : limits_(limits) {}
 
-  /// False (and the item is not taken) when a limit is reached: the caller answers it.
-  bool push(WorkItem item, bool ready, Clock::time_point now = Clock::now());
+  /// False (and the item is not taken) when a limit is reached: the caller answers it. An item
+  /// evicted to make room (see above) goes to `evicted` when given (else it is dropped).
+  bool push(WorkItem item, bool ready, Clock::time_point now = Clock::now(),
+            std::vector<WorkItem>* evicted = nullptr);
+
+  /// Whether `n` more items of `learner_id` from `source` would be taken now (what push()
+  /// checks, for a whole request at once).
+  bool admits(const std::string& source, const std::string& learner_id, std::size_t n) const;
 
   /// Moves parked items whose inputs have arrived (`ready` says so) into their queue, and
   /// returns those parked past the grace period (to be answered not_ready).
@@ -85,6 +93,10 @@ class WorkQueue {
   // release: `n` items of that learner left the queue, freeing what holds nothing.
   void enqueue(WorkItem item);
   void release(const std::string& source, const std::string& learner, std::size_t n = 1);
+  // With mutex_ held: the source holding the most items other than `except` ("" if none).
+  std::string largest_source(const std::string& except) const;
+  // With mutex_ held: removes the newest item of `source` (queued, else parked).
+  bool evict_newest(const std::string& source, std::vector<WorkItem>* evicted);
 
   WorkQueueLimits limits_;
   mutable std::mutex mutex_;

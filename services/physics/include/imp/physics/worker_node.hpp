@@ -20,6 +20,10 @@
 #include <string>
 #include <vector>
 
+namespace imp::msg {
+class EpisodeRequest;
+}
+
 namespace imp::physics {
 
 /// A result that refuses an item without running it (status and message say why).
@@ -51,7 +55,15 @@ class WorkerNode {
 
  private:
   struct Endpoints;
+  struct OverShare {
+    std::uint64_t refused = 0;
+    std::chrono::steady_clock::time_point last_answer{}, last_log{};
+  };
   void write(const std::vector<ResultGroup>& groups);
+  void retire_result_instances();  // with results_mutex_ held
+  // A request the queue cannot take (its source is over its share): dropped, and answered
+  // (all its candidates not_ready) at most once a second per source.
+  void refuse_over_share(const std::string& source, const msg::EpisodeRequest& m);
   dds::ServiceRuntime& rt_;
   std::uint32_t slots_;
   WorkerCatalog& catalog_;
@@ -60,6 +72,14 @@ class WorkerNode {
   ResultBatcher batcher_;
   std::mutex results_mutex_;
   std::map<std::string, std::uint64_t> incarnations_;  // newest seen per learner id
+  std::map<std::string, OverShare> refusals_;          // by source, while it is refused
+  std::uint64_t refused_requests_ = 0;  // requests dropped over a source's share
+  std::uint64_t evicted_ = 0;           // items evicted from a full queue for a smaller source
+  // Result instances (one per learner id) by their last write, guarded by results_mutex_.
+  // The writer holds 256 instances and Fast DDS frees one only once it is unregistered and
+  // every reader acknowledged that: without this, 256 learner ids (a new one per request is
+  // enough) left the worker unable to answer any new learner, also after they were gone.
+  std::map<std::string, std::chrono::steady_clock::time_point> result_instances_;
   std::chrono::steady_clock::time_point last_status_;
   std::vector<std::string> announced_;
 };
