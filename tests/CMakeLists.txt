@@ -95,6 +95,7 @@ imp_add_test(dds_network_test
 # The contract's size bounds, enforced by GuardedPubSub on every sample read.
 imp_add_test(contract_bounds_test
   SOURCES unit/common/contract_bounds_test.cpp
+          unit/common/idl_bounds_test.cpp
   LIBS imp::dds)
 
 # imp ps: discovery completeness, printable strings, --json (no DDS).

@@ -222,8 +222,12 @@ TEST_F(WorkerService, BadCandidatesGetErrorResultsAndTheWorkerKeepsServing) {
     EXPECT_EQ(good->worker_id, worker_);
     EXPECT_EQ(good->batch, batch);
     // One slot: 10 is held while 11 and 12 wait; when only 12 is left to run (the queue is
-    // running dry) 10 and 11 leave together, and 12 completes the request alone.
-    EXPECT_EQ(good->answers_in_sample, id == 12 ? 1u : 2u) << "answers of one request share samples";
+    // running dry) 10 and 11 leave together, and 12 completes the request alone — unless an
+    // answer waited past the 20 ms hold (a loaded machine: episode 11 took longer), then it
+    // left alone. Which grouping happens is a matter of timing, so only its bounds are checked
+    // here; the grouping rules are ResultBatcher's unit tests.
+    EXPECT_GE(good->answers_in_sample, 1u);
+    EXPECT_LE(good->answers_in_sample, id == 12 ? 1u : 2u) << "answers of one request share samples";
   }
 }
 

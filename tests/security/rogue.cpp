@@ -18,6 +18,10 @@
 //                                                 fields on every topic, 5 rounds a second
 //   imp-rogue hostile-raw --seconds S            undecodable and over-sized payloads under
 //                                                 every topic's type name, 5 rounds a second
+//   imp-rogue silent-readers --seconds S         reliable readers of imp/episode/request and
+//                                                 imp/episode/result that never take a sample:
+//                                                 their small histories fill and they stop
+//                                                 acknowledging (a slow or stuck consumer)
 // Each runs for S seconds or until SIGTERM/SIGINT.
 // Prints one JSON line of what it managed: writer_created, matched_readers, written, received,
 // participants. Exit 0 whatever the outcome (the tests judge it), 2 on bad usage or a
@@ -95,6 +99,7 @@ int main(int argc, char** argv) {
   auto* flood = app.add_subcommand("flood-requests", "flood a worker with copies of a real request");
   auto* hostile = app.add_subcommand("hostile-fields", "hostile field values on every topic");
   auto* raw = app.add_subcommand("hostile-raw", "undecodable payloads on every topic");
+  auto* silent = app.add_subcommand("silent-readers", "reliable readers that never take or acknowledge");
   imp::rogue::FloodOptions flood_options;
   flood->add_option("--rate", flood_options.rate, "requests per second")->check(CLI::Range(1.0, 20000.0));
   flood->add_option("--learner-ids", flood_options.learner_ids, "spoofed learner ids")
@@ -103,7 +108,7 @@ int main(int argc, char** argv) {
   bool fake_worker = false;
   hostile->add_flag("--fake-worker", fake_worker,
                     "also announce a worker with 100000 slots, stamped INT64_MAX, that never answers");
-  for (auto* s : {listen, forge, traj, flood, hostile, raw}) {
+  for (auto* s : {listen, forge, traj, flood, hostile, raw, silent}) {
     s->add_option("--seconds", seconds, "how long")->check(CLI::Range(0.1, 600.0));
   }
   forge->add_option("--as", as_worker, "the worker id to answer as")->required();
@@ -196,6 +201,32 @@ int main(int argc, char** argv) {
       imp::rogue::hostile_fields(node, fake_worker, running, report);
     } else if (raw->parsed()) {
       imp::rogue::hostile_raw(node, running, report);
+    } else if (silent->parsed()) {
+      // No listener and never a take: once 8 samples of an instance (8 instances, 64 in all) are held, the
+      // reader accepts no more and acknowledges nothing new, as a stuck consumer would.
+      using namespace eprosima::fastdds::dds;
+      DataReaderQos q = idds::reader_qos(idds::TopicKind::stream);
+      q.resource_limits().max_samples_per_instance = 8;
+      q.resource_limits().max_instances = 8;
+      q.resource_limits().max_samples = 64;
+      q.resource_limits().allocated_samples = 8;
+      auto* req_topic = node.topic(idds::topic::episode_request,
+                                   TypeSupport(new idds::GuardedPubSub<msg::EpisodeRequestPubSubType>()));
+      auto* res_topic = node.topic(idds::topic::episode_result,
+                                   TypeSupport(new idds::GuardedPubSub<msg::EpisodeResultPubSubType>()));
+      DataReader* r1 = node.subscriber()->create_datareader(req_topic, q);
+      DataReader* r2 = node.subscriber()->create_datareader(res_topic, q);
+      report["readers_created"] = r1 != nullptr && r2 != nullptr;
+      while (running()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        SubscriptionMatchedStatus m1, m2;
+        if (r1) r1->get_subscription_matched_status(m1);
+        if (r2) r2->get_subscription_matched_status(m2);
+        matched = std::max(matched, m1.current_count + m2.current_count);
+      }
+      report["matched_writers"] = matched;
+      if (r1) node.subscriber()->delete_datareader(r1);
+      if (r2) node.subscriber()->delete_datareader(r2);
     } else {
       idds::Reader<msg::TrajectoryRequestPubSubType, msg::TrajectoryRequest> treq(node, idds::topic::trajectory_request, idds::TopicKind::state);
       MaybeWriter<msg::TrajectoryPubSubType, msg::Trajectory> tra(node, idds::topic::trajectory, idds::TopicKind::state);

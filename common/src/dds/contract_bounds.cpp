@@ -84,4 +84,29 @@ bool within_contract(const msg::LogRecord& s) {
          fits(s.message(), text_chars);
 }
 
+bool within_contract(const msg::ArmState& s) {
+  return s.q().size() <= 16 && s.qd().size() <= 16 && s.effort().size() <= 16 &&
+         s.q_target().size() <= 16 && s.force().size() <= 3;
+}
+
+bool within_contract(const msg::ImpedanceCommand& s) {
+  return s.kp().size() <= 16 && s.kd().size() <= 16 && s.torque_limit().size() <= 16 &&
+         s.q_target().size() <= 16 && s.qd_target().size() <= 16 && s.q_reference().size() <= 4096;
+}
+
+bool within_contract(const msg::Setpoint& s) { return s.q().size() <= 16 && s.qd().size() <= 16; }
+
+bool within_contract(const msg::ArmStatus& s) {
+  if (s.faults().size() > 16) return false;
+  for (const auto& f : s.faults()) {
+    if (f.size() > 64) return false;
+  }
+  return true;
+}
+
+bool within_contract(const msg::PartnerState& s) {
+  return s.position().size() <= 3 && s.velocity().size() <= 3 && s.path().size() <= 3 &&
+         s.anchor().size() <= 3 && s.force().size() <= 3;
+}
+
 }  // namespace imp::dds

@@ -78,6 +78,17 @@ Qos common_qos(Qos q, TopicKind kind) {
 
 DataWriterQos writer_qos(TopicKind kind) {
   DataWriterQos q = common_qos(DATAWRITER_QOS_DEFAULT, kind);
+  if (kind == TopicKind::stream) {
+    // A keep-all writer keeps every sample until each matched reader acknowledged it, and
+    // blocks (then fails) once an instance holds max_samples_per_instance: one reader that
+    // stops acknowledging — stuck, or a rogue that never takes (imp-rogue silent-readers) —
+    // stalled every learner and worker on the topic (measured: 4306 of 8000 evaluations in
+    // 90 s instead of 8000 in 20 s). Keep-last never blocks: past `stream_writer_depth`
+    // samples of an instance the oldest goes, which the readers that keep up have long had
+    // (a request or result is acknowledged within a heartbeat, 25 ms).
+    q.history().kind = KEEP_LAST_HISTORY_QOS;
+    q.history().depth = stream_writer_depth;
+  }
   // A reliable writer repairs a lost sample when a reader NACKs it, and a reader NACKs in
   // answer to a heartbeat: with Fast DDS's default 3 s heartbeat period, a lost last packet
   // of a burst (a request, a result) waited seconds. A short period makes a loss cost tens

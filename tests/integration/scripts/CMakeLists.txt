@@ -13,6 +13,7 @@ set(IMP_INTEGRATION_SCRIPTS
   two_learners
   forged_results
   flood_learner_ids
+  silent_readers
   no_leak_on_eth0
   mcap_third_party_readers
   mcap_kill9

@@ -5,7 +5,8 @@
 // Fast DDS drop the sample; the drop is counted). idl/imp.idl says why the type itself does not
 // carry them (fastddsgen's string<N> truncates silently).
 //
-// Bounds, and why:
+// Bounds, and why (idl/imp.idl states each at its field as "[<= N]";
+// tests/unit/common/contract_bounds_test.cpp reads the IDL and holds these functions to it):
 //   128  service, learner and worker ids   (ServiceRuntime refuses longer ids)
 //    64  hashes and trajectory ids          (16 hex digits today)
 //    32  kinds, states, levels, algorithms  (short words)
@@ -18,6 +19,7 @@
 //  Trajectory: arrays of at most (10^6 + 1) x 16 doubles (scenes have at most 10^6 steps).
 
 #include <imp/msg/imp.h>
+#include <imp/msg/live.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -62,5 +64,13 @@ bool within_contract(const msg::EpisodeRequest& s);
 bool within_contract(const msg::EpisodeResult& s);
 bool within_contract(const msg::LearnerProgress& s);
 bool within_contract(const msg::LogRecord& s);
+// idl/live.idl bounds its sequences in the type, but fastddsgen's decoder does not check them
+// (a 17-element sequence<double, 16> decodes as 17): these do. Its string<N> fields cannot be
+// checked here: the decoder has already cut them to N.
+bool within_contract(const msg::ArmState& s);
+bool within_contract(const msg::ImpedanceCommand& s);
+bool within_contract(const msg::Setpoint& s);
+bool within_contract(const msg::ArmStatus& s);
+bool within_contract(const msg::PartnerState& s);
 
 }  // namespace imp::dds

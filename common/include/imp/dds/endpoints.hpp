@@ -26,11 +26,17 @@ namespace imp::dds {
 
 enum class TopicKind {
   state,   ///< reliable, transient-local, keep-last 1 per key (status, scenes, trajectories)
-  stream,  ///< reliable, volatile, keep-all (requests and results)
+  stream,  ///< reliable, volatile; readers keep-all, writers keep-last stream_writer_depth per
+           ///< key, so that a reader that stops acknowledging cannot block them (requests, results)
   log,     ///< reliable, transient-local, keep-last 1000 (log records, progress history)
   sample,  ///< best-effort, volatile, keep-last 1 per key (arm state at the control rate)
   command  ///< reliable, volatile, keep-last 1 per key, deadline 100 ms (arm commands, setpoints)
 };
+
+/// Samples per instance a TopicKind::stream writer keeps for readers that have not acknowledged
+/// them yet (a worker's requests, a learner's results: a learner holds at most 96 in flight per
+/// worker; 512 of ~1.2 kB each per instance bound the memory a stuck reader can cost).
+inline constexpr int stream_writer_depth = 64;
 
 /// The deadline of TopicKind::command: writers offer it, readers request it (live.idl).
 inline constexpr std::chrono::milliseconds command_deadline{100};

@@ -1,0 +1,206 @@
+// The bounds the IDL states are the bounds the readers enforce. Reads idl/imp.idl and
+// idl/live.idl, finds every string and sequence field, takes its bound (from "[<= N]" in its
+// comment, or from string<N> / sequence<T, N> in the type), and checks with
+// imp::dds::within_contract that a sample with the field at its bound is accepted and one an
+// element or a character past it refused. A field without a stated bound, or without a check
+// here, fails the test: a new field cannot slip in unbounded.
+#include "imp/dds/contract_bounds.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+
+namespace imp::dds {
+namespace {
+
+struct IdlField {
+  std::string name;        ///< "Struct.field", or "Struct.field[]" for the strings of a sequence
+  std::size_t bound = 0;   ///< 0: none stated
+  bool fixed_string = false;  ///< string<N>: the decoder cuts it to N, nothing to check after
+};
+
+std::vector<IdlField> read_idl(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << "cannot read " << path;
+  const std::regex struct_open(R"(^\s*struct\s+(\w+)\s*\{)");
+  const std::regex field(
+      R"(^\s*(?:@key\s+)?(string(?:<(\d+)>)?|sequence<\s*(string(?:<\d+>)?|\w+)\s*(?:,\s*(\d+))?\s*>)\s+(\w+)\s*;(.*)$)");
+  const std::regex marker(R"(\[(?:<= (\d+))?(?:,? ?each <= (\d+))?\])");
+  std::vector<IdlField> out;
+  std::string current, line;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (std::regex_search(line, m, struct_open)) {
+      current = m[1];
+      continue;
+    }
+    if (current.empty() || !std::regex_search(line, m, field)) continue;
+    const std::string type = m[1], name = current + "." + m[5].str(), comment = m[6];
+    std::smatch b;
+    const bool marked = std::regex_search(comment, b, marker);
+    IdlField f{name, 0, false};
+    if (type.rfind("string", 0) == 0) {
+      f.fixed_string = m[2].matched;
+      f.bound = m[2].matched ? std::stoul(m[2]) : (marked && b[1].matched ? std::stoul(b[1]) : 0);
+      out.push_back(f);
+      continue;
+    }
+    f.bound = m[4].matched ? std::stoul(m[4]) : (marked && b[1].matched ? std::stoul(b[1]) : 0);
+    out.push_back(f);
+    if (m[3].str().rfind("string", 0) == 0) {  // a sequence of strings: their bound too
+      IdlField each{name + "[]", marked && b[2].matched ? std::stoul(b[2]) : 0, false};
+      out.push_back(each);
+    }
+  }
+  return out;
+}
+
+// within_contract of a sample whose field `name` holds n characters or elements.
+using Check = std::function<bool(std::size_t)>;
+
+template <class T, class Set>
+Check check(Set set) {
+  return [set](std::size_t n) {
+    T sample;
+    set(sample, n);
+    return within_contract(sample);
+  };
+}
+std::string chars(std::size_t n) { return std::string(n, 'a'); }
+std::vector<double> values(std::size_t n) { return std::vector<double>(n, 0.5); }
+
+msg::EpisodeResult one_result() {
+  msg::EpisodeResult r;
+  r.results().resize(1);
+  return r;
+}
+msg::EpisodeRequest one_candidate() {
+  msg::EpisodeRequest r;
+  r.candidates().resize(1);
+  return r;
+}
+
+std::map<std::string, Check> checks() {
+  using namespace msg;
+  std::map<std::string, Check> c;
+  c["ServiceStatus.service_id"] = check<ServiceStatus>([](auto& s, auto n) { s.service_id(chars(n)); });
+  c["ServiceStatus.kind"] = check<ServiceStatus>([](auto& s, auto n) { s.kind(chars(n)); });
+  c["ServiceStatus.host"] = check<ServiceStatus>([](auto& s, auto n) { s.host(chars(n)); });
+  c["ServiceStatus.state"] = check<ServiceStatus>([](auto& s, auto n) { s.state(chars(n)); });
+  c["ServiceStatus.build_id"] = check<ServiceStatus>([](auto& s, auto n) { s.build_id(chars(n)); });
+  c["ServiceStatus.request_writers"] = check<ServiceStatus>(
+      [](auto& s, auto n) { s.request_writers(std::vector<std::string>(n, chars(32))); });
+  c["ServiceStatus.request_writers[]"] =
+      check<ServiceStatus>([](auto& s, auto n) { s.request_writers({chars(n)}); });
+  c["Scene.scene_hash"] = check<Scene>([](auto& s, auto n) { s.scene_hash(chars(n)); });
+  c["Scene.json"] = check<Scene>([](auto& s, auto n) { s.json(chars(n)); });
+  c["Policy.policy_hash"] = check<Policy>([](auto& s, auto n) { s.policy_hash(chars(n)); });
+  c["Policy.json"] = check<Policy>([](auto& s, auto n) { s.json(chars(n)); });
+  c["TrajectoryRequest.trajectory_id"] =
+      check<TrajectoryRequest>([](auto& s, auto n) { s.trajectory_id(chars(n)); });
+  c["TrajectoryRequest.scene_hash"] = check<TrajectoryRequest>([](auto& s, auto n) { s.scene_hash(chars(n)); });
+  c["TrajectoryRequest.spec_json"] = check<TrajectoryRequest>([](auto& s, auto n) { s.spec_json(chars(n)); });
+  c["Trajectory.trajectory_id"] = check<Trajectory>([](auto& s, auto n) { s.trajectory_id(chars(n)); });
+  c["Trajectory.error"] = check<Trajectory>([](auto& s, auto n) { s.error(chars(n)); });
+  c["Trajectory.q_target"] = check<Trajectory>([](auto& s, auto n) { s.q_target(values(n)); });
+  c["Trajectory.qd_target"] = check<Trajectory>([](auto& s, auto n) { s.qd_target(values(n)); });
+  c["Trajectory.partner_position"] = check<Trajectory>([](auto& s, auto n) { s.partner_position(values(n)); });
+  c["Trajectory.partner_velocity"] = check<Trajectory>([](auto& s, auto n) { s.partner_velocity(values(n)); });
+  c["Trajectory.partner_force"] = check<Trajectory>([](auto& s, auto n) { s.partner_force(values(n)); });
+  c["CandidateRequest.weights"] = [](std::size_t n) {  // travels inside EpisodeRequest
+    auto r = one_candidate();
+    r.candidates()[0].weights(values(n));
+    return within_contract(r);
+  };
+  c["EpisodeRequest.worker_id"] = check<EpisodeRequest>([](auto& s, auto n) { s.worker_id(chars(n)); });
+  c["EpisodeRequest.learner_id"] = check<EpisodeRequest>([](auto& s, auto n) { s.learner_id(chars(n)); });
+  c["EpisodeRequest.scene_hash"] = check<EpisodeRequest>([](auto& s, auto n) { s.scene_hash(chars(n)); });
+  c["EpisodeRequest.trajectory_id"] = check<EpisodeRequest>([](auto& s, auto n) { s.trajectory_id(chars(n)); });
+  c["EpisodeRequest.policy_hash"] = check<EpisodeRequest>([](auto& s, auto n) { s.policy_hash(chars(n)); });
+  c["EpisodeRequest.candidates"] = check<EpisodeRequest>([](auto& s, auto n) { s.candidates().resize(n); });
+  c["EpisodeSummary.reason"] = [](std::size_t n) {  // inside CandidateResult, inside EpisodeResult
+    auto r = one_result();
+    r.results()[0].summary().reason(chars(n));
+    return within_contract(r);
+  };
+  c["EpisodeSummary.tracking_rmse"] = [](std::size_t n) {
+    auto r = one_result();
+    r.results()[0].summary().tracking_rmse(values(n));
+    return within_contract(r);
+  };
+  c["CandidateResult.message"] = [](std::size_t n) {
+    auto r = one_result();
+    r.results()[0].message(chars(n));
+    return within_contract(r);
+  };
+  c["EpisodeResult.learner_id"] = check<EpisodeResult>([](auto& s, auto n) { s.learner_id(chars(n)); });
+  c["EpisodeResult.worker_id"] = check<EpisodeResult>([](auto& s, auto n) { s.worker_id(chars(n)); });
+  c["EpisodeResult.results"] = check<EpisodeResult>([](auto& s, auto n) { s.results().resize(n); });
+  c["LearnerProgress.learner_id"] = check<LearnerProgress>([](auto& s, auto n) { s.learner_id(chars(n)); });
+  c["LearnerProgress.experiment"] = check<LearnerProgress>([](auto& s, auto n) { s.experiment(chars(n)); });
+  c["LearnerProgress.algorithm"] = check<LearnerProgress>([](auto& s, auto n) { s.algorithm(chars(n)); });
+  c["LearnerProgress.state"] = check<LearnerProgress>([](auto& s, auto n) { s.state(chars(n)); });
+  c["LearnerProgress.run_dir"] = check<LearnerProgress>([](auto& s, auto n) { s.run_dir(chars(n)); });
+  c["LogRecord.service"] = check<LogRecord>([](auto& s, auto n) { s.service(chars(n)); });
+  c["LogRecord.service_id"] = check<LogRecord>([](auto& s, auto n) { s.service_id(chars(n)); });
+  c["LogRecord.host"] = check<LogRecord>([](auto& s, auto n) { s.host(chars(n)); });
+  c["LogRecord.level"] = check<LogRecord>([](auto& s, auto n) { s.level(chars(n)); });
+  c["LogRecord.message"] = check<LogRecord>([](auto& s, auto n) { s.message(chars(n)); });
+  // idl/live.idl: its sequences (its strings are string<N>, cut by the decoder).
+  c["ArmState.q"] = check<ArmState>([](auto& s, auto n) { s.q(values(n)); });
+  c["ArmState.qd"] = check<ArmState>([](auto& s, auto n) { s.qd(values(n)); });
+  c["ArmState.effort"] = check<ArmState>([](auto& s, auto n) { s.effort(values(n)); });
+  c["ArmState.q_target"] = check<ArmState>([](auto& s, auto n) { s.q_target(values(n)); });
+  c["ArmState.force"] = check<ArmState>([](auto& s, auto n) { s.force(values(n)); });
+  c["ImpedanceCommand.kp"] = check<ImpedanceCommand>([](auto& s, auto n) { s.kp(values(n)); });
+  c["ImpedanceCommand.kd"] = check<ImpedanceCommand>([](auto& s, auto n) { s.kd(values(n)); });
+  c["ImpedanceCommand.torque_limit"] = check<ImpedanceCommand>([](auto& s, auto n) { s.torque_limit(values(n)); });
+  c["ImpedanceCommand.q_target"] = check<ImpedanceCommand>([](auto& s, auto n) { s.q_target(values(n)); });
+  c["ImpedanceCommand.qd_target"] = check<ImpedanceCommand>([](auto& s, auto n) { s.qd_target(values(n)); });
+  c["ImpedanceCommand.q_reference"] = check<ImpedanceCommand>([](auto& s, auto n) { s.q_reference(values(n)); });
+  c["Setpoint.q"] = check<Setpoint>([](auto& s, auto n) { s.q(values(n)); });
+  c["Setpoint.qd"] = check<Setpoint>([](auto& s, auto n) { s.qd(values(n)); });
+  c["ArmStatus.faults"] = check<ArmStatus>([](auto& s, auto n) { s.faults(std::vector<std::string>(n, chars(8))); });
+  c["ArmStatus.faults[]"] = check<ArmStatus>([](auto& s, auto n) { s.faults({chars(n)}); });
+  c["PartnerState.position"] = check<PartnerState>([](auto& s, auto n) { s.position(values(n)); });
+  c["PartnerState.velocity"] = check<PartnerState>([](auto& s, auto n) { s.velocity(values(n)); });
+  c["PartnerState.path"] = check<PartnerState>([](auto& s, auto n) { s.path(values(n)); });
+  c["PartnerState.anchor"] = check<PartnerState>([](auto& s, auto n) { s.anchor(values(n)); });
+  c["PartnerState.force"] = check<PartnerState>([](auto& s, auto n) { s.force(values(n)); });
+  return c;
+}
+
+TEST(IdlBounds, EveryStringAndSequenceStatesABoundThatTheReadersEnforce) {
+  std::vector<IdlField> fields = read_idl(IMP_SOURCE_DIR "/idl/imp.idl");
+  const std::vector<IdlField> live = read_idl(IMP_SOURCE_DIR "/idl/live.idl");
+  ASSERT_GT(fields.size(), 40u) << "idl/imp.idl: its fields were not found (has the syntax changed?)";
+  ASSERT_GT(live.size(), 25u) << "idl/live.idl: its fields were not found";
+  fields.insert(fields.end(), live.begin(), live.end());
+  const auto table = checks();
+  std::set<std::string> seen;
+  for (const IdlField& f : fields) {
+    SCOPED_TRACE(f.name);
+    seen.insert(f.name);
+    EXPECT_GT(f.bound, 0u) << f.name << ": no bound stated (write \"[<= N]\" in its comment)";
+    if (f.fixed_string || f.bound == 0) continue;
+    const auto c = table.find(f.name);
+    if (c == table.end()) {
+      ADD_FAILURE() << f.name << ": no check in this test (add one, and to within_contract)";
+      continue;
+    }
+    EXPECT_TRUE(c->second(f.bound)) << f.name << ": refused at its bound " << f.bound;
+    EXPECT_FALSE(c->second(f.bound + 1)) << f.name << ": accepted past its bound " << f.bound;
+  }
+  for (const auto& [name, c] : table) {
+    EXPECT_TRUE(seen.count(name)) << name << ": checked here but not found in the IDL";
+  }
+}
+
+}  // namespace
+}  // namespace imp::dds
