@@ -8,7 +8,8 @@
 # The stream writers keep the last 64 samples per instance instead (never blocking).
 # Checks: a learner with more evaluations than a keep-all instance held (6000 > 5000) completes
 # next to the rogue with the embedded run's best; neither the learner nor the worker failed to
-# send; the rogue's readers matched (the attack was in place).
+# send; the worker stops on SIGTERM within 10 s while the stuck readers are still matched; the
+# rogue's readers matched (the attack was in place).
 set -euo pipefail
 # shellcheck disable=SC2034,SC1091  # TEST_NAME/DOMAIN are read by common.sh
 TEST_NAME=silent_readers
@@ -40,6 +41,16 @@ for s in learner w1; do
     fail "$s failed to send $(grep -c 'could not send' "$TMP/$s.log") time(s): $(grep -m1 'could not send' "$TMP/$s.log")"
   fi
 done
+
+check "the worker stops on SIGTERM within 10 s while the stuck readers are still there"
+wpid=$(service_pid w1)
+kill -TERM "$wpid"
+deadline=$((SECONDS + 10))
+while kill -0 "$wpid" 2>/dev/null; do
+  [ $SECONDS -lt $deadline ] || fail "imp-physics w1 did not exit within 10 s of SIGTERM next to the stuck readers"
+  sleep 0.1
+done
+grep -q "w1 stopped" "$TMP/w1.log" || fail "w1 exited without its 'stopped' line: $(tail -n 3 "$TMP/w1.log")"
 
 check "the rogue's readers matched the learner's and the worker's writers"
 kill -TERM "${PID_OF[rogue]}" 2>/dev/null || true
