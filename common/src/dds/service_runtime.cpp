@@ -165,8 +165,8 @@ void ServiceRuntime::publish_status(const std::string& state, std::uint32_t slot
   const auto now = std::chrono::steady_clock::now();
   if (rejected > g_rejected.reported &&
       (g_rejected.reported == 0 || now - g_rejected.last >= rejected_warn_interval)) {
-    logger_->warn("dropped {} sample(s) since start that broke the contract's size bounds "
-                  "({} new; the senders are not named: docs/security.md)",
+    logger_->warn("dropped {} sample(s) since start that broke the contract's size bounds or "
+                  "could not be decoded ({} new; the senders are not named: docs/security.md)",
                   rejected, rejected - g_rejected.reported);
     g_rejected.reported = rejected;
     g_rejected.last = now;

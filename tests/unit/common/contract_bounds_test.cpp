@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <string>
 
 namespace imp::dds {
@@ -66,6 +67,25 @@ TEST(ContractBounds, APayloadLargerThanItsTypesBoundIsDroppedBeforeDecoding) {
   EXPECT_FALSE(guarded.deserialize(&p, &out));
   EXPECT_EQ(Guarded::rejected(), before + 1);
   EXPECT_TRUE(out.build_id().empty());  // not decoded at all
+}
+
+// A payload no encoder writes (cut short, or a string count past its end): refused by the
+// decoder, and counted like a sample over the bounds, so that REJECTED in `imp ps` shows it.
+TEST(ContractBounds, UndecodablePayloadsAreDroppedAndCounted) {
+  Guarded guarded;
+  const auto before = Guarded::rejected();
+  msg::ServiceStatus out;
+  auto cut = wire(status("w1"));
+  cut.length = 9;  // the encapsulation and half the first string's length
+  EXPECT_FALSE(guarded.deserialize(&cut, &out));
+  auto lying = wire(status("w1"));
+  const std::uint32_t huge = 0x7FFFFFFF;  // service_id's count, far past the payload's end
+  std::memcpy(lying.data + 4, &huge, sizeof huge);
+  EXPECT_FALSE(guarded.deserialize(&lying, &out));
+  EXPECT_EQ(Guarded::rejected(), before + 2);
+  auto fine = wire(status("w1"));
+  EXPECT_TRUE(guarded.deserialize(&fine, &out));  // and a good one still decodes
+  EXPECT_EQ(Guarded::rejected(), before + 2);
 }
 
 TEST(ContractBounds, EveryCheckedTypeHasItsBounds) {

@@ -52,13 +52,14 @@ std::string handle_hex(const eprosima::fastrtps::rtps::InstanceHandle_t& handle)
 /// and throws for a longer one, in the middleware's receive thread — one sample with an
 /// over-long key killed the service that read it — and the generated deserialize catches
 /// only one exception type. A false return makes Fast DDS drop the sample. A payload or a
-/// sample larger than the contract's bounds (contract_bounds.hpp) is dropped too, and counted.
+/// sample larger than the contract's bounds (contract_bounds.hpp) is dropped too; every
+/// dropped sample, undecodable ones included, is counted.
 template <class PubSub>
 class GuardedPubSub final : public PubSub {
   using Data = typename PubSub::type;
 
  public:
-  /// Samples of this type dropped for exceeding the contract's bounds, in this process.
+  /// Samples of this type dropped in this process: over the contract's bounds, or undecodable.
   static std::uint64_t rejected() { return rejected_count().load(); }
 
   bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
@@ -71,9 +72,9 @@ class GuardedPubSub final : public PubSub {
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
     if (payload->length > max_payload_bytes<Data>()) return reject();
     try {
-      if (!PubSub::deserialize(payload, data)) return false;
+      if (!PubSub::deserialize(payload, data)) return reject();  // undecodable: counted too
     } catch (...) {
-      return false;
+      return reject();
     }
     return within_contract(*static_cast<const Data*>(data)) || reject();
   }
