@@ -134,7 +134,6 @@ void WorkerNode::retire_result_instances() {
 }
 
 void WorkerNode::refuse_over_share(const std::string& source, const msg::EpisodeRequest& m) {
-  ++refused_requests_;
   const auto now = Clock::now();
   if (refusals_.size() > 1024) {  // bounded: forget sources not refused for a while
     for (auto it = refusals_.begin(); it != refusals_.end();) {

@@ -179,7 +179,7 @@ int main(int argc, char** argv) {
     // Every imp/arm/state sample by its stamp: a JointState's header.stamp is the time_ns of
     // the state it was made from, so each JointState names the one state it must equal.
     std::map<std::int64_t, std::vector<double>> state_q;
-    std::uint64_t first_seq = 0, last_seq = 0, states_received = 0;
+    std::uint64_t first_seq = UINT64_MAX, last_seq = 0, states_received = 0;
     struct Position {
       std::int64_t stamp_ns;
       std::vector<double> q;
@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
     while (checked < count && std::chrono::steady_clock::now() < end) {
       for (const auto& s : states.take()) {
         state_q[s.time_ns()] = s.q();
-        if (states_received++ == 0) first_seq = s.sequence_number();
+        ++states_received;
         first_seq = std::min(first_seq, s.sequence_number());
         last_seq = std::max(last_seq, s.sequence_number());
       }

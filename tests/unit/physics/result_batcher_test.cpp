@@ -113,11 +113,6 @@ TEST(ResultBatcher, ForgettingHandsOutWhatWasHeldAndFreesTheRequests) {
   EXPECT_EQ(b.open_requests(), 0u);
 }
 
-}  // namespace
-}  // namespace imp::physics
-
-namespace imp::physics {
-namespace {
 
 WorkItem evicted_item(const std::string& learner, std::uint64_t batch, std::uint64_t candidate) {
   WorkItem i;

@@ -73,7 +73,6 @@ class WorkerNode {
   std::mutex results_mutex_;
   std::map<std::string, std::uint64_t> incarnations_;  // newest seen per learner id
   std::map<std::string, OverShare> refusals_;          // by source, while it is refused
-  std::uint64_t refused_requests_ = 0;  // requests dropped over a source's share
   std::uint64_t evicted_ = 0;           // items evicted from a full queue for a smaller source
   // Result instances (one per learner id) by their last write, guarded by results_mutex_.
   // The writer holds 256 instances and Fast DDS frees one only once it is unregistered and
