@@ -24,6 +24,7 @@ add_library(imp_logger
   src/mcap_reader.cpp
   src/mcap_recording.cpp
   src/topic_types.cpp
+  src/log_gaps.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp
 )
 add_library(imp::logger ALIAS imp_logger)

@@ -6,6 +6,7 @@
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
+#include "imp/logger/log_gaps.hpp"
 #include "imp/logger/mcap_recording.hpp"
 #include "imp/logger/recording.hpp"
 #include "imp/logger/topic_types.hpp"
@@ -19,6 +20,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace {
@@ -49,6 +51,7 @@ struct Sink {
   std::unique_ptr<lg::McapRecorder> mcap;
   std::unique_ptr<lg::RecordingWriter> jsonl;
   std::vector<std::uint64_t> counts;  ///< per topic, for_each_topic's order
+  lg::LogGapTracker gaps;             ///< imp/log records lost per sender (gaps in its seq)
 
   std::uint64_t records() const { return mcap ? mcap->records() : jsonl->records(); }
   std::uint64_t rotations() const { return mcap ? mcap->rotations() : jsonl->rotations(); }
@@ -88,6 +91,9 @@ class Channel final : public ChannelBase {
       }
     }
     out.counts[index_] += samples.size();
+    if constexpr (std::is_same_v<Data, imp::msg::LogRecord>) {
+      for (const auto& s : samples) out.gaps.observe(s.service_id(), s.seq());
+    }
     return samples.size();
   }
   std::vector<std::string> matched_writers() const override { return reader_.matched_writers(); }
@@ -202,9 +208,13 @@ int main(int argc, char** argv) {
     auto next_status = std::chrono::steady_clock::now() + 500ms;
     std::vector<std::string> announced;
     std::uint64_t rotations = 0;
+    lg::LossWarnings loss_warnings;  // at most one line per 10 s
     while (!runtime->stopping()) {
       channels.drain(sink, 50ms);
       sink.tick();
+      if (auto lost = loss_warnings.poll(sink.gaps, std::chrono::steady_clock::now())) {
+        log.warn("{}", *lost);
+      }
       if (sink.rotations() != rotations) {
         rotations = sink.rotations();
         log.info("rotated the recording ({} rotations, {} records)", rotations, sink.records());
@@ -221,13 +231,15 @@ int main(int argc, char** argv) {
           next_status = std::chrono::steady_clock::now() + 500ms;
       }
     }
-    log.info("stopping: recorded {} records to {}", sink.records(), sink.path());
+    log.info("stopping: recorded {} records to {}; {}", sink.records(), sink.path(),
+             sink.gaps.summary());
     runtime->publish_status("stopping", 0, 0, sink.records());
     channels.drain(sink, 200ms);  // what arrived meanwhile, our own last records included
     sink.finish();
     // On stderr only (after the last record): what a reader of the file can check it against.
     std::cerr << "imp-logger: recorded " << sink.records() << " records per topic: "
-              << per_topic(sink, channels) << '\n';
+              << per_topic(sink, channels) << '\n'
+              << "imp-logger: " << sink.gaps.summary() << '\n';
   } catch (const std::exception& e) {
     log.error("recording failed: {}", e.what());
     rc = 1;

@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
   auto* forge = app.add_subcommand("forge-results", "answer requests addressed to another worker");
   auto* traj = app.add_subcommand("forge-trajectory", "answer trajectory requests with zeros");
   auto* flood = app.add_subcommand("flood-requests", "flood a worker with copies of a real request");
+  auto* flood_logs = app.add_subcommand("flood-logs", "flood imp/log under many fake service ids");
   auto* hostile = app.add_subcommand("hostile-fields", "hostile field values on every topic");
   auto* raw = app.add_subcommand("hostile-raw", "undecodable payloads on every topic");
   auto* silent = app.add_subcommand("silent-readers", "reliable readers that never take or acknowledge");
@@ -105,10 +106,20 @@ int main(int argc, char** argv) {
   flood->add_option("--learner-ids", flood_options.learner_ids, "spoofed learner ids")
       ->check(CLI::Range(1, 100000));
   flood->add_option("--to", flood_options.to, "the worker addressed (default: that of the first real request)");
+  imp::rogue::LogFloodOptions log_flood;
+  flood_logs->add_option("--rate", log_flood.rate, "log records per second, all ids together")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 50000.0));
+  flood_logs->add_option("--ids", log_flood.ids, "distinct fake service ids (rogue-log-0, ...)")
+      ->capture_default_str()
+      ->check(CLI::Range(1u, 4096u));
+  flood_logs->add_option("--message-bytes", log_flood.message_bytes, "length of each message")
+      ->capture_default_str()
+      ->check(CLI::Range(1u, 4096u));
   bool fake_worker = false;
   hostile->add_flag("--fake-worker", fake_worker,
                     "also announce a worker with 100000 slots, stamped INT64_MAX, that never answers");
-  for (auto* s : {listen, forge, traj, flood, hostile, raw, silent}) {
+  for (auto* s : {listen, forge, traj, flood, flood_logs, hostile, raw, silent}) {
     s->add_option("--seconds", seconds, "how long")->check(CLI::Range(0.1, 600.0));
   }
   forge->add_option("--as", as_worker, "the worker id to answer as")->required();
@@ -197,6 +208,8 @@ int main(int argc, char** argv) {
       report["matched_readers"] = matched;
     } else if (flood->parsed()) {
       imp::rogue::flood_requests(node, flood_options, running, report);
+    } else if (flood_logs->parsed()) {
+      imp::rogue::flood_logs(node, log_flood, running, report);
     } else if (hostile->parsed()) {
       imp::rogue::hostile_fields(node, fake_worker, running, report);
     } else if (raw->parsed()) {

@@ -10,6 +10,9 @@
 #include <imp/msg/impPubSubTypes.h>
 #include <imp/msg/livePubSubTypes.h>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -93,6 +96,57 @@ void flood_requests(idds::Node& node, const FloodOptions& o, const std::function
     }
     flood_s = std::chrono::duration<double>(Clock::now() - start).count();
   }
+  report["written"] = written;
+  report["write_failures"] = refused;
+  report["flood_s"] = flood_s;
+  report["rate_achieved"] = flood_s > 0 ? static_cast<double>(written) / flood_s : 0.0;
+}
+
+void flood_logs(idds::Node& node, const LogFloodOptions& o, const std::function<bool()>& running,
+                nlohmann::json& report) {
+  using LogWriter = idds::Writer<msg::LogRecordPubSubType, msg::LogRecord>;
+  // A writer of the log kind holds at most 256 instances (endpoints.cpp): one per 256 ids.
+  constexpr std::uint32_t ids_per_writer = 256;
+  std::vector<std::unique_ptr<LogWriter>> writers;
+  for (std::uint32_t i = 0; i < o.ids; i += ids_per_writer) {
+    writers.push_back(std::make_unique<LogWriter>(node, idds::topic::log, idds::TopicKind::log));
+  }
+  std::vector<std::uint64_t> seq(o.ids, 0);
+  msg::LogRecord r;
+  r.service("rogue");
+  r.host("rogue");
+  r.pid(static_cast<std::uint32_t>(::getpid()));
+  r.level("info");
+  const std::string filler(o.message_bytes > 40 ? o.message_bytes - 40 : 0, 'f');
+  // Give the readers a moment to match (bounded by running()), so the flood reaches them.
+  const auto match_deadline = Clock::now() + std::chrono::seconds(3);
+  while (running() && Clock::now() < match_deadline && writers.front()->matched() == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::uint64_t written = 0, refused = 0, n = 0;
+  int matched = 0;
+  const auto start = Clock::now();
+  while (running()) {
+    const double t = std::chrono::duration<double>(Clock::now() - start).count();
+    const auto due = static_cast<std::uint64_t>(t * o.rate);
+    for (; n < due && running(); ++n) {
+      const auto id = static_cast<std::uint32_t>(n % o.ids);
+      r.service_id("rogue-log-" + std::to_string(id));
+      r.seq(++seq[id]);
+      r.time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                    std::chrono::system_clock::now().time_since_epoch())
+                    .count());
+      r.message("flood record " + std::to_string(n) + " " + filler);
+      (writers[id / ids_per_writer]->write(r) ? written : refused) += 1;
+    }
+    matched = std::max(matched, writers.front()->matched());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const double flood_s = std::chrono::duration<double>(Clock::now() - start).count();
+  for (auto& w : writers) w->wait_acknowledged(std::chrono::milliseconds(2000));
+  report["ids"] = o.ids;
+  report["writers"] = writers.size();
+  report["matched_readers"] = matched;
   report["written"] = written;
   report["write_failures"] = refused;
   report["flood_s"] = flood_s;

@@ -5,6 +5,9 @@
 //     under `learner_ids` spoofed learner ids, addressed to one worker;
 //   hostile-fields: typed samples with over-long, out-of-range or control-character fields
 //     on every topic of idl/imp.idl and idl/live.idl (and, asked for, a fake worker);
+//   flood-logs: log records on imp/log at a fixed rate under `ids` fake service ids
+//     ("rogue-log-0", ...), each with its own seq 1, 2, 3... (as a real sender's), one writer
+//     per 256 ids (a writer holds at most 256 instances of the log kind);
 //   hostile-raw: undecodable or over-sized payloads under every topic's type name. To find
 //     which payload hurts: IMP_ROGUE_RAW_ONLY=i sends only the i-th of the list in
 //     hostile_raw, IMP_ROGUE_RAW_LEN=n sets the length of its over-long first string (1000);
@@ -27,8 +30,16 @@ struct FloodOptions {
   std::string to;                ///< the worker addressed; empty: that of the first real request
 };
 
+struct LogFloodOptions {
+  double rate = 10000;      ///< log records per second, all ids together
+  std::uint32_t ids = 1;    ///< distinct fake service ids, used in turn
+  std::uint32_t message_bytes = 100;  ///< length of each record's message
+};
+
 void flood_requests(imp::dds::Node& node, const FloodOptions& options,
                     const std::function<bool()>& running, nlohmann::json& report);
+void flood_logs(imp::dds::Node& node, const LogFloodOptions& options,
+                const std::function<bool()>& running, nlohmann::json& report);
 /// `fake_worker`: also announce a worker "rogue-slots..." with 100000 slots, stamped
 /// INT64_MAX, that never answers (measured apart: docs/security.md).
 void hostile_fields(imp::dds::Node& node, bool fake_worker, const std::function<bool()>& running,

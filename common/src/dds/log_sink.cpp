@@ -30,6 +30,8 @@ void DdsLogSink::sink_it_(const spdlog::details::log_msg& msg) {
   r.time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(msg.time.time_since_epoch()).count());
   // imp/log bounds a message to 4096 characters (idl/imp.idl); a longer one is cut, not lost.
   r.message(std::string(msg.payload.data(), std::min<std::size_t>(msg.payload.size(), 4096)));
+  // sink_it_ runs under the sink's mutex: the numbers are 1, 2, 3... in the order written.
+  r.seq(++seq_);
   writer_.write(r);
 }
 

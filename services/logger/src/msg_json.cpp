@@ -102,7 +102,7 @@ json to_json(const imp::msg::LearnerProgress& s) {
 json to_json(const imp::msg::LogRecord& s) {
   return json{{"service", s.service()}, {"service_id", s.service_id()}, {"host", s.host()},
               {"pid", s.pid()},         {"level", s.level()},           {"time_ns", s.time_ns()},
-              {"message", s.message()}};
+              {"message", s.message()},  {"seq", s.seq()}};
 }
 
 LogEntry to_log_entry(const imp::msg::LogRecord& r) {

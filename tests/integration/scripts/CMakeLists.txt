@@ -14,6 +14,7 @@ set(IMP_INTEGRATION_SCRIPTS
   forged_results
   flood_learner_ids
   silent_readers
+  log_flood
   no_leak_on_eth0
   mcap_third_party_readers
   mcap_kill9

@@ -109,7 +109,7 @@ TEST(MsgJson, EveryFieldOfTheTypeSequencesAsArrays) {
   EXPECT_EQ(jres.at("results")[1].size(), 8u);
   EXPECT_EQ(jres.at("results")[1].at("summary").size(), 10u);  // typed, not a JSON string
   EXPECT_EQ(to_json(imp::msg::LearnerProgress{}).size(), 11u);
-  EXPECT_EQ(to_json(imp::msg::LogRecord{}).size(), 7u);
+  EXPECT_EQ(to_json(imp::msg::LogRecord{}).size(), 8u);
 }
 
 TEST(MsgJson, LogEntryRoundTripsAndBadSamplesNameTheField) {

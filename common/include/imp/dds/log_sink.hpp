@@ -1,12 +1,13 @@
 #pragma once
 // A spdlog sink that publishes every log record on imp/log (service, id, host, pid, level,
-// time, message), so that `imp tail` and the logger see all services' logs.
+// time, message, and seq: 1, 2, 3... per sink, i.e. per process), so that `imp tail` and the logger see all services' logs.
 
 #include "imp/dds/endpoints.hpp"
 
 #include <imp/msg/impPubSubTypes.h>
 #include <spdlog/sinks/base_sink.h>
 
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -27,6 +28,7 @@ class DdsLogSink final : public spdlog::sinks::base_sink<std::mutex> {
   Writer<imp::msg::LogRecordPubSubType, imp::msg::LogRecord> writer_;
   std::string service_, service_id_, host_;
   unsigned pid_;
+  std::uint64_t seq_ = 0;  ///< records written so far (LogRecord.seq of the last one)
 };
 
 }  // namespace imp::dds
