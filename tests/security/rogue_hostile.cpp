@@ -143,7 +143,7 @@ void flood_logs(idds::Node& node, const LogFloodOptions& o, const std::function<
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   const double flood_s = std::chrono::duration<double>(Clock::now() - start).count();
-  for (auto& w : writers) w->wait_acknowledged(std::chrono::milliseconds(2000));
+  for (auto& w : writers) w->wait_acknowledged(std::chrono::milliseconds(1000));
   report["ids"] = o.ids;
   report["writers"] = writers.size();
   report["matched_readers"] = matched;

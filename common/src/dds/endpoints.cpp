@@ -20,8 +20,13 @@ void set_limits(Qos& q, TopicKind kind) {
       r.max_instances = 256;
       r.max_samples_per_instance = 5000;
       break;
-    case TopicKind::log:
-      r.max_instances = 256;
+    case TopicKind::log:  // imp/log keyed by sender, imp/learner/progress by learner
+      // A reader does not free the instance of a sender whose writer is still alive: once
+      // max_instances exist, records of any new sender are refused (measured with 256: a rogue
+      // writing under 1000 ids locked a learner started after it out of the logger, all 8
+      // of its records lost, unseen). 4096 live senders per reader; instances cost memory
+      // only when used (allocated_samples below), records only until taken.
+      r.max_instances = 4096;
       r.max_samples_per_instance = 1000;
       break;
     case TopicKind::sample:  // keyed by arm

@@ -134,7 +134,11 @@ ServiceRuntime::~ServiceRuntime() {
   logger_->info("{} stopped", id_);
   // Let the last status and log records reach their readers before the node goes.
   status_->wait_acknowledged(std::chrono::milliseconds(500));
-  network_sink_->wait_acknowledged(std::chrono::milliseconds(500));
+  // Up to 2 s for the log: a logger busy with a flood of imp/log (tests/integration/scripts/
+  // log_flood.sh) acknowledged a learner's last 2 records too late for 500 ms, and they were
+  // lost with the process (a loss at a sender's end that no seq gap shows). Only a reader
+  // that is behind makes a service wait.
+  network_sink_->wait_acknowledged(std::chrono::milliseconds(2000));
   logger_.reset();
 }
 

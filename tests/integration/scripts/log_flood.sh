@@ -29,7 +29,7 @@ start_bg logger "$SERVICE_LIMIT" "$LOGGER_BIN" --id logger --domain "$DOMAIN" --
 start_generator gen
 start_worker w1 1
 sleep 1
-start_bg rogue 30 "$ROGUE" --domain "$DOMAIN" --name flood flood-logs --rate "$RATE" --ids "${LOG_FLOOD_IDS:-8}" --message-bytes "${LOG_FLOOD_BYTES:-100}" --seconds 10
+start_bg rogue 45 "$ROGUE" --domain "$DOMAIN" --name flood flood-logs --rate "$RATE" --ids "${LOG_FLOOD_IDS:-8}" --message-bytes "${LOG_FLOOD_BYTES:-100}" --seconds 10
 sleep 1
 start_learner learner "$TMP/dist" --budget "$BUDGET"
 check "the learner completes next to the flood"
