@@ -31,13 +31,24 @@ double distance(const Vec& a, const Vec& b) {
 nlohmann::json cost_to_json(double c) { return std::isinf(c) ? nlohmann::json("inf") : nlohmann::json(c); }
 double cost_from_json(const nlohmann::json& j) { return j.is_string() ? kInf : j.get<double>(); }
 
+// The defaults are the rule measured in docs/optimizer-benchmarks.md ("DHC's defaults"):
+// uniform restarts, climbs that end at steps of 1e-5 of the box, and the opposite of a
+// successful vector kept at no less than a quarter of it. Yuret's literal rules
+// ({"restart": "diverse", "min_step": 1e-7, "opposite": "halve"}) fit the paper's 1-5-1
+// network on 7 of 20 seeds within 20000 evaluations; these on 18 of 20.
 struct Params {
   double initial_step = 0.25;
-  double min_step = 1e-7;
-  bool uniform_restart = false;
+  double min_step = 1e-5;
+  bool uniform_restart = true;
   std::size_t restart_candidates = 20;
   double min_restart_step = 0.01;
   bool diagonal = true;
+  // "halve": a success halves the opposite vector (Yuret). Repeated successes then shrink it
+  // geometrically, below min_step while its partner still overshoots, and the climb ends
+  // short of the optimum (the 10-D sphere stopped at f = 2.7e-3 with a first step of 0.05).
+  // "relative" (default): it is halved, but kept at a quarter of the successful vector's length
+  // at least, so the way back stays on the scale the climb works at.
+  bool halve_opposite = false;
 };
 
 Params parse_params(const nlohmann::json& p) {
@@ -69,10 +80,15 @@ Params parse_params(const nlohmann::json& p) {
     } else if (k == "diagonal") {
       if (!v.is_boolean()) throw std::invalid_argument("dhc: parameter 'diagonal' must be a bool");
       out.diagonal = v.get<bool>();
+    } else if (k == "opposite") {
+      if (v != "relative" && v != "halve") {
+        throw std::invalid_argument("dhc: parameter 'opposite' must be \"relative\" or \"halve\"");
+      }
+      out.halve_opposite = v == "halve";
     } else {
       throw std::invalid_argument("dhc: unknown parameter '" + k +
                                   "' (expected initial_step, min_step, restart, "
-                                  "restart_candidates, min_restart_step, diagonal)");
+                                  "restart_candidates, min_restart_step, diagonal, opposite)");
     }
   }
   return out;
@@ -405,6 +421,14 @@ class Dhc final : public Optimizer {
     return static_cast<int>(axis_vectors) + ((i - static_cast<int>(axis_vectors)) ^ 1);
   }
 
+  void shrink_opposite(Vec& back, double success_length) const {
+    const double length = norm(back);
+    if (length == 0.0) return;
+    const double shrunk = params_.halve_opposite ? 0.5 * length
+                                                 : std::max(0.5 * length, 0.25 * success_length);
+    for (double& c : back) c *= shrunk / length;
+  }
+
   static void fail(State& s, const Proposal& p) {
     for (double& c : s.vectors[p.vector]) c *= 0.5;
   }
@@ -449,7 +473,7 @@ class Dhc final : public Optimizer {
     if (s.last_success == i) {
       for (double& c : s.vectors[i]) c *= 2.0;
     }
-    for (double& c : s.vectors[opposite(i, axis)]) c *= 0.5;  // don't walk straight back
+    shrink_opposite(s.vectors[opposite(i, axis)], norm(s.vectors[i]));  // don't walk straight back
     s.last_success = i;
     if (make_diagonal) {
       Vec negative = diagonal;

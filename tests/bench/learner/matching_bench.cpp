@@ -8,9 +8,16 @@
 // to 0.01% (science_test MatchingDiscrete). Also counted: the first evaluation whose value is
 // within 1% of the optimum's value (a much looser criterion: the peak is flat).
 //
+// A second table runs the paper's configuration 1 (deploy/experiments/config1-kp.json: the
+// three kp of the paper's arm, the paper's mean elastic energy) through the experiment's own
+// setup. Its optimum is the soft corner of the search box (the objective grows as every joint
+// gets softer, README "What this says"), so the reference is the value at that corner and the
+// count is evaluations to within 1% of it.
+//
 //   matching_bench [--seeds N] [--budget N] [--only NAME]
 #include "../../unit/science/matching_problem.hpp"
 
+#include "imp/learner/experiment.hpp"
 #include "imp/learner/optimizer.hpp"
 
 #include <algorithm>
@@ -49,7 +56,8 @@ struct Method {
 
 const Method kMethods[] = {
     {"DHC", "dhc", "{}"},
-    {"DHC 0.05 uniform", "dhc", R"({"initial_step": 0.05, "restart": "uniform"})"},
+    {"DHC step 0.05", "dhc", R"({"initial_step": 0.05})"},
+    {"DHC Yuret", "dhc", R"({"restart": "diverse", "min_step": 1e-7, "opposite": "halve"})"},
     {"BOBYQA (restarts)", "bobyqa", "{}"},
     {"Nelder-Mead (restarts)", "neldermead", "{}"},
     {"CRS2_LM", "crs2_lm", "{}"},
@@ -108,6 +116,44 @@ std::string cell(std::vector<std::size_t> v, std::size_t seeds) {
   return buf;
 }
 
+// Evaluations to the value within 1% of `reference` (0: not within the budget).
+std::size_t to_value(imp::learn::ExperimentSetup& setup, const Method& m, std::uint64_t seed,
+                     double reference) {
+  imp::learn::OptimizerSettings s = setup.optimizer_settings();
+  s.seed = seed;
+  s.target.reset();
+  s.parameters = nlohmann::json::parse(m.parameters);
+  auto opt = imp::learn::make_optimizer(m.algorithm, s);
+  std::size_t n = 0;
+  while (!opt->done()) {
+    const auto c = opt->ask();
+    if (!c) break;
+    const double v = setup.evaluate(c->x).value;
+    opt->tell(c->id, v);
+    ++n;
+    if (std::isfinite(v) && v >= 0.99 * reference) return n;
+  }
+  return 0;
+}
+
+void configuration1_table(std::size_t seeds) {
+  const auto spec = imp::learn::load_experiment(IMP_SOURCE_DIR "/deploy/experiments/config1-kp.json");
+  imp::learn::ExperimentSetup setup(spec);
+  const auto settings = setup.optimizer_settings();
+  // The soft corner: every weight at its lower bound maps every kp to (near) its lower bound.
+  const double reference = setup.evaluate(settings.lower).value;
+  std::printf("\nConfiguration 1 (config1-kp: kp of 3 joints, mean elastic energy, budget %zu): "
+              "evaluations to within 1%% of the soft corner's %.2f J, median / worst "
+              "(successes/seeds), seeds 1-%zu\n\n| method | config1-kp: value 1%% |\n|---|---|\n",
+              static_cast<std::size_t>(settings.budget), reference, seeds);
+  for (const Method& m : kMethods) {
+    std::vector<std::size_t> counts;
+    for (std::uint64_t seed = 1; seed <= seeds; ++seed) counts.push_back(to_value(setup, m, seed, reference));
+    std::printf("| %s | %s |\n", m.label, cell(counts, seeds).c_str());
+    std::fflush(stdout);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -118,7 +164,8 @@ int main(int argc, char** argv) {
     if (a == "--help" || a == "-h") {
       std::printf("usage: matching_bench [--seeds N] [--budget N] [--only SCENE]\n"
                   "Evaluations to both gains within 1%% of the impedance-matching optimum (and to\n"
-                  "the value within 1%%), per optimizer: median / worst over seeds 1..N.\n");
+                  "the value within 1%%), per optimizer: median / worst over seeds 1..N; then the\n"
+                  "paper's configuration 1 (--only config1-kp runs only that table).\n");
       return 0;
     }
     if ((a == "--seeds" || a == "--budget" || a == "--only") && i + 1 < argc) {
@@ -138,6 +185,10 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "matching_bench: unknown argument '%s' (see --help)\n", a.c_str());
     return 2;
+  }
+  if (only == "config1-kp") {
+    configuration1_table(seeds);
+    return 0;
   }
   std::printf("Evaluations to both gains within 1%% of the optimum | to the value within 1%%: "
               "median / worst (successes/seeds), seeds 1-%zu, budget %zu\n\n", seeds, budget);
@@ -174,5 +225,6 @@ int main(int argc, char** argv) {
     }
     std::printf("\n");
   }
+  if (only.empty()) configuration1_table(seeds);
   return 0;
 }

@@ -35,7 +35,7 @@ void usage(const char* argv0) {
       "usage: %s [--out DIR] [--seeds N] [--quick] [--only timing|network|dejong]\n"
       "  DHC (make_optimizer(\"dhc\")) vs NLopt Nelder-Mead, Subplex, BOBYQA, CRS2_LM, CMA-ES on\n"
       "  the paper's 1-5-1 function approximation (plus L-BFGS with exact gradients) and\n"
-      "  De Jong's F1-F5: evaluations to target, median over seeds, same start points.\n"
+      "  De Jong's F1-F5: evaluations to target, median and worst over seeds, same start points.\n"
       "  --out DIR   output folder for .md, .dat, .gp, .png (default runs/bench)\n"
       "  --seeds N   runs per method and problem (default 20)\n"
       "  --quick     5 seeds, budgets / 4 (a smoke run, ~20 s)\n"
@@ -86,7 +86,8 @@ Options parse(int argc, char** argv) {
 std::vector<bench::Method> methods() {
   return {
       {"DHC", "dhc", nlohmann::json::object()},
-      {"DHC uniform", "dhc", {{"restart", "uniform"}}},
+      // Yuret's literal rules, the defaults before 2026-12-23 (docs/optimizer-benchmarks.md).
+      {"DHC Yuret", "dhc", {{"restart", "diverse"}, {"min_step", 1e-7}, {"opposite", "halve"}}},
       // The bench restarts local methods itself (bench_runner.cpp), so make_optimizer's
       // restart wrapper is off here and the published tables stay reproducible.
       {"Nelder-Mead", "neldermead", {{"restart", false}}},
@@ -97,7 +98,8 @@ std::vector<bench::Method> methods() {
   };
 }
 
-/// "median (successes/N)" over the runs that reached the target.
+/// "median / worst (successes/N)" over the runs that reached the target; the worst is "-" when
+/// some run did not reach it.
 std::string cell(const std::vector<bench::RunResult>& runs, std::size_t target) {
   std::vector<std::size_t> ok;
   for (const auto& r : runs) {
@@ -111,7 +113,13 @@ std::string cell(const std::vector<bench::RunResult>& runs, std::size_t target) 
     const std::size_t m = ok.size();
     const double median = m % 2 ? static_cast<double>(ok[m / 2])
                                 : 0.5 * static_cast<double>(ok[m / 2 - 1] + ok[m / 2]);
-    s << median << " (" << m << "/" << runs.size() << ")";
+    s << median << " / ";
+    if (m == runs.size()) {
+      s << ok.back();
+    } else {
+      s << "-";
+    }
+    s << " (" << m << "/" << runs.size() << ")";
   }
   return s.str();
 }
@@ -202,8 +210,8 @@ std::string network_section(const Options& o, bench::Plotter& plot) {
   md << "### 1-5-1 network, f(x) = sin 2x + 2 exp(-16 x^2), 101 points\n\n"
      << "16 weights in [-10, 10], starts uniform in [-1, 1] (the same for every method), "
      << "budget " << budget << " evaluations per run, " << o.seeds << " seeds. "
-     << "Cells: median evaluations to the target over the runs that reached it "
-     << "(successes/runs). L-BFGS counts objective+gradient evaluations.\n\n"
+     << "Cells: median / worst evaluations to the target over the runs that reached it "
+     << "(successes/runs; worst \"-\" when some did not). L-BFGS counts objective+gradient evaluations.\n\n"
      << "| method | MSE < 1e-2 | MSE < 1e-3 | median best MSE | restarts (median) | "
      << "weights at a bound (median) | time (all runs) |\n"
      << "|---|---|---|---|---|---|---|\n";
@@ -263,8 +271,8 @@ std::string dejong_section(const Options& o, bench::Plotter& plot) {
   ms.insert(ms.begin() + 2, bench::Method{"DHC no diagonal", "dhc", {{"diagonal", false}}});
   std::ostringstream md;
   md << "### De Jong F1-F5: evaluations to target\n\n"
-     << "Median over the runs that reached the target (successes/" << o.seeds
-     << "), same start points (uniform in the box) for every method. Local NLopt methods are "
+     << "Median / worst over the runs that reached the target (successes/" << o.seeds
+     << "; worst \"-\" when some did not), same start points (uniform in the box) for every method. Local NLopt methods are "
      << "restarted at a uniform random point when they stop before the budget.\n\n"
      << "| problem | target | budget |";
   for (const auto& m : ms) md << " " << m.label << " |";
