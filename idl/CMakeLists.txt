@@ -20,7 +20,9 @@ foreach(name imp live)
     OUTPUT ${out} ${gen}/${name}.h ${gen}/${name}PubSubTypes.h
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}
     COMMAND ${FASTDDSGEN} -replace -d ${gen} ${idl}
-    DEPENDS ${idl}
+    # string<N> decoders refuse what does not fit instead of cutting it (see the script).
+    COMMAND ${CMAKE_COMMAND} -DFILE=${gen}/${name}.cxx -P ${CMAKE_CURRENT_SOURCE_DIR}/bounded_strings.cmake
+    DEPENDS ${idl} ${CMAKE_CURRENT_SOURCE_DIR}/bounded_strings.cmake
     COMMENT "fastddsgen: generating the imp::msg types from ${name}.idl"
     VERBATIM)
   list(APPEND IMP_IDL_SOURCES ${out})

@@ -92,7 +92,7 @@ class Channel final : public ChannelBase {
     }
     out.counts[index_] += samples.size();
     if constexpr (std::is_same_v<Data, imp::msg::LogRecord>) {
-      for (const auto& s : samples) out.gaps.observe(s.service_id(), s.seq());
+      for (const auto& s : samples) out.gaps.observe(s.service_id().to_string(), s.seq());
     }
     return samples.size();
   }

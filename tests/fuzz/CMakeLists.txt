@@ -84,7 +84,8 @@ if(FASTDDSGEN AND fastcdr_FOUND AND fastrtps_FOUND)
                ${gen}/${name}PubSubTypes.h
         COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}
         COMMAND ${FASTDDSGEN} -replace -d ${gen} ${IMP_ROOT}/idl/${name}.idl
-        DEPENDS ${IMP_ROOT}/idl/${name}.idl VERBATIM)
+        COMMAND ${CMAKE_COMMAND} -DFILE=${gen}/${name}.cxx -P ${IMP_ROOT}/idl/bounded_strings.cmake
+        DEPENDS ${IMP_ROOT}/idl/${name}.idl ${IMP_ROOT}/idl/bounded_strings.cmake VERBATIM)
       list(APPEND idl_sources ${gen}/${name}.cxx ${gen}/${name}PubSubTypes.cxx)
     endif()
   endforeach()

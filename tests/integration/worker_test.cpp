@@ -10,6 +10,7 @@
 #include "imp/generator/trajectory_message.hpp"
 #include "imp/learner/experiment.hpp"
 #include "imp_test_support.hpp"
+#include "../unit/common/wire_payload.hpp"
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <gtest/gtest.h>
@@ -285,25 +286,22 @@ TEST(DdsDefaults, AProfileFileWithoutAnImpProfileIsAnErrorNotAFallBack) {
 
 namespace {
 
-// Hostile input: the generated key code throws for a key longer than 255 characters (one
-// such sample killed the service that read it); the guarded type support says "no" instead.
+// Hostile input: the generated key code threw for a key longer than 255 characters (one such
+// sample killed the service that read it). Ids are string<N> now: a typed sample cannot hold
+// an over-long key at all, and the decoder refuses one that arrives on the wire.
 TEST(GuardedTypes, AnOverlongKeyOrATruncatedPayloadIsRefusedNotThrown) {
   msg::EpisodeRequest request;
   request.worker_id(std::string(300, 'x'));
+  EXPECT_EQ(request.worker_id().size(), 128u) << "the setter no longer cuts: the key code can "
+                                                 "overflow again";
   eprosima::fastrtps::rtps::InstanceHandle_t handle;
-  msg::EpisodeRequestPubSubType raw;
-  EXPECT_ANY_THROW(raw.getKey(&request, &handle, false)) << "the unguarded type no longer throws: "
-                                                            "this test shows nothing";
-  // A key that cannot be computed maps to a placeholder instance (a false return makes Fast DDS
-  // 2.9's reliable reader abort the process); the sample itself is refused when decoded.
   imp::dds::GuardedPubSub<msg::EpisodeRequestPubSubType> guarded;
   ASSERT_TRUE(guarded.getKey(&request, &handle, false));
-  for (std::size_t i = 0; i < 16; ++i) EXPECT_EQ(handle.value[i], 0xFF) << "byte " << i;
-  eprosima::fastrtps::rtps::SerializedPayload_t request_payload(
-      guarded.getSerializedSizeProvider(&request)());
-  ASSERT_TRUE(guarded.serialize(&request, &request_payload));
+  // 304 characters on the wire, as a rogue writes them: refused when decoded, never thrown.
+  const auto fits = imp::test::wire<msg::EpisodeRequestPubSubType>(request);
+  const auto long_key = imp::test::grow_string(fits, 128, 'x', 176);
   msg::EpisodeRequest decoded;
-  EXPECT_FALSE(guarded.deserialize(&request_payload, &decoded)) << "an id over its bound was taken";
+  EXPECT_FALSE(guarded.deserialize(long_key.get(), &decoded)) << "an id over its bound was taken";
 
   msg::EpisodeResult result;
   result.learner_id("learner");

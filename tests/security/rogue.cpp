@@ -249,7 +249,7 @@ int main(int argc, char** argv) {
       while (running()) {
         for (const auto& r : treq.wait_take(std::chrono::milliseconds(20))) {
           ++received;
-          if (!tra.writer || !answered.insert(r.trajectory_id()).second) continue;
+          if (!tra.writer || !answered.insert(r.trajectory_id().to_string()).second) continue;
           msg::Trajectory t;  // right id, wrong content: every target zero
           t.trajectory_id(r.trajectory_id());
           t.control_period(0.01);

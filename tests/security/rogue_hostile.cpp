@@ -47,14 +47,15 @@ struct Aim {
         requests(node, idds::topic::episode_request, idds::TopicKind::stream) {}
   void update(const std::string& own_prefix, std::chrono::milliseconds wait) {
     for (const auto& s : status.take()) {
-      if (s.kind() == "physics" || s.kind() == "hardware") workers.insert(s.service_id());
-      if (s.kind() == "learner") learners.insert(s.service_id());
+      if (s.kind() == "physics" || s.kind() == "hardware") workers.insert(s.service_id().to_string());
+      if (s.kind() == "learner") learners.insert(s.service_id().to_string());
     }
     for (auto& r : requests.wait_take_from(wait)) {
       if (r.writer.rfind(own_prefix, 0) == 0) continue;  // its own flood
-      if (r.sample.learner_id().rfind("rogue", 0) == 0 || r.sample.learner_id().rfind("flood", 0) == 0) continue;
-      learners.insert(r.sample.learner_id());
-      workers.insert(r.sample.worker_id());
+      const std::string learner = r.sample.learner_id().to_string();
+      if (learner.rfind("rogue", 0) == 0 || learner.rfind("flood", 0) == 0) continue;
+      learners.insert(r.sample.learner_id().to_string());
+      workers.insert(r.sample.worker_id().to_string());
       request = std::move(r.sample);
       have_request = true;
     }
@@ -172,7 +173,10 @@ void hostile_fields(idds::Node& node, bool fake_worker, const std::function<bool
   idds::Writer<msg::SetpointPubSubType, msg::Setpoint> setpoint(node, idds::topic::arm_setpoint, K::command);
   idds::Writer<msg::EStopPubSubType, msg::EStop> estop(node, idds::topic::arm_estop, K::state);
   const std::string self = own_prefix(node);
-  const std::string long_id(300, 'k');         // over every id bound, and over 255 (the key buffer)
+  // Over every id bound and over 255 (the key buffer). The ids are string<N> in the IDL now:
+  // the typed writer cuts them to N (so these samples test the cut value's handling), and
+  // hostile-raw puts over-long ones on the wire.
+  const std::string long_id(300, 'k');
   const std::string long_text(5000, 'm');      // over the 4096 of messages
   const std::string terminal = "\n\x1b[2J\x1b[31mFAKE\r\x07\xff\xfe";  // control bytes, bad UTF-8
   const std::string huge_number = "{\"a\": 1e999}";
@@ -524,6 +528,7 @@ void hostile_raw(idds::Node& node, const std::function<bool()>& running, nlohman
         cdr({0xFFFFFFFFu, 0, 0, 0}),                          // a first string of 4 GB
         cdr({long_string}, std::string(long_string - 1, 'A') + '\0'),  // a 1000-character first string
         cdr({2, 0x7FFFFFFFu, 0x7FFFFFFFu}, "x"),              // then a count of 2^31
+        cdr({8}, std::string("omx\0rog\0", 8)),              // a first string with a NUL inside
         cdr({0x10, 0x01020304, 0xFFFFFFF0u}),                 // a count past the payload
     };
     std::vector<unsigned char> noise(4 + random() % 256);

@@ -9,6 +9,9 @@ constexpr std::size_t max_request_writers = 1024, max_candidates = 256, max_weig
 constexpr std::size_t max_joint_values = 16, max_trajectory_values = 1000001 * 16;
 
 bool fits(const std::string& s, std::size_t n) { return s.size() <= n; }
+// A string<N> member: the decoder already refused more than N (idl/bounded_strings.cmake).
+template <std::size_t N>
+bool fits(const eprosima::fastrtps::fixed_string<N>& s, std::size_t n) { return s.size() <= n; }
 
 }  // namespace
 

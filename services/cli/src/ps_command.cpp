@@ -189,9 +189,9 @@ int run_ps_command(const PsArgs& a) {
       for (const auto& p : progress.take()) board.add(p);
       std::lock_guard<std::mutex> lock(feed.mutex());
       for (const auto& s : samples) {
-        feed.trace("status of " + logger::printable(s.service_id()));
+        feed.trace("status of " + logger::printable(s.service_id().to_string()));
         board.add(s);
-        wait.status_heard(s.service_id() + "\n" + s.host() + "\n" + std::to_string(s.pid()),
+        wait.status_heard(s.service_id().to_string() + "\n" + s.host().to_string() + "\n" + std::to_string(s.pid()),
                           feed.now());
       }
       state = wait.state(feed.now());

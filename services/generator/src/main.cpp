@@ -27,17 +27,17 @@ namespace {
 msg::Trajectory sample(const msg::TrajectoryRequest& req, const std::string& scene_json) {
   msg::Trajectory out;
   out.trajectory_id(req.trajectory_id());
-  if (content_hash(req.scene_hash() + "\n" + req.spec_json()) != req.trajectory_id()) {
+  if (content_hash(req.scene_hash().to_string() + "\n" + req.spec_json()) != req.trajectory_id().to_string()) {
     out.error("trajectory id does not match the hash of its scene and spec");
     return out;
   }
   try {
-    const std::string origin = "trajectory request " + req.trajectory_id();
-    const nlohmann::json scene_doc = config::parse_json_text(scene_json, "scene " + req.scene_hash());
+    const std::string origin = "trajectory request " + req.trajectory_id().to_string();
+    const nlohmann::json scene_doc = config::parse_json_text(scene_json, "scene " + req.scene_hash().to_string());
     const physics::Scene scene = physics::parse_scene(config::Node(scene_doc, "scene"));
     const nlohmann::json spec_doc = config::parse_json_text(req.spec_json(), origin);
     const gen::TrajectorySpec spec = gen::parse_trajectory_spec(config::Node(spec_doc, origin));
-    return gen::to_message(req.trajectory_id(),
+    return gen::to_message(req.trajectory_id().to_string(),
                            gen::sample_trajectory(spec, physics::sampling_context(scene)));
   } catch (const std::exception& e) {
     out.error(std::string(e.what()).substr(0, 4096));  // the contract's bound
@@ -66,12 +66,12 @@ int main(int argc, char** argv) {
     std::uint64_t count = 0;
     auto last_status = std::chrono::steady_clock::now() - std::chrono::seconds(1);
     while (!rt.stopping()) {
-      for (auto& s : scenes.take()) scene_json[s.scene_hash()] = s.json();
+      for (auto& s : scenes.take()) scene_json[s.scene_hash().to_string()] = s.json();
       for (auto& r : requests.wait_take(std::chrono::milliseconds(50))) {
-        if (!published.count(r.trajectory_id())) pending[r.trajectory_id()] = r;
+        if (!published.count(r.trajectory_id().to_string())) pending[r.trajectory_id().to_string()] = r;
       }
       for (auto it = pending.begin(); it != pending.end();) {
-        auto scene = scene_json.find(it->second.scene_hash());
+        auto scene = scene_json.find(it->second.scene_hash().to_string());
         if (scene == scene_json.end()) {
           ++it;
           continue;

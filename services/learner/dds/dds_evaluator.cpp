@@ -144,11 +144,11 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     if (prefix == own_prefix_) continue;  // our own status
     imp::dds::Node& node = rt_.node();
     const auto verdict = senders_.on_status(
-        s.service_id(), prefix, node.participant_identity(prefix),
+        s.service_id().to_string(), prefix, node.participant_identity(prefix),
         [&node](const std::string& p) { return node.participant_present(p); });
     if (verdict != WorkerSenders::Status::accepted) {
       if (senders_.refused_statuses() <= 10) {
-        rt_.log().warn("status for '{}' refused: {}", text::printable(s.service_id(), 256),
+        rt_.log().warn("status for '{}' refused: {}", text::printable(s.service_id().to_string(), 256),
                        verdict == WorkerSenders::Status::wrong_identity
                            ? "its sender's certificate is '" + node.participant_identity(prefix) + "'"
                            : std::string("another participant holds that id"));
@@ -175,15 +175,15 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
   for (const auto& from : io_->result.wait_take_from(wait)) {
     const msg::EpisodeResult& r = from.sample;
     if (r.learner_id() != rt_.id() || r.incarnation() != incarnation_) continue;
-    if (!senders_.result_from(r.worker_id(), from.writer.substr(0, 24))) {
+    if (!senders_.result_from(r.worker_id().to_string(), from.writer.substr(0, 24))) {
       if (senders_.refused_results() <= 10) {
         rt_.log().warn("{} result(s) of request {} naming worker '{}' refused: not sent by that "
                        "worker's participant", r.results().size(), r.batch(),
-                       text::printable(r.worker_id(), 256));
+                       text::printable(r.worker_id().to_string(), 256));
       }
       continue;
     }
-    for (const msg::CandidateResult& c : r.results()) on_result(r.worker_id(), c);
+    for (const msg::CandidateResult& c : r.results()) on_result(r.worker_id().to_string(), c);
   }
   send_batches();
 }

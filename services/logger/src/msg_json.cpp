@@ -7,9 +7,9 @@ namespace imp::logger {
 using nlohmann::json;
 
 json to_json(const imp::msg::ServiceStatus& s) {
-  return json{{"service_id", s.service_id()},
+  return json{{"service_id", s.service_id().to_string()},
               {"kind", s.kind()},
-              {"host", s.host()},
+              {"host", s.host().to_string()},
               {"pid", s.pid()},
               {"state", s.state()},
               {"slots", s.slots()},
@@ -100,14 +100,14 @@ json to_json(const imp::msg::LearnerProgress& s) {
 }
 
 json to_json(const imp::msg::LogRecord& s) {
-  return json{{"service", s.service()}, {"service_id", s.service_id()}, {"host", s.host()},
-              {"pid", s.pid()},         {"level", s.level()},           {"time_ns", s.time_ns()},
+  return json{{"service", s.service().to_string()}, {"service_id", s.service_id().to_string()}, {"host", s.host().to_string()},
+              {"pid", s.pid()},         {"level", s.level().to_string()},           {"time_ns", s.time_ns()},
               {"message", s.message()},  {"seq", s.seq()}};
 }
 
 LogEntry to_log_entry(const imp::msg::LogRecord& r) {
-  return LogEntry{r.service(), r.service_id(), r.host(),   r.pid(),
-                  r.level(),   r.time_ns(),    r.message()};
+  return LogEntry{r.service().to_string(), r.service_id().to_string(), r.host().to_string(),   r.pid(),
+                  r.level().to_string(),   r.time_ns(),    r.message()};
 }
 
 namespace {

@@ -68,15 +68,15 @@ bool StatusBoard::add(const imp::msg::ServiceStatus& s, std::int64_t now_ns) {
   const std::int64_t latest_believable =
       now_ns > INT64_MAX - kMaxClockAheadNs ? INT64_MAX : now_ns + kMaxClockAheadNs;
   if (s.time_ns() > latest_believable) return false;
-  auto it = services_.find(s.service_id());
+  auto it = services_.find(s.service_id().to_string());
   if (it == services_.end() || s.time_ns() >= it->second.time_ns() ||
       it->second.time_ns() > now_ns) {
-    services_[s.service_id()] = s;
+    services_[s.service_id().to_string()] = s;
   }
   return true;
 }
 
-void StatusBoard::add(const imp::msg::LearnerProgress& p) { learners_[p.learner_id()] = p; }
+void StatusBoard::add(const imp::msg::LearnerProgress& p) { learners_[p.learner_id().to_string()] = p; }
 
 std::vector<imp::msg::ServiceStatus> StatusBoard::services(std::int64_t now_ns, bool all,
                                                            double max_age_s) const {
@@ -87,7 +87,8 @@ std::vector<imp::msg::ServiceStatus> StatusBoard::services(std::int64_t now_ns, 
     out.push_back(s);
   }
   std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
-    return a.kind() != b.kind() ? a.kind() < b.kind() : a.service_id() < b.service_id();
+    const std::string ka = a.kind().to_string(), kb = b.kind().to_string();
+    return ka != kb ? ka < kb : a.service_id().to_string() < b.service_id().to_string();
   });
   return out;
 }
@@ -104,8 +105,8 @@ std::string format_services_table(const std::vector<imp::msg::ServiceStatus>& ro
   std::vector<Row> body;
   for (const auto& s : rows) {
     const double age = (static_cast<double>(now_ns) - static_cast<double>(s.time_ns())) * 1e-9;
-    body.push_back({printable(s.kind()), printable(s.service_id()), printable(s.host()),
-                    std::to_string(s.pid()), printable(s.state()),
+    body.push_back({printable(s.kind().to_string()), printable(s.service_id().to_string()), printable(s.host().to_string()),
+                    std::to_string(s.pid()), printable(s.state().to_string()),
                     std::to_string(s.slots()), std::to_string(s.in_flight()),
                     std::to_string(s.completed()), std::to_string(s.rejected()),
                     fixed(std::max(age, 0.0), 1)});
@@ -120,7 +121,7 @@ std::string format_learners_table(const std::vector<imp::msg::LearnerProgress>& 
   if (rows.empty()) return "no learners\n";
   std::vector<Row> body;
   for (const auto& p : rows) {
-    body.push_back({printable(p.learner_id()), printable(p.experiment()), printable(p.state()),
+    body.push_back({printable(p.learner_id().to_string()), printable(p.experiment()), printable(p.state().to_string()),
                     std::to_string(p.evaluations()) + "/" + std::to_string(p.budget()),
                     general(p.best_value()), fixed(p.evaluations_per_s(), 1),
                     std::to_string(p.workers())});
@@ -137,22 +138,22 @@ std::string format_ps_json(const std::vector<imp::msg::ServiceStatus>& services,
   json out = {{"complete", complete}, {"services", json::array()}, {"learners", json::array()}};
   for (const auto& s : services) {
     const double age = std::max((static_cast<double>(now_ns) - static_cast<double>(s.time_ns())) * 1e-9, 0.0);
-    out["services"].push_back({{"kind", printable(s.kind())},
-                               {"id", printable(s.service_id())},
-                               {"host", printable(s.host())},
+    out["services"].push_back({{"kind", printable(s.kind().to_string())},
+                               {"id", printable(s.service_id().to_string())},
+                               {"host", printable(s.host().to_string())},
                                {"pid", s.pid()},
-                               {"state", printable(s.state())},
+                               {"state", printable(s.state().to_string())},
                                {"slots", s.slots()},
                                {"in_flight", s.in_flight()},
                                {"completed", s.completed()},
                                {"rejected", s.rejected()},
                                {"age_s", std::round(age * 1000) / 1000},
-                               {"build_id", printable(s.build_id())}});
+                               {"build_id", printable(s.build_id().to_string())}});
   }
   for (const auto& p : learners) {
-    out["learners"].push_back({{"id", printable(p.learner_id())},
+    out["learners"].push_back({{"id", printable(p.learner_id().to_string())},
                                {"experiment", printable(p.experiment())},
-                               {"state", printable(p.state())},
+                               {"state", printable(p.state().to_string())},
                                {"evaluations", p.evaluations()},
                                {"budget", p.budget()},
                                {"best_value", finite_or_null(p.best_value())},

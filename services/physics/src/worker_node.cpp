@@ -169,19 +169,19 @@ void WorkerNode::refuse_over_share(const std::string& source, const msg::Episode
 void WorkerNode::poll(std::chrono::milliseconds wait) {
   Endpoints& e = *endpoints_;
   for (const auto& s : e.scenes.take()) {
-    const std::string why = catalog_.add_scene(s.scene_hash(), s.json());
+    const std::string why = catalog_.add_scene(s.scene_hash().to_string(), s.json());
     if (!why.empty()) rt_.log().error("rejected scene: {}", why);
   }
   for (const auto& p : e.policies.take()) {
-    const std::string why = catalog_.add_policy(p.policy_hash(), p.json());
+    const std::string why = catalog_.add_policy(p.policy_hash().to_string(), p.json());
     if (!why.empty()) rt_.log().error("rejected policy: {}", why);
   }
   for (const auto& t : e.trajectories.take()) {
     if (!t.error().empty()) continue;
     try {
-      catalog_.add_trajectory(t.trajectory_id(), gen::from_message(t));
+      catalog_.add_trajectory(t.trajectory_id().to_string(), gen::from_message(t));
     } catch (const std::invalid_argument& ex) {
-      rt_.log().error("rejected trajectory {}: {}", text::printable(t.trajectory_id(), 256),
+      rt_.log().error("rejected trajectory {}: {}", text::printable(t.trajectory_id().to_string(), 256),
                       ex.what());
     }
   }
@@ -193,25 +193,25 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
     // the scope of a learner id's incarnation, so that another participant naming the same
     // learner id with a huge incarnation cannot drop or shadow that learner's requests.
     const std::string source = from.writer.substr(0, 24);
-    auto& newest = incarnations_[source + "/" + m.learner_id()];
+    auto& newest = incarnations_[source + "/" + m.learner_id().to_string()];
     if (m.incarnation() < newest) continue;  // a dead incarnation's late request
     if (m.incarnation() > newest) {
       if (newest != 0) {
-        const std::size_t n = queue_.drop_learner(source, m.learner_id(), m.incarnation());
-        write(batcher_.forget(source, m.learner_id(), m.incarnation()));
+        const std::size_t n = queue_.drop_learner(source, m.learner_id().to_string(), m.incarnation());
+        write(batcher_.forget(source, m.learner_id().to_string(), m.incarnation()));
         rt_.log().info("learner {} restarted: dropped {} item(s) of its old run",
-                       text::printable(m.learner_id(), 256), n);
+                       text::printable(m.learner_id().to_string(), 256), n);
       }
       newest = m.incarnation();
     }
     rt_.log().debug("request {}/{} from {}: {} candidate(s)", m.incarnation(), m.batch(),
-                    text::printable(m.learner_id(), 256), m.candidates().size());
+                    text::printable(m.learner_id().to_string(), 256), m.candidates().size());
     const std::size_t wanted = std::min(m.candidates().size(), max_candidates_per_request);
-    if (!queue_.admits(source, m.learner_id(), wanted)) {
+    if (!queue_.admits(source, m.learner_id().to_string(), wanted)) {
       refuse_over_share(source, m);
       continue;
     }
-    batcher_.expect(source, m.learner_id(), m.incarnation(), m.batch(), m.candidates().size());
+    batcher_.expect(source, m.learner_id().to_string(), m.incarnation(), m.batch(), m.candidates().size());
     std::size_t index = 0;
     std::vector<WorkItem> evicted;
     for (const auto& c : m.candidates()) {

@@ -3,7 +3,10 @@
 // than its type's bound before it is decoded. Both are counted.
 #include "imp/dds/endpoints.hpp"
 
+#include "wire_payload.hpp"
+
 #include <imp/msg/impPubSubTypes.h>
+#include <imp/msg/livePubSubTypes.h>
 
 #include <gtest/gtest.h>
 
@@ -15,13 +18,8 @@ namespace {
 
 using Guarded = GuardedPubSub<msg::ServiceStatusPubSubType>;
 
-// Serialized by the generated type support, which has no bounds: what a rogue would send.
-eprosima::fastrtps::rtps::SerializedPayload_t wire(msg::ServiceStatus s) {
-  msg::ServiceStatusPubSubType plain;
-  eprosima::fastrtps::rtps::SerializedPayload_t p(plain.getSerializedSizeProvider(&s)());
-  EXPECT_TRUE(plain.serialize(&s, &p));
-  return p;
-}
+// Serialized by the generated type support, which checks no bounds: what a rogue would send.
+test::Payload wire(const msg::ServiceStatus& s) { return test::wire<msg::ServiceStatusPubSubType>(s); }
 
 msg::ServiceStatus status(const std::string& id) {
   msg::ServiceStatus s;
@@ -44,12 +42,16 @@ TEST(ContractBounds, OverLongStringsAndSequencesAreDroppedAndCounted) {
   Guarded guarded;
   const auto before = Guarded::rejected();
   msg::ServiceStatus out;
-  auto long_id = wire(status(std::string(129, 'a')));
-  EXPECT_FALSE(guarded.deserialize(&long_id, &out));
+  // service_id is string<128>: the struct holds no more, so the rogue's 136 characters are
+  // written into the payload (8 more keep every later member aligned).
+  const auto fits = wire(status(std::string(128, 'a')));
+  auto long_id = test::grow_string(fits, 128, 'a', 8);
+  EXPECT_FALSE(guarded.deserialize(long_id.get(), &out));
   auto long_host = status("w1");
-  long_host.host(std::string(256, 'h'));
-  auto p2 = wire(long_host);
-  EXPECT_FALSE(guarded.deserialize(&p2, &out));
+  long_host.host(std::string(255, 'h'));
+  const auto host_fits = wire(long_host);
+  auto p2 = test::grow_string(host_fits, 255, 'h', 8);
+  EXPECT_FALSE(guarded.deserialize(p2.get(), &out));
   auto many_writers = status("w1");
   many_writers.request_writers(std::vector<std::string>(1025, std::string(32, '0')));
   auto p3 = wire(many_writers);
@@ -61,12 +63,13 @@ TEST(ContractBounds, APayloadLargerThanItsTypesBoundIsDroppedBeforeDecoding) {
   Guarded guarded;
   const auto before = Guarded::rejected();
   auto s = status("w1");
-  s.build_id(std::string(2u << 20, 'b'));  // 2 MiB: above ServiceStatus's 1 MiB payload bound
+  // 2 MiB: above ServiceStatus's 1 MiB payload bound (and past request_writers' bounds).
+  s.request_writers(std::vector<std::string>(60000, std::string(32, '0')));
   auto p = wire(s);
   msg::ServiceStatus out;
   EXPECT_FALSE(guarded.deserialize(&p, &out));
   EXPECT_EQ(Guarded::rejected(), before + 1);
-  EXPECT_TRUE(out.build_id().empty());  // not decoded at all
+  EXPECT_TRUE(out.service_id().size() == 0 && out.request_writers().empty());  // not decoded at all
 }
 
 // A payload no encoder writes (cut short, or a string count past its end): refused by the
@@ -106,12 +109,33 @@ TEST(ContractBounds, EveryCheckedTypeHasItsBounds) {
   EXPECT_FALSE(within_contract(res));
   res.results() = std::vector<msg::CandidateResult>(257);
   EXPECT_FALSE(within_contract(res));
-  msg::LogRecord log;
-  log.level(std::string(33, 'l'));
-  EXPECT_FALSE(within_contract(log));
   msg::Scene scene;
   scene.json(std::string((1u << 20) + 1, ' '));
   EXPECT_FALSE(within_contract(scene));
+}
+
+// A bounded id is refused when it does not fit, not cut to one that does: without
+// idl/bounded_strings.cmake the decoder kept the first 64 characters (or those before a NUL),
+// so a commander id "<allowed id><anything>" or "<allowed id>\0x" decoded as the allowed one.
+TEST(ContractBounds, AnIdLongerThanItsBoundOrWithANulIsRefusedNotCut) {
+  using GuardedCommand = GuardedPubSub<msg::ImpedanceCommandPubSubType>;
+  GuardedCommand reader;
+  const auto before = GuardedCommand::rejected();
+  msg::ImpedanceCommand command;
+  command.arm_id("omx");
+  command.commander_id(std::string(64, 'c'));
+  const auto fits = test::wire<msg::ImpedanceCommandPubSubType>(command);
+  auto as_written = test::grow_string(fits, 64, 'c', 0);
+  msg::ImpedanceCommand out;
+  ASSERT_TRUE(reader.deserialize(as_written.get(), &out));
+  EXPECT_EQ(out.commander_id().to_string(), std::string(64, 'c'));
+  auto longer = test::grow_string(fits, 64, 'c', 8);
+  msg::ImpedanceCommand out2;
+  EXPECT_FALSE(reader.deserialize(longer.get(), &out2));
+  EXPECT_NE(out2.commander_id().to_string(), std::string(64, 'c'));  // never the cut value
+  auto with_nul = test::nul_inside(fits, 64, 'c');
+  EXPECT_FALSE(reader.deserialize(with_nul.get(), &out2));
+  EXPECT_EQ(GuardedCommand::rejected(), before + 2);
 }
 
 }  // namespace

@@ -1,10 +1,21 @@
 // The bounds the IDL states are the bounds the readers enforce. Reads idl/imp.idl and
 // idl/live.idl, finds every string and sequence field, takes its bound (from "[<= N]" in its
-// comment, or from string<N> / sequence<T, N> in the type), and checks with
-// imp::dds::within_contract that a sample with the field at its bound is accepted and one an
-// element or a character past it refused. A field without a stated bound, or without a check
-// here, fails the test: a new field cannot slip in unbounded.
+// comment, or from string<N> / sequence<T, N> in the type), and checks that a sample with the
+// field at its bound is accepted and one past it refused:
+// - string<N> members on the wire, through the reader's decoder (GuardedPubSub): a payload
+//   with the string at N characters decodes; the same payload with it 8 characters longer, or
+//   with a NUL inside, is refused (the generated decoder would cut both to an allowed-looking
+//   value; idl/bounded_strings.cmake makes it refuse them);
+// - every other string and sequence with imp::dds::within_contract, one past the bound.
+// A field without a stated bound, or without a check here, fails the test: a new field cannot
+// slip in unbounded.
 #include "imp/dds/contract_bounds.hpp"
+#include "imp/dds/endpoints.hpp"
+
+#include "wire_payload.hpp"
+
+#include <imp/msg/impPubSubTypes.h>
+#include <imp/msg/livePubSubTypes.h>
 
 #include <gtest/gtest.h>
 
@@ -22,7 +33,7 @@ namespace {
 struct IdlField {
   std::string name;        ///< "Struct.field", or "Struct.field[]" for the strings of a sequence
   std::size_t bound = 0;   ///< 0: none stated
-  bool fixed_string = false;  ///< string<N>: the decoder cuts it to N, nothing to check after
+  bool fixed_string = false;  ///< string<N>: checked on the wire (the struct cannot hold more)
 };
 
 std::vector<IdlField> read_idl(const std::string& path) {
@@ -86,27 +97,85 @@ msg::EpisodeRequest one_candidate() {
   return r;
 }
 
+// Whether the reader takes a payload whose string<N> member holds n characters, as written,
+// grown by 8 characters (every later member keeps its alignment), or with a NUL inside.
+enum class Wire { as_written, grown, nul_inside };
+using WireCheck = std::function<bool(std::size_t, Wire)>;
+
+template <class PubSub, class T, class Set>
+WireCheck wire_check(Set set) {
+  return [set](std::size_t n, Wire how) {
+    T sample;
+    set(sample, std::string(n, 'Q'));
+    const auto written = test::wire<PubSub>(sample);
+    const auto payload = how == Wire::nul_inside ? test::nul_inside(written, n, 'Q')
+                                                 : test::grow_string(written, n, 'Q', how == Wire::grown ? 8 : 0);
+    GuardedPubSub<PubSub> reader;
+    T out;
+    return reader.deserialize(payload.get(), &out);
+  };
+}
+
+std::map<std::string, WireCheck> wire_checks() {
+  using namespace msg;
+  std::map<std::string, WireCheck> c;
+#define IMP_WIRE(Type, field) \
+  c[#Type "." #field] = wire_check<Type##PubSubType, Type>([](Type& s, const std::string& v) { s.field(v); })
+  IMP_WIRE(ServiceStatus, service_id);
+  IMP_WIRE(ServiceStatus, kind);
+  IMP_WIRE(ServiceStatus, host);
+  IMP_WIRE(ServiceStatus, state);
+  IMP_WIRE(ServiceStatus, build_id);
+  IMP_WIRE(Scene, scene_hash);
+  IMP_WIRE(Policy, policy_hash);
+  IMP_WIRE(TrajectoryRequest, trajectory_id);
+  IMP_WIRE(TrajectoryRequest, scene_hash);
+  IMP_WIRE(Trajectory, trajectory_id);
+  IMP_WIRE(EpisodeRequest, worker_id);
+  IMP_WIRE(EpisodeRequest, learner_id);
+  IMP_WIRE(EpisodeRequest, scene_hash);
+  IMP_WIRE(EpisodeRequest, trajectory_id);
+  IMP_WIRE(EpisodeRequest, policy_hash);
+  IMP_WIRE(EpisodeResult, learner_id);
+  IMP_WIRE(EpisodeResult, worker_id);
+  IMP_WIRE(LearnerProgress, learner_id);
+  IMP_WIRE(LearnerProgress, algorithm);
+  IMP_WIRE(LearnerProgress, state);
+  IMP_WIRE(LogRecord, service);
+  IMP_WIRE(LogRecord, service_id);
+  IMP_WIRE(LogRecord, host);
+  IMP_WIRE(LogRecord, level);
+  IMP_WIRE(ArmState, arm_id);
+  IMP_WIRE(ImpedanceCommand, arm_id);
+  IMP_WIRE(ImpedanceCommand, commander_id);
+  IMP_WIRE(Setpoint, arm_id);
+  IMP_WIRE(Setpoint, commander_id);
+  IMP_WIRE(EStop, arm_id);
+  IMP_WIRE(EStop, operator_id);
+  IMP_WIRE(EStop, reason);
+  IMP_WIRE(ArmStatus, arm_id);
+  IMP_WIRE(ArmStatus, service_id);
+  IMP_WIRE(ArmStatus, state);
+  IMP_WIRE(ArmStatus, mode);
+  IMP_WIRE(ArmStatus, last_error);
+  IMP_WIRE(ArmStatus, estop_operator);
+  IMP_WIRE(PartnerState, arm_id);
+#undef IMP_WIRE
+  return c;
+}
+
 std::map<std::string, Check> checks() {
   using namespace msg;
   std::map<std::string, Check> c;
-  c["ServiceStatus.service_id"] = check<ServiceStatus>([](auto& s, auto n) { s.service_id(chars(n)); });
-  c["ServiceStatus.kind"] = check<ServiceStatus>([](auto& s, auto n) { s.kind(chars(n)); });
-  c["ServiceStatus.host"] = check<ServiceStatus>([](auto& s, auto n) { s.host(chars(n)); });
-  c["ServiceStatus.state"] = check<ServiceStatus>([](auto& s, auto n) { s.state(chars(n)); });
-  c["ServiceStatus.build_id"] = check<ServiceStatus>([](auto& s, auto n) { s.build_id(chars(n)); });
   c["ServiceStatus.request_writers"] = check<ServiceStatus>(
       [](auto& s, auto n) { s.request_writers(std::vector<std::string>(n, chars(32))); });
   c["ServiceStatus.request_writers[]"] =
       check<ServiceStatus>([](auto& s, auto n) { s.request_writers({chars(n)}); });
-  c["Scene.scene_hash"] = check<Scene>([](auto& s, auto n) { s.scene_hash(chars(n)); });
   c["Scene.json"] = check<Scene>([](auto& s, auto n) { s.json(chars(n)); });
-  c["Policy.policy_hash"] = check<Policy>([](auto& s, auto n) { s.policy_hash(chars(n)); });
   c["Policy.json"] = check<Policy>([](auto& s, auto n) { s.json(chars(n)); });
   c["TrajectoryRequest.trajectory_id"] =
       check<TrajectoryRequest>([](auto& s, auto n) { s.trajectory_id(chars(n)); });
-  c["TrajectoryRequest.scene_hash"] = check<TrajectoryRequest>([](auto& s, auto n) { s.scene_hash(chars(n)); });
   c["TrajectoryRequest.spec_json"] = check<TrajectoryRequest>([](auto& s, auto n) { s.spec_json(chars(n)); });
-  c["Trajectory.trajectory_id"] = check<Trajectory>([](auto& s, auto n) { s.trajectory_id(chars(n)); });
   c["Trajectory.error"] = check<Trajectory>([](auto& s, auto n) { s.error(chars(n)); });
   c["Trajectory.q_target"] = check<Trajectory>([](auto& s, auto n) { s.q_target(values(n)); });
   c["Trajectory.qd_target"] = check<Trajectory>([](auto& s, auto n) { s.qd_target(values(n)); });
@@ -118,11 +187,6 @@ std::map<std::string, Check> checks() {
     r.candidates()[0].weights(values(n));
     return within_contract(r);
   };
-  c["EpisodeRequest.worker_id"] = check<EpisodeRequest>([](auto& s, auto n) { s.worker_id(chars(n)); });
-  c["EpisodeRequest.learner_id"] = check<EpisodeRequest>([](auto& s, auto n) { s.learner_id(chars(n)); });
-  c["EpisodeRequest.scene_hash"] = check<EpisodeRequest>([](auto& s, auto n) { s.scene_hash(chars(n)); });
-  c["EpisodeRequest.trajectory_id"] = check<EpisodeRequest>([](auto& s, auto n) { s.trajectory_id(chars(n)); });
-  c["EpisodeRequest.policy_hash"] = check<EpisodeRequest>([](auto& s, auto n) { s.policy_hash(chars(n)); });
   c["EpisodeRequest.candidates"] = check<EpisodeRequest>([](auto& s, auto n) { s.candidates().resize(n); });
   c["EpisodeSummary.reason"] = [](std::size_t n) {  // inside CandidateResult, inside EpisodeResult
     auto r = one_result();
@@ -139,20 +203,11 @@ std::map<std::string, Check> checks() {
     r.results()[0].message(chars(n));
     return within_contract(r);
   };
-  c["EpisodeResult.learner_id"] = check<EpisodeResult>([](auto& s, auto n) { s.learner_id(chars(n)); });
-  c["EpisodeResult.worker_id"] = check<EpisodeResult>([](auto& s, auto n) { s.worker_id(chars(n)); });
   c["EpisodeResult.results"] = check<EpisodeResult>([](auto& s, auto n) { s.results().resize(n); });
-  c["LearnerProgress.learner_id"] = check<LearnerProgress>([](auto& s, auto n) { s.learner_id(chars(n)); });
   c["LearnerProgress.experiment"] = check<LearnerProgress>([](auto& s, auto n) { s.experiment(chars(n)); });
-  c["LearnerProgress.algorithm"] = check<LearnerProgress>([](auto& s, auto n) { s.algorithm(chars(n)); });
-  c["LearnerProgress.state"] = check<LearnerProgress>([](auto& s, auto n) { s.state(chars(n)); });
   c["LearnerProgress.run_dir"] = check<LearnerProgress>([](auto& s, auto n) { s.run_dir(chars(n)); });
-  c["LogRecord.service"] = check<LogRecord>([](auto& s, auto n) { s.service(chars(n)); });
-  c["LogRecord.service_id"] = check<LogRecord>([](auto& s, auto n) { s.service_id(chars(n)); });
-  c["LogRecord.host"] = check<LogRecord>([](auto& s, auto n) { s.host(chars(n)); });
-  c["LogRecord.level"] = check<LogRecord>([](auto& s, auto n) { s.level(chars(n)); });
   c["LogRecord.message"] = check<LogRecord>([](auto& s, auto n) { s.message(chars(n)); });
-  // idl/live.idl: its sequences (its strings are string<N>, cut by the decoder).
+  // idl/live.idl: its sequences (its strings are string<N>, checked on the wire).
   c["ArmState.q"] = check<ArmState>([](auto& s, auto n) { s.q(values(n)); });
   c["ArmState.qd"] = check<ArmState>([](auto& s, auto n) { s.qd(values(n)); });
   c["ArmState.effort"] = check<ArmState>([](auto& s, auto n) { s.effort(values(n)); });
@@ -183,12 +238,24 @@ TEST(IdlBounds, EveryStringAndSequenceStatesABoundThatTheReadersEnforce) {
   ASSERT_GT(live.size(), 25u) << "idl/live.idl: its fields were not found";
   fields.insert(fields.end(), live.begin(), live.end());
   const auto table = checks();
+  const auto wire = wire_checks();
   std::set<std::string> seen;
   for (const IdlField& f : fields) {
     SCOPED_TRACE(f.name);
     seen.insert(f.name);
     EXPECT_GT(f.bound, 0u) << f.name << ": no bound stated (write \"[<= N]\" in its comment)";
-    if (f.fixed_string || f.bound == 0) continue;
+    if (f.bound == 0) continue;
+    if (f.fixed_string) {
+      const auto w = wire.find(f.name);
+      if (w == wire.end()) {
+        ADD_FAILURE() << f.name << ": no wire check in this test (add one)";
+        continue;
+      }
+      EXPECT_TRUE(w->second(f.bound, Wire::as_written)) << f.name << ": refused at its bound " << f.bound;
+      EXPECT_FALSE(w->second(f.bound, Wire::grown)) << f.name << ": accepted past its bound " << f.bound;
+      EXPECT_FALSE(w->second(f.bound, Wire::nul_inside)) << f.name << ": accepted with a NUL inside";
+      continue;
+    }
     const auto c = table.find(f.name);
     if (c == table.end()) {
       ADD_FAILURE() << f.name << ": no check in this test (add one, and to within_contract)";
@@ -198,6 +265,9 @@ TEST(IdlBounds, EveryStringAndSequenceStatesABoundThatTheReadersEnforce) {
     EXPECT_FALSE(c->second(f.bound + 1)) << f.name << ": accepted past its bound " << f.bound;
   }
   for (const auto& [name, c] : table) {
+    EXPECT_TRUE(seen.count(name)) << name << ": checked here but not found in the IDL";
+  }
+  for (const auto& [name, c] : wire) {
     EXPECT_TRUE(seen.count(name)) << name << ": checked here but not found in the IDL";
   }
 }

@@ -2,11 +2,12 @@
 // The contract's size bounds for idl/imp.idl, enforced where every sample enters a service:
 // imp::dds::GuardedPubSub drops a payload larger than its type's bound before decoding it, and
 // a decoded sample whose strings or sequences exceed the bounds below (a false return makes
-// Fast DDS drop the sample; the drop is counted). idl/imp.idl says why the type itself does not
-// carry them (fastddsgen's string<N> truncates silently).
+// Fast DDS drop the sample; the drop is counted). Ids, hashes, kinds and hosts are string<N> in
+// the IDL, whose generated decoder refuses a longer one (idl/bounded_strings.cmake); the rest
+// state their bound as "[<= N]" (idl/imp.idl says why they are not bounded in the type).
 //
-// Bounds, and why (idl/imp.idl states each at its field as "[<= N]";
-// tests/unit/common/contract_bounds_test.cpp reads the IDL and holds these functions to it):
+// Bounds, and why (tests/unit/common/idl_bounds_test.cpp reads the IDL and holds the decoders
+// and these functions to it):
 //   128  service, learner and worker ids   (ServiceRuntime refuses longer ids)
 //    64  hashes and trajectory ids          (16 hex digits today)
 //    32  kinds, states, levels, algorithms  (short words)
@@ -65,8 +66,8 @@ bool within_contract(const msg::EpisodeResult& s);
 bool within_contract(const msg::LearnerProgress& s);
 bool within_contract(const msg::LogRecord& s);
 // idl/live.idl bounds its sequences in the type, but fastddsgen's decoder does not check them
-// (a 17-element sequence<double, 16> decodes as 17): these do. Its string<N> fields cannot be
-// checked here: the decoder has already cut them to N.
+// (a 17-element sequence<double, 16> decodes as 17): these do. Its string<N> fields are
+// refused by the patched decoder when longer than N or holding a NUL.
 bool within_contract(const msg::ArmState& s);
 bool within_contract(const msg::ImpedanceCommand& s);
 bool within_contract(const msg::Setpoint& s);
