@@ -123,6 +123,12 @@ if(IMP_FUZZ_TESTS)
     ENVIRONMENT "IMP_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz;IMP_FUZZ_TARGETS=fuzz_idl_readers fuzz_dynamixel_parser")
 endif()
 
+# README.md's result tables against the runs that produce them (tools/readme_results.py: seven
+# embedded imp learn runs, about 45 s): a README number that the code no longer gives fails.
+add_test(NAME docs.readme_results
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/readme_results.py --imp $<TARGET_FILE:imp>)
+set_tests_properties(docs.readme_results PROPERTIES TIMEOUT 600 LABELS docs)
+
 # Suites owned by their own folders (each has a CMakeLists.txt of its own).
 foreach(suite unit/arm_bridge/dynamixel unit/arm_bridge/bridge unit/science security)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
