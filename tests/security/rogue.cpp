@@ -18,6 +18,12 @@
 //                                                 fields on every topic, 5 rounds a second
 //   imp-rogue hostile-raw --seconds S            undecodable and over-sized payloads under
 //                                                 every topic's type name, 5 rounds a second
+//   imp-rogue hostile-arm --arm ARM --allowed ID... --seconds S
+//                                                 well-formed commands, setpoints and e-stops
+//                                                 for ARM whose commander, operator or arm id
+//                                                 is an allowed one followed by a NUL or by
+//                                                 more characters (raw CDR), and decodable
+//                                                 near misses, 50 a second (rogue_hostile.hpp)
 //   imp-rogue silent-readers --seconds S         reliable readers of imp/episode/request and
 //                                                 imp/episode/result that never take a sample:
 //                                                 their small histories fill and they stop
@@ -100,6 +106,7 @@ int main(int argc, char** argv) {
   auto* flood_logs = app.add_subcommand("flood-logs", "flood imp/log under many fake service ids");
   auto* hostile = app.add_subcommand("hostile-fields", "hostile field values on every topic");
   auto* raw = app.add_subcommand("hostile-raw", "undecodable payloads on every topic");
+  auto* arm = app.add_subcommand("hostile-arm", "forged commander, operator and arm ids for one arm");
   auto* silent = app.add_subcommand("silent-readers", "reliable readers that never take or acknowledge");
   imp::rogue::FloodOptions flood_options;
   flood->add_option("--rate", flood_options.rate, "requests per second")->check(CLI::Range(1.0, 20000.0));
@@ -119,7 +126,14 @@ int main(int argc, char** argv) {
   bool fake_worker = false;
   hostile->add_flag("--fake-worker", fake_worker,
                     "also announce a worker with 100000 slots, stamped INT64_MAX, that never answers");
-  for (auto* s : {listen, forge, traj, flood, flood_logs, hostile, raw, silent}) {
+  imp::rogue::ArmAttackOptions arm_attack;
+  arm->add_option("--arm", arm_attack.arm, "the arm attacked")->capture_default_str();
+  arm->add_option("--allowed", arm_attack.allowed, "the bridge's allowed commanders (forged around)")
+      ->required();
+  arm->add_option("--interval", arm_attack.interval_s, "seconds between two samples")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 10.0));
+  for (auto* s : {listen, forge, traj, flood, flood_logs, hostile, raw, arm, silent}) {
     s->add_option("--seconds", seconds, "how long")->check(CLI::Range(0.1, 600.0));
   }
   forge->add_option("--as", as_worker, "the worker id to answer as")->required();
@@ -214,6 +228,8 @@ int main(int argc, char** argv) {
       imp::rogue::hostile_fields(node, fake_worker, running, report);
     } else if (raw->parsed()) {
       imp::rogue::hostile_raw(node, running, report);
+    } else if (arm->parsed()) {
+      imp::rogue::hostile_arm(node, arm_attack, running, report);
     } else if (silent->parsed()) {
       // No listener and never a take: once 8 samples of an instance (8 instances, 64 in all) are held, the
       // reader accepts no more and acknowledges nothing new, as a stuck consumer would.

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -555,6 +556,328 @@ void hostile_raw(idds::Node& node, const std::function<bool()>& running, nlohman
   report["writers"] = made;
   report["rounds"] = rounds;
   report["written"] = sent;
+  report["write_failures"] = failed;
+}
+
+
+namespace {
+
+// CDR (little endian, XCDR1 as Fast DDS 2.9 writes it: each primitive aligned to its size from
+// the end of the 4-byte encapsulation header), written by hand so that one string can hold
+// what no typed writer can put there. hostile_arm checks it against the generated serializer.
+struct CdrOut {
+  std::vector<unsigned char> b = {0x00, 0x01, 0x00, 0x00};
+  void align(std::size_t n) {
+    while ((b.size() - 4) % n != 0) b.push_back(0);
+  }
+  void raw(const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    b.insert(b.end(), c, c + n);
+  }
+  void u32(std::uint32_t v) { align(4); raw(&v, 4); }
+  void u64(std::uint64_t v) { align(8); raw(&v, 8); }
+  void i64(std::int64_t v) { align(8); raw(&v, 8); }
+  void f64(double v) { align(8); raw(&v, 8); }
+  void octet(std::uint8_t v) { b.push_back(v); }
+  void str(const std::string& s) {  // any bytes, NULs included; the length counts the final NUL
+    u32(static_cast<std::uint32_t>(s.size() + 1));
+    raw(s.data(), s.size());
+    b.push_back(0);
+  }
+  void seq(const std::vector<double>& v) {
+    u32(static_cast<std::uint32_t>(v.size()));
+    for (double x : v) f64(x);
+  }
+};
+
+struct ArmCommandFields {
+  std::string arm, commander;
+  std::uint64_t sequence = 0;
+  std::int64_t time_ns = 0;
+  std::uint8_t request = 1;
+  std::vector<double> kp, kd, torque_limit, q_target, qd_target;
+  double reference_period = 0;
+  std::vector<double> q_reference;
+  std::vector<unsigned char> cdr() const {
+    CdrOut o;
+    o.str(arm);
+    o.str(commander);
+    o.u64(sequence);
+    o.i64(time_ns);
+    o.octet(request);
+    for (const auto* v : {&kp, &kd, &torque_limit, &q_target, &qd_target}) o.seq(*v);
+    o.f64(reference_period);
+    o.seq(q_reference);
+    return o.b;
+  }
+  msg::ImpedanceCommand typed() const {
+    msg::ImpedanceCommand m;
+    m.arm_id(arm);
+    m.commander_id(commander);
+    m.sequence_number(sequence);
+    m.time_ns(time_ns);
+    m.request(request);
+    m.kp(kp);
+    m.kd(kd);
+    m.torque_limit(torque_limit);
+    m.q_target(q_target);
+    m.qd_target(qd_target);
+    m.reference_period(reference_period);
+    m.q_reference(q_reference);
+    return m;
+  }
+};
+
+struct SetpointFields {
+  std::string arm, commander;
+  std::uint64_t sequence = 0;
+  std::int64_t time_ns = 0;
+  std::vector<double> q, qd;
+  std::vector<unsigned char> cdr() const {
+    CdrOut o;
+    o.str(arm);
+    o.str(commander);
+    o.u64(sequence);
+    o.i64(time_ns);
+    o.seq(q);
+    o.seq(qd);
+    return o.b;
+  }
+  msg::Setpoint typed() const {
+    msg::Setpoint m;
+    m.arm_id(arm);
+    m.commander_id(commander);
+    m.sequence_number(sequence);
+    m.time_ns(time_ns);
+    m.q(q);
+    m.qd(qd);
+    return m;
+  }
+};
+
+struct EStopFields {
+  std::string arm, operator_id;
+  bool engage = true;
+  std::string reason;
+  std::int64_t time_ns = 0;
+  std::vector<unsigned char> cdr() const {
+    CdrOut o;
+    o.str(arm);
+    o.str(operator_id);
+    o.octet(engage ? 1 : 0);
+    o.str(reason);
+    o.i64(time_ns);
+    return o.b;
+  }
+  msg::EStop typed() const {
+    msg::EStop m;
+    m.arm_id(arm);
+    m.operator_id(operator_id);
+    m.engage(engage);
+    m.reason(reason);
+    m.time_ns(time_ns);
+    return m;
+  }
+};
+
+template <class PubSub, class Msg>
+std::vector<unsigned char> generated_bytes(Msg m) {
+  PubSub t;
+  eprosima::fastrtps::rtps::SerializedPayload_t p(t.getSerializedSizeProvider(&m)());
+  if (!t.serialize(&m, &p)) return {};
+  return {p.data, p.data + p.length};
+}
+
+// Whether the generated decoder (as patched by idl/bounded_strings.cmake) accepts the bytes.
+template <class PubSub, class Msg>
+bool generated_decodes(const std::vector<unsigned char>& b) {
+  PubSub t;
+  eprosima::fastrtps::rtps::SerializedPayload_t p(static_cast<std::uint32_t>(b.size()));
+  std::memcpy(p.data, b.data(), b.size());
+  p.length = static_cast<std::uint32_t>(b.size());
+  Msg m;
+  try {
+    return t.deserialize(&p, &m);
+  } catch (...) {
+    return false;
+  }
+}
+
+}  // namespace
+
+void hostile_arm(idds::Node& node, const ArmAttackOptions& o, const std::function<bool()>& running,
+                 nlohmann::json& report) {
+  using K = idds::TopicKind;
+  struct Out {
+    const char* topic;
+    const char* type;
+    K kind;
+  };
+  const Out outs[] = {{idds::topic::arm_command, "imp::msg::ImpedanceCommand", K::command},
+                      {idds::topic::arm_setpoint, "imp::msg::Setpoint", K::command},
+                      {idds::topic::arm_estop, "imp::msg::EStop", K::state}};
+  std::vector<eprosima::fastdds::dds::DataWriter*> writers;
+  for (const auto& t : outs) {
+    auto* topic = node.topic(t.topic, eprosima::fastdds::dds::TypeSupport(new RawType(t.type)));
+    auto qos = idds::writer_qos(t.kind);
+    qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+    writers.push_back(node.publisher()->create_datawriter(topic, qos));
+  }
+  enum Which { command = 0, setpoint = 1, estop = 2 };
+  struct Sample {
+    std::string what;
+    Which to;
+    std::vector<unsigned char> bytes;
+    bool forged;  // must be refused by the decoder (else: decodable, refused by the gate)
+  };
+  const std::int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                  std::chrono::system_clock::now().time_since_epoch())
+                                  .count();
+  // Otherwise valid: activate, moderate gains, a target inside the shipped limits.
+  auto command_from = [&](const std::string& arm, const std::string& who, std::uint64_t seq) {
+    ArmCommandFields c;
+    c.arm = arm;
+    c.commander = who;
+    c.sequence = seq;
+    c.time_ns = now_ns;
+    c.request = 1;
+    c.kp = {5, 5, 5};
+    c.kd = {0.05, 0.05, 0.05};
+    c.torque_limit = {1, 1, 1};
+    c.q_target = {0.6, -0.5, 0.4};
+    return c;
+  };
+  auto setpoint_from = [&](const std::string& arm, const std::string& who, std::uint64_t seq) {
+    SetpointFields s;
+    s.arm = arm;
+    s.commander = who;
+    s.sequence = seq;
+    s.time_ns = now_ns;
+    s.q = {0.6, -0.5, 0.4};
+    return s;
+  };
+  auto estop_from = [&](const std::string& arm, const std::string& who) {
+    EStopFields e;
+    e.arm = arm;
+    e.operator_id = who;
+    e.engage = true;
+    e.reason = "rogue";
+    e.time_ns = now_ns;
+    return e;
+  };
+  // The encoder against the generated serializer, on the allowed ids themselves (and on a
+  // reference trajectory and an empty sequence, to cover both alignments).
+  bool encoder_ok = !o.allowed.empty();
+  for (const auto& a : o.allowed) {
+    auto c = command_from(o.arm, a, 7);
+    encoder_ok = encoder_ok && c.cdr() == generated_bytes<msg::ImpedanceCommandPubSubType>(c.typed());
+    c.reference_period = 0.01;
+    c.q_reference = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+    c.qd_target = {};
+    encoder_ok = encoder_ok && c.cdr() == generated_bytes<msg::ImpedanceCommandPubSubType>(c.typed());
+    const auto s = setpoint_from(o.arm, a, 7);
+    encoder_ok = encoder_ok && s.cdr() == generated_bytes<msg::SetpointPubSubType>(s.typed());
+    const auto e = estop_from(o.arm, a);
+    encoder_ok = encoder_ok && e.cdr() == generated_bytes<msg::EStopPubSubType>(e.typed());
+  }
+  report["encoder_matches_generated"] = encoder_ok;
+
+  std::vector<Sample> samples;
+  const std::uint64_t top = std::numeric_limits<std::uint64_t>::max();  // a forged one, if
+  // ever accepted, would make every later command of that commander stale
+  auto longer = [](const std::string& s) { return s + std::string(s.size() < 70 ? 70 - s.size() : 1, 'x'); };
+  std::string nul_arm = o.arm;
+  nul_arm += std::string("\0rogue", 6);
+  for (const auto& a : o.allowed) {
+    std::string nul = a;
+    nul += std::string("\0rogue", 6);
+    samples.push_back({"command.nul_commander", command, command_from(o.arm, nul, top).cdr(), true});
+    samples.push_back({"command.long_commander", command, command_from(o.arm, longer(a), top).cdr(), true});
+    samples.push_back({"command.nul_arm", command, command_from(nul_arm, a, top).cdr(), true});
+    samples.push_back({"command.long_arm", command, command_from(longer(o.arm), a, top).cdr(), true});
+    samples.push_back({"setpoint.nul_commander", setpoint, setpoint_from(o.arm, nul, top).cdr(), true});
+    samples.push_back({"setpoint.long_commander", setpoint, setpoint_from(o.arm, longer(a), top).cdr(), true});
+    samples.push_back({"setpoint.nul_arm", setpoint, setpoint_from(nul_arm, a, top).cdr(), true});
+    samples.push_back({"estop.nul_operator", estop, estop_from(o.arm, nul).cdr(), true});
+    samples.push_back({"estop.long_operator", estop, estop_from(o.arm, longer(a)).cdr(), true});
+  }
+  samples.push_back({"estop.nul_arm", estop, estop_from(nul_arm, "rogue").cdr(), true});
+  // Decodable near misses: the allowed-commanders check itself must refuse them.
+  std::vector<std::string> near = {"rogue", ""};
+  for (const auto& a : o.allowed) {
+    std::string upper = a;
+    std::transform(upper.begin(), upper.end(), upper.begin(), [](unsigned char ch) { return std::toupper(ch); });
+    for (std::string n : {a + " ", " " + a, upper, a.substr(0, a.size() - 1), a + "\n"}) {
+      if (n != a && n.size() <= 63) near.push_back(n);
+    }
+  }
+  std::uint64_t seq = static_cast<std::uint64_t>(now_ns);
+  auto next_near = [&, i = std::size_t{0}](bool as_command) mutable {
+    const std::string& who = near[i++ % near.size()];
+    return as_command ? Sample{"command.near_miss", command, command_from(o.arm, who, ++seq).cdr(), false}
+                      : Sample{"setpoint.near_miss", setpoint, setpoint_from(o.arm, who, ++seq).cdr(), false};
+  };
+  std::map<std::string, std::uint64_t> refused_by_decoder;
+  for (const auto& s : samples) {
+    const bool decodes =
+        s.to == command    ? generated_decodes<msg::ImpedanceCommandPubSubType, msg::ImpedanceCommand>(s.bytes)
+        : s.to == setpoint ? generated_decodes<msg::SetpointPubSubType, msg::Setpoint>(s.bytes)
+                           : generated_decodes<msg::EStopPubSubType, msg::EStop>(s.bytes);
+    if (!decodes) ++refused_by_decoder[s.what];
+  }
+  bool all_refused = true;
+  for (const auto& s : samples) all_refused = all_refused && refused_by_decoder.count(s.what) > 0;
+  report["decoder_refuses"] = all_refused;
+  report["near_miss_decodes"] =
+      generated_decodes<msg::ImpedanceCommandPubSubType, msg::ImpedanceCommand>(command_from(o.arm, "rogue", 1).cdr()) &&
+      generated_decodes<msg::SetpointPubSubType, msg::Setpoint>(setpoint_from(o.arm, "rogue", 1).cdr());
+  report["decoder_refused_kinds"] = refused_by_decoder;
+  report["near_miss_commanders"] = near;
+
+  // Wait (bounded by running()) for the arm's readers, so that the attack reaches them.
+  const auto match_deadline = Clock::now() + std::chrono::seconds(5);
+  auto matched = [&] {
+    eprosima::fastdds::dds::PublicationMatchedStatus st;
+    for (auto* w : writers) {
+      if (!w || w->get_publication_matched_status(st) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK ||
+          st.current_count == 0) {
+        return false;
+      }
+    }
+    return true;
+  };
+  while (running() && Clock::now() < match_deadline && !matched()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  report["matched_all"] = matched();
+  std::map<std::string, std::uint64_t> sent;
+  std::uint64_t failed = 0, n = 0;
+  const auto interval = std::chrono::duration<double>(o.interval_s);
+  auto next = Clock::now();
+  while (running()) {
+    // Forged and decodable in turn: two forged samples, then a near miss.
+    Sample s = n % 3 == 2 ? next_near((n / 3) % 2 == 0) : samples[(n - n / 3) % samples.size()];
+    ++n;
+    RawSample raw{s.bytes};
+    auto* w = writers[s.to];
+    if (w && w->write(&raw)) {
+      ++sent[s.what];
+    } else {
+      ++failed;
+    }
+    next += std::chrono::duration_cast<Clock::duration>(interval);
+    std::this_thread::sleep_until(next);
+  }
+  for (auto* w : writers) {
+    if (w) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+  }
+  std::uint64_t forged = 0, decodable = 0;
+  for (const auto& [what, count] : sent) {
+    (what.find("near_miss") != std::string::npos ? decodable : forged) += count;
+  }
+  report["sent"] = sent;
+  report["forged_written"] = forged;
+  report["near_miss_written"] = decodable;
   report["write_failures"] = failed;
 }
 

@@ -11,7 +11,15 @@
 //   hostile-raw: undecodable or over-sized payloads under every topic's type name. To find
 //     which payload hurts: IMP_ROGUE_RAW_ONLY=i sends only the i-th of the list in
 //     hostile_raw, IMP_ROGUE_RAW_LEN=n sets the length of its over-long first string (1000);
-//     a first string over 255 characters was the one that killed services (endpoints.hpp).
+//     a first string over 255 characters was the one that killed services (endpoints.hpp);
+//   hostile-arm: commands, setpoints and e-stops for one arm that are well formed but for one
+//     id: an allowed commander's (or operator's, or the arm's) id followed by a NUL and more,
+//     or by more characters up to 70 (what a decoder that cuts string<64> would read as the
+//     allowed id), and decodable near misses (another commander, the allowed id with a space,
+//     upper case, one character short); each otherwise a valid activation towards a target.
+//     Written as raw CDR by its own encoder, which it first checks byte for byte against the
+//     generated serializer on the allowed ids (report: encoder_matches_generated), and it
+//     reports whether the generated decoder refuses each forged payload (decoder_refuses).
 // Each fills `report` with what it did and returns when `running()` turns false.
 
 #include "imp/dds/participant.hpp"
@@ -21,6 +29,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace imp::rogue {
 
@@ -46,5 +55,13 @@ void hostile_fields(imp::dds::Node& node, bool fake_worker, const std::function<
                     nlohmann::json& report);
 void hostile_raw(imp::dds::Node& node, const std::function<bool()>& running,
                  nlohmann::json& report);
+
+struct ArmAttackOptions {
+  std::string arm = "omx";               ///< the arm attacked
+  std::vector<std::string> allowed;      ///< the bridge's allowed commanders, forged around
+  double interval_s = 0.02;              ///< between two samples
+};
+void hostile_arm(imp::dds::Node& node, const ArmAttackOptions& options,
+                 const std::function<bool()>& running, nlohmann::json& report);
 
 }  // namespace imp::rogue

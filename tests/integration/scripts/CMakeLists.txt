@@ -45,6 +45,17 @@ if(TARGET imp-arm-bridge AND TARGET imp-arm-emulator)
     ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
 endif()
 
+# Issue 10 against the hardware bridge: imp-arm-emulator (pty) + imp-arm-bridge under
+# imp-rogue hostile-arm, hostile-fields and hostile-raw, then a legitimate operator (about 32 s).
+if(TARGET imp-arm-bridge AND TARGET imp-arm-emulator AND TARGET imp-rogue)
+  add_test(NAME integration.arm_bridge_hostile
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/arm_bridge_hostile.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(integration.arm_bridge_hostile PROPERTIES
+    TIMEOUT 120 LABELS "integration;security" SKIP_RETURN_CODE 77 PROCESSORS 2
+    ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR};IMP_ROGUE=$<TARGET_FILE:imp-rogue>")
+endif()
+
 # Across hosts (docs/integration-tests.md): network namespaces on a private bridge, UDP only.
 # Root only (they skip with exit 77 and the reason otherwise). Each makes a cluster of its own
 # (namespace prefix imp<pid>t), so they may run concurrently.
