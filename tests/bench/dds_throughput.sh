@@ -8,6 +8,10 @@
 # committed episode, stub >= 20k episodes/s. By default it runs twice: configuration 1 with DHC
 # (a sequential method: its speculative asks are partly discarded) and with CMA-ES (a
 # population: every evaluation is committed, and a population leaves in one request).
+# Each services row also shows the rate and CPU from the learner's first request on (its
+# summary's *_after_first_request): the start-up before it (participant, discovery and its
+# 0.5 s settling wait, the trajectory) is a fixed cost that a short run spreads over its
+# episodes; the targets are judged on the whole-run figures.
 #   tests/bench/dds_throughput.sh [--budget N] [--experiment FILE] [--bin BUILD_DIR] [--domain D]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -37,7 +41,7 @@ mkdir -p "$out"
 "$bin/services/cli/imp" learn "$experiment" --budget "$budget" --out "$out/embedded" --quiet > "$out/embedded.json" 2>/dev/null
 embedded=$(field evaluations_per_s_last_process "$out/embedded.json")
 
-run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET]] -> prints "rate cpu_us resent rows"
+run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET]] -> "rate cpu_us resent rows rate_after cpu_after start_s"
   local n=$1 worker=${2:-$bin/services/physics/imp-physics} b=${3:-$budget}
   local d=$((domain + n + ${#worker} % 7))
   local tag=dist$n-$(basename "$worker")
@@ -53,20 +57,22 @@ run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET]] -> prints "rate cpu_
   wait 2>/dev/null || true
   local rows
   rows=$(($(wc -l < "$(ls -d "$out/$tag"/*/ | head -1)evaluations.csv") - 1))
-  echo "$(field evaluations_per_s_last_process "$out/$tag.json") $(field learner_cpu_us_per_evaluation "$out/$tag.json") $(field sent_again "$out/$tag.json") $rows"
+  local j="$out/$tag.json"
+  echo "$(field evaluations_per_s_last_process "$j") $(field learner_cpu_us_per_evaluation "$j") $(field sent_again "$j") $rows" \
+       "$(field evaluations_per_s_after_first_request "$j") $(field learner_cpu_us_per_evaluation_after_first_request "$j") $(field start_up_s "$j")"
 }
-read -r one cpu1 resent1 rows1 <<<"$(run_stack 1)"
-read -r two cpu2 resent2 rows2 <<<"$(run_stack 2)"
+read -r one cpu1 resent1 rows1 one_a cpu1_a start1 <<<"$(run_stack 1)"
+read -r two cpu2 resent2 rows2 two_a cpu2_a start2 <<<"$(run_stack 2)"
 stub_budget=$((budget * 10))
-read -r stub cpus resents rowss <<<"$(run_stack 1 "$bin/tests/bench/stub_worker" "$stub_budget")"
+read -r stub cpus resents rowss stub_a cpus_a starts <<<"$(run_stack 1 "$bin/tests/bench/stub_worker" "$stub_budget")"
 
 episode_us=$(awk -v r="$embedded" 'BEGIN { printf "%.0f", 1e6 / r }')
 printf '%s, budget %s, %s\n\n' "$(basename "$experiment")" "$budget" "$(nproc) cores"
-printf '| run | committed episodes/s | ratio to embedded | learner CPU per committed episode (us) | episodes run / committed |\n|---|---|---|---|---|\n'
-printf '| embedded (imp learn) | %.1f | 1.00 | - | 1.00 |\n' "$embedded"
-awk -v e="$embedded" -v r="$one" -v c="$cpu1" -v n="$rows1" -v b="$budget" 'BEGIN { printf "| services, 1 worker (target >= 0.95) | %.1f | %.2f | %.0f | %.2f |\n", r, r / e, c, n / b }'
-awk -v e="$embedded" -v r="$two" -v c="$cpu2" -v n="$rows2" -v b="$budget" 'BEGIN { printf "| services, 2 workers (target >= 1.7) | %.1f | %.2f | %.0f | %.2f |\n", r, r / e, c, n / b }'
-awk -v r="$stub" -v c="$cpus" -v n="$rowss" -v b="$stub_budget" 'BEGIN { printf "| learner + stub worker, budget %d (target >= 20000/s) | %.1f | - | %.0f | %.2f |\n", b, r, c, n / b }'
+printf '| run | committed episodes/s | ratio to embedded | learner CPU per committed episode (us) | episodes run / committed | after the first request: episodes/s, ratio, CPU (us) | start-up (s) |\n|---|---|---|---|---|---|---|\n'
+printf '| embedded (imp learn) | %.1f | 1.00 | - | 1.00 | - | - |\n' "$embedded"
+awk -v e="$embedded" -v r="$one" -v c="$cpu1" -v n="$rows1" -v b="$budget" -v ra="$one_a" -v ca="$cpu1_a" -v s="$start1" 'BEGIN { printf "| services, 1 worker (target >= 0.95) | %.1f | %.2f | %.0f | %.2f | %.1f, %.2f, %.0f | %.2f |\n", r, r / e, c, n / b, ra, ra / e, ca, s }'
+awk -v e="$embedded" -v r="$two" -v c="$cpu2" -v n="$rows2" -v b="$budget" -v ra="$two_a" -v ca="$cpu2_a" -v s="$start2" 'BEGIN { printf "| services, 2 workers (target >= 1.7) | %.1f | %.2f | %.0f | %.2f | %.1f, %.2f, %.0f | %.2f |\n", r, r / e, c, n / b, ra, ra / e, ca, s }'
+awk -v r="$stub" -v c="$cpus" -v n="$rowss" -v b="$stub_budget" -v ra="$stub_a" -v ca="$cpus_a" -v s="$starts" 'BEGIN { printf "| learner + stub worker, budget %d (target >= 20000/s) | %.1f | - | %.0f | %.2f | %.1f, -, %.0f | %.2f |\n", b, r, c, n / b, ra, ca, s }'
 awk -v ep="$episode_us" -v c="$cpu2" 'BEGIN { printf "\nan episode takes about %d us here; one learner could keep about %.0f workers busy (episode time / learner CPU per episode)\n", ep, ep / c }'
 echo "requests sent again: $resent1 (1 worker), $resent2 (2 workers)"
 }

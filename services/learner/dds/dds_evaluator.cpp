@@ -8,6 +8,8 @@
 #include "imp/generator/trajectory_message.hpp"
 #include "imp/physics/summary_message.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -107,8 +109,16 @@ void DdsEvaluator::submit(std::uint64_t id, const std::vector<double>& weights) 
   dispatcher_.submit(id, weights);
 }
 
+double process_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
 void DdsEvaluator::send_batches() {
   for (const Batch& b : dispatcher_.dispatch(Clock::now())) {
+    if (!first_request_.sent) first_request_ = {true, Clock::now(), process_cpu_seconds()};
     msg::EpisodeRequest m;
     m.worker_id(b.worker);
     m.learner_id(rt_.id());

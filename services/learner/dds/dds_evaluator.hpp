@@ -29,8 +29,19 @@ struct DdsEvaluatorOptions {
   bool verify_best = true;
 };
 
+/// CPU time (user + system) this process has used so far, in seconds.
+double process_cpu_seconds();
+
 class DdsEvaluator final : public Evaluator {
  public:
+  /// When the first request left, and the process's CPU time then: what the run cost before
+  /// it (participant, discovery, the start-up wait, the trajectory) is fixed, not per episode.
+  struct FirstRequest {
+    bool sent = false;
+    std::chrono::steady_clock::time_point at{};
+    double cpu_s = 0.0;
+  };
+
   DdsEvaluator(dds::ServiceRuntime& runtime, const ExperimentSetup& setup,
                DdsEvaluatorOptions options = {});
   ~DdsEvaluator() override;
@@ -49,6 +60,7 @@ class DdsEvaluator final : public Evaluator {
   const VerifierCounters& verification() const { return verifier_.counters(); }
   /// Statuses and results refused because their sender is not the worker they name.
   const WorkerSenders& senders() const { return senders_; }
+  const FirstRequest& first_request() const { return first_request_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -72,6 +84,7 @@ class DdsEvaluator final : public Evaluator {
   BestVerifier verifier_;
   WorkerSenders senders_;
   std::deque<EvaluationResult> ready_;
+  FirstRequest first_request_;
 };
 
 }  // namespace imp::learn

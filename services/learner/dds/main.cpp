@@ -11,8 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <imp/msg/impPubSubTypes.h>
 
-#include <sys/resource.h>
-
+#include <chrono>
 #include <fstream>
 #include <iostream>
 
@@ -135,15 +134,24 @@ int main(int argc, char** argv) {
                   c.dropped_duplicate, c.dropped_unknown, c.dropped_unaddressed, run_dir);
     // The learner's own CPU time per evaluation: its dispatch cost, i.e. how many workers one
     // learner could keep busy (episode time / this).
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    const double cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-                         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+    const double cpu_s = learn::process_cpu_seconds();
+    const auto ended = std::chrono::steady_clock::now();
     std::ifstream in(run_dir + "/summary.json");
     nlohmann::json summary = nlohmann::json::parse(in);
     summary["learner_cpu_s"] = cpu_s;
     summary["learner_cpu_us_per_evaluation"] =
         result.evaluations ? 1e6 * cpu_s / static_cast<double>(result.evaluations) : 0.0;
+    // The same from the first request on: without the fixed start-up (participant, discovery
+    // and its settling wait, the trajectory), which a short run would otherwise spread over
+    // its episodes. Both are reported; the whole-run figures stay the ones compared.
+    if (const auto& first = evaluator.first_request(); first.sent) {
+      const double committed = result.evaluations_per_s * result.elapsed_s;  // this process's
+      const double after_s = std::chrono::duration<double>(ended - first.at).count();
+      summary["start_up_s"] = std::max(result.elapsed_s - after_s, 0.0);
+      summary["evaluations_per_s_after_first_request"] = after_s > 0 ? committed / after_s : 0.0;
+      summary["learner_cpu_us_per_evaluation_after_first_request"] =
+          committed > 0 ? 1e6 * (cpu_s - first.cpu_s) / committed : 0.0;
+    }
     summary["sent_again"] = c.resent_lost + c.resent_deadline;
     summary["handed_over"] = c.handed_over;
     summary["results_dropped"] = {{"duplicate", c.dropped_duplicate},
