@@ -112,7 +112,7 @@ void WorkQueue::enqueue(WorkItem item) {
   Source& src = sources_[item.source];
   src.queues[item.learner_id].push_back(std::move(item));
   ++queued_;
-  cv_.notify_one();
+  cv_.notify_all();  // a slot may be waiting for a light source's item (pop)
 }
 
 void WorkQueue::release(const std::string& source, const std::string& learner, std::size_t n) {
@@ -147,18 +147,76 @@ std::vector<WorkItem> WorkQueue::recheck(const std::function<bool(const WorkItem
   return expired;
 }
 
+namespace {
+
+std::size_t queued_items(const std::map<std::string, std::deque<WorkItem>>& queues) {
+  std::size_t n = 0;
+  for (const auto& [learner, items] : queues) n += items.size();
+  return n;
+}
+
+}  // namespace
+
+std::map<std::string, WorkQueue::Source>::iterator WorkQueue::pick(bool backlog_turn) {
+  // Round-robin turns start after the source the last round-robin turn served (a cursor of
+  // their own: sharing one with the fewest-first turns let two sources that alternate take
+  // every round-robin turn); fewest-first turns break ties in round-robin order after the
+  // source served last. A source may hold parked items only; queued_ > 0 guarantees one with
+  // a queued item.
+  auto best = sources_.end();
+  std::size_t fewest = 0;
+  auto c = sources_.upper_bound(backlog_turn ? last_source_ : round_robin_source_);
+  for (std::size_t looked = 0; looked < sources_.size(); ++looked, ++c) {
+    if (c == sources_.end()) c = sources_.begin();
+    if (c->second.queues.empty()) continue;
+    const std::size_t queued = queued_items(c->second.queues);
+    if (best == sources_.end() || queued < fewest) {
+      best = c;
+      fewest = queued;
+    }
+    if (!backlog_turn) break;
+  }
+  return best;
+}
+
+bool WorkQueue::light_source_awaited(Clock::time_point now) {
+  bool awaited = false;
+  for (auto l = light_served_.begin(); l != light_served_.end();) {
+    if (now - l->second > limits_.light_window) {
+      l = light_served_.erase(l);  // gone quiet (or left): no longer waited for
+      continue;
+    }
+    const auto s = sources_.find(l->first);
+    if (s == sources_.end() || s->second.queues.empty()) awaited = true;
+    ++l;
+  }
+  return awaited;
+}
+
+bool WorkQueue::light_source_back() const {
+  for (const auto& [source, when] : light_served_) {
+    const auto s = sources_.find(source);
+    if (s != sources_.end() && !s->second.queues.empty()) return true;
+  }
+  return false;
+}
+
 bool WorkQueue::pop(WorkItem& out, std::chrono::milliseconds wait) {
   std::unique_lock<std::mutex> lock(mutex_);
   if (!cv_.wait_for(lock, wait, [&] { return queued_ > 0; })) return false;
-  // The next source after the one served last that has a queued item (a source may hold
-  // parked items only). queued_ > 0 guarantees one exists.
-  auto s = sources_.upper_bound(last_source_);
-  for (std::size_t looked = 0; looked <= sources_.size(); ++looked) {
-    if (s == sources_.end()) s = sources_.begin();
-    if (!s->second.queues.empty()) break;
-    ++s;
+  const bool backlog_turn = ++turns_ % kRoundRobinEvery != 0;
+  auto s = pick(backlog_turn);
+  if (backlog_turn && limits_.light_hold.count() > 0 &&
+      queued_items(s->second.queues) >= limits_.heavy_backlog &&
+      light_source_awaited(Clock::now())) {
+    // At most once per pop, and only in front of a backlog: a light source's next item is
+    // probably a round trip away.
+    cv_.wait_for(lock, limits_.light_hold, [&] { return light_source_back(); });
+    if (queued_ == 0) return false;  // another slot took what there was meanwhile
+    s = pick(true);  // the light source's item if it came; `s` may have been freed meanwhile
   }
   Source& src = s->second;
+  const bool light = queued_items(src.queues) < limits_.heavy_backlog;
   auto q = src.queues.upper_bound(src.last);
   if (q == src.queues.end()) q = src.queues.begin();
   out = std::move(q->second.front());
@@ -166,6 +224,12 @@ bool WorkQueue::pop(WorkItem& out, std::chrono::milliseconds wait) {
   --queued_;
   src.last = q->first;
   last_source_ = s->first;
+  if (!backlog_turn) round_robin_source_ = s->first;
+  if (light && (light_served_.count(s->first) || light_served_.size() < kMaxLight)) {
+    light_served_[s->first] = Clock::now();
+  } else if (!light) {
+    light_served_.erase(s->first);
+  }
   if (q->second.empty()) src.queues.erase(q);  // a learner's queue is freed when it empties
   release(out.source, out.learner_id);
   return true;

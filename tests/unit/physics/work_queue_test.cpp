@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <thread>
 
 namespace imp::physics {
 namespace {
@@ -107,7 +108,7 @@ TEST(WorkQueue, AFloodingSourceWithFiftyLearnerIdsGetsOneSourcesShare) {
   EXPECT_EQ(q.learners(), 50u);
 }
 
-TEST(WorkQueue, SourcesTakeTurnsAndEachServesItsLearnersRoundRobin) {
+TEST(WorkQueue, TheSourceWithTheFewestQueuedGoesFirstAndEachServesItsLearnersRoundRobin) {
   WorkQueue q;
   ASSERT_TRUE(q.push(item("a", 1, 1, "s1"), true));
   ASSERT_TRUE(q.push(item("a", 2, 1, "s1"), true));
@@ -116,8 +117,92 @@ TEST(WorkQueue, SourcesTakeTurnsAndEachServesItsLearnersRoundRobin) {
   WorkItem out;
   std::vector<std::uint64_t> order;
   while (q.pop(out, milliseconds(0))) order.push_back(out.candidate);
-  EXPECT_EQ(order, (std::vector<std::uint64_t>{1, 4, 3, 2}));
+  // s2 holds one item, s1 three: s2 first; then s1's learners a, b, a in turn.
+  EXPECT_EQ(order, (std::vector<std::uint64_t>{4, 1, 3, 2}));
   EXPECT_EQ(q.sources(), 0u);  // emptied sources are freed
+}
+
+// A learner keeps a request at the worker; a flood keeps thousands. The learner's next item is
+// taken as soon as it is there, except on every fourth pop, a round-robin turn, which the two
+// sources share: the flood gets an eighth of the worker instead of the half that plain
+// round-robin gave it.
+TEST(WorkQueue, ALearnerWaitingWithOneItemGoesBeforeAFloodsBacklogButTheFloodKeepsAnEighth) {
+  WorkQueue q;
+  for (std::uint64_t c = 0; c < 1000; ++c) ASSERT_TRUE(q.push(item("spoof", c, 1, "flooder"), true));
+  ASSERT_TRUE(q.push(item("real", 0, 1, "learner"), true));
+  WorkItem out;
+  std::size_t flood = 0;
+  for (std::uint64_t n = 1; n <= 100; ++n) {
+    ASSERT_TRUE(q.pop(out, milliseconds(0)));
+    if (out.source == "learner") {
+      ASSERT_TRUE(q.push(item("real", n, 1, "learner"), true));  // its next request arrives
+    } else {
+      ++flood;
+    }
+  }
+  EXPECT_EQ(flood, 13u);  // pops 4, 12, 20, ..., 100
+}
+
+// Two sources that always have a little queued cannot shut out one with a long backlog (a
+// population method's generation): it still gets its share of the round-robin turns.
+TEST(WorkQueue, ALongBacklogIsNotShutOutBySourcesThatAlwaysHaveALittleQueued) {
+  WorkQueue q;
+  for (std::uint64_t c = 0; c < 50; ++c) ASSERT_TRUE(q.push(item("cmaes", c, 1, "population"), true));
+  ASSERT_TRUE(q.push(item("dhc-a", 0, 1, "a"), true));
+  ASSERT_TRUE(q.push(item("dhc-b", 0, 1, "b"), true));
+  WorkItem out;
+  std::size_t population = 0;
+  for (std::uint64_t n = 1; n <= 120; ++n) {
+    ASSERT_TRUE(q.pop(out, milliseconds(0)));
+    if (out.source == "population") {
+      ++population;
+    } else {
+      ASSERT_TRUE(q.push(item(out.learner_id, n, 1, out.source), true));
+    }
+  }
+  EXPECT_EQ(population, 10u);  // one round-robin turn in three: every 12th pop
+}
+
+// The learner's next request comes a round trip after its result: in front of a flood's
+// backlog the queue waits for it (up to light_hold) instead of running a flood episode first.
+TEST(WorkQueue, InFrontOfABacklogItWaitsForALightSourcesNextItem) {
+  WorkQueueLimits limits;
+  limits.light_hold = std::chrono::seconds(5);  // far longer than the push below takes
+  WorkQueue q(limits);
+  for (std::uint64_t c = 0; c < 100; ++c) ASSERT_TRUE(q.push(item("spoof", c, 1, "flooder"), true));
+  ASSERT_TRUE(q.push(item("real", 0, 1, "learner"), true));
+  WorkItem out;
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));
+  ASSERT_EQ(out.source, "learner");  // served: now a light source awaited
+  std::thread next([&] {
+    std::this_thread::sleep_for(milliseconds(20));
+    q.push(item("real", 1, 1, "learner"), true);
+  });
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));
+  next.join();
+  EXPECT_EQ(out.source, "learner");
+  EXPECT_EQ(out.candidate, 1u);
+}
+
+// A light source that has been quiet longer than light_window is no longer waited for.
+TEST(WorkQueue, ALightSourceQuietPastItsWindowIsNotWaitedFor) {
+  WorkQueueLimits limits;
+  limits.light_hold = std::chrono::seconds(5);
+  limits.light_window = milliseconds(0);
+  WorkQueue q(limits);
+  for (std::uint64_t c = 0; c < 100; ++c) ASSERT_TRUE(q.push(item("spoof", c, 1, "flooder"), true));
+  ASSERT_TRUE(q.push(item("real", 0, 1, "learner"), true));
+  WorkItem out;
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));
+  ASSERT_EQ(out.source, "learner");
+  std::this_thread::sleep_for(milliseconds(2));
+  std::thread next([&] {
+    std::this_thread::sleep_for(milliseconds(200));
+    q.push(item("real", 1, 1, "learner"), true);
+  });
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));
+  next.join();
+  EXPECT_EQ(out.source, "flooder");
 }
 
 TEST(WorkQueue, BoundedPerSourceInSourcesAndInAll) {

@@ -1,7 +1,15 @@
 #pragma once
-// The worker's queue of work items, shared fairly in two levels: round-robin over SOURCES
-// (the participant that wrote the request, WorkItem::source), then round-robin over the
-// learners of that source. A learner id is any string a sender chooses, so sharing by learner
+// The worker's queue of work items, shared in two levels: over SOURCES (the participant that
+// wrote the request, WorkItem::source), then round-robin over the learners of that source.
+// Sources: on three pops of four the source with the fewest queued items goes first, on the
+// fourth the next in round-robin order (its own cursor). And before serving a source with a
+// backlog (`heavy_backlog` items or more) on a fewest-first pop, the queue waits up to
+// `light_hold` for a light source served within `light_window` that has nothing queued now:
+// a sequential learner sends its next request only after its result, a round trip after the
+// worker has picked its next item, so without the wait a flood's backlog would run one of its
+// episodes for each of the learner's (half the worker). A flood gets the round-robin turns; a
+// population method's long queue too, so next to sequential learners it gets less than an
+// equal share (docs/security.md, "Floods"). A learner id is any string a sender chooses, so sharing by learner
 // alone let one participant spoofing 50 learner ids take 50 turns for each real learner's one;
 // a participant is a DDS participant, which costs the sender far more than an id (and under
 // DDS-Security needs a certificate). Items whose scene, policy or trajectory has not arrived
@@ -19,6 +27,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <map>
@@ -37,6 +46,9 @@ struct WorkQueueLimits {
   /// Queued + parked items in all. With the contract's 10^4 weights per candidate an item
   /// holds at most 80 kB, so memory stays bounded whatever the senders do.
   std::size_t max_items = 65536;
+  std::size_t heavy_backlog = 8;  ///< queued items that make a source's backlog "heavy"
+  std::chrono::microseconds light_hold{500};  ///< 0: never wait for a light source
+  std::chrono::milliseconds light_window{2000};
 };
 
 class WorkQueue {
@@ -58,8 +70,9 @@ class WorkQueue {
   std::vector<WorkItem> recheck(const std::function<bool(const WorkItem&)>& ready,
                                 Clock::time_point now = Clock::now());
 
-  /// The next item, round-robin over sources, then over the learners of the source; waits up
-  /// to `wait`. False if none came.
+  /// The next item (the source as above, then round-robin over the learners of the source);
+  /// waits up to `wait` for one (and up to `light_hold` more for a light source, see above).
+  /// False if none came.
   bool pop(WorkItem& out, std::chrono::milliseconds wait);
 
   /// Drops every queued and parked item of `learner_id` from `source` whose incarnation is
@@ -103,8 +116,20 @@ class WorkQueue {
   std::condition_variable cv_;
   std::map<std::string, Source> sources_;  ///< freed when it holds nothing
   std::deque<Parked> parked_;
+  // With mutex_ held: the source to serve now (queued_ > 0), as described above.
+  std::map<std::string, Source>::iterator pick(bool backlog_turn);
+  // With mutex_ held: whether a light source served within light_window has nothing queued.
+  bool light_source_awaited(Clock::time_point now);
+  // With mutex_ held: whether such a light source has an item queued again.
+  bool light_source_back() const;
+
   std::string last_source_;
   std::size_t queued_ = 0;
+  static constexpr std::uint64_t kRoundRobinEvery = 4;
+  std::uint64_t turns_ = 0;         ///< pops so far
+  std::string round_robin_source_;  ///< the source the last round-robin turn served
+  std::map<std::string, Clock::time_point> light_served_;  ///< light sources, when last served
+  static constexpr std::size_t kMaxLight = 64;
 };
 
 }  // namespace imp::physics
