@@ -62,6 +62,7 @@ std::vector<std::string> Dispatcher::on_status(const WorkerAnnouncement& a, Cloc
   if (a.confirmed && !w.confirmed) log.push_back("worker " + a.id + " confirmed the handshake");
   w.confirmed = a.confirmed;
   w.last_seen = now;
+  if (usable(w, now)) w.waited_in_vain = false;  // checks may wait for it again
   return log;
 }
 
@@ -92,9 +93,10 @@ void Dispatcher::distrust(const std::string& worker) {
 
 bool Dispatcher::has_worker_outside(const std::set<std::string>& avoid) const {
   // Known is enough (not yet confirmed, resting, demoted): a check waits for it, and is
-  // given back by take_unplaceable() if it never becomes usable.
+  // given back by take_unplaceable() if it never becomes usable; a worker that let a check
+  // wait in vain is not waited for again until it has been usable.
   for (const auto& [id, w] : workers_) {
-    if (!w.hardware && !avoid.count(id)) return true;
+    if (!w.hardware && !avoid.count(id) && !w.waited_in_vain) return true;
   }
   return false;
 }
@@ -132,6 +134,9 @@ std::vector<std::uint64_t> Dispatcher::take_unplaceable(Clock::time_point now, d
     if (now - p.unplaceable_since < seconds(after_s)) {
       ++it;
       continue;
+    }
+    for (auto& [id, w] : workers_) {
+      if (!w.hardware && !p.avoid.count(id) && !usable(w, now)) w.waited_in_vain = true;
     }
     out.push_back(it->first);
     it = pending_.erase(it);  // its id left in unassigned_ is skipped by dispatch()

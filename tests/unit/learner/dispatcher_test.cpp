@@ -319,6 +319,24 @@ TEST_F(DispatcherTest, ACheckWithNoOtherWorkerIsGivenBackAfterTheDeadline) {
   EXPECT_TRUE(d.dispatch(t0 + milliseconds(3500)).empty());
 }
 
+// A worker that announces itself but never confirms the handshake (a rogue's fake worker)
+// held every new best's check for the whole wait: 300 evaluations took 101.8 s next to one
+// (docs/security.md). After one check waited for it in vain, checks no longer wait for it,
+// until it becomes usable.
+TEST_F(DispatcherTest, AWorkerThatLetACheckWaitInVainIsNotWaitedForAgainUntilUsable) {
+  d.on_status(worker("w1", 1), t0);
+  d.on_status(worker("fake", 64, false), t0);  // announced, never confirmed
+  EXPECT_TRUE(d.has_worker_outside({"w1"}));   // the first check waits for it
+  d.submit(100, {1.0}, {"w1"});
+  EXPECT_TRUE(d.take_unplaceable(t0 + milliseconds(1000), 3.0).empty());
+  EXPECT_EQ(d.take_unplaceable(t0 + milliseconds(4500), 3.0), std::vector<std::uint64_t>{100});
+  EXPECT_FALSE(d.has_worker_outside({"w1"}));  // the next best is not held for it
+  d.on_status(worker("fake", 64, false), t0 + milliseconds(5000));
+  EXPECT_FALSE(d.has_worker_outside({"w1"}));  // still unconfirmed: still not waited for
+  d.on_status(worker("fake", 64), t0 + milliseconds(5500));  // it confirms after all
+  EXPECT_TRUE(d.has_worker_outside({"w1"}));
+}
+
 TEST_F(DispatcherTest, ChecksNeverGoToHardwareWorkers) {
   d.on_status(worker("w1", 1), t0);
   d.on_status(WorkerAnnouncement{"arm", "hardware", "idle", 1, true}, t0);

@@ -139,6 +139,10 @@ class Dispatcher {
     bool confirmed = false;
     bool answered = false;
     std::uint32_t missed = 0;  ///< deadlines passed in a row while never having answered
+    /// A best check waited for it and was given back: it never became usable. Checks do not
+    /// wait for it again until it is (a worker that announces itself but never confirms the
+    /// handshake otherwise held every new best for the whole wait).
+    bool waited_in_vain = false;
     Clock::time_point last_seen, resting_until, demoted_until;
     std::set<std::uint64_t> outstanding;
   };
