@@ -9,8 +9,9 @@
 #     200000 levels of nesting, non-finite trajectories and weights, steps out of range, a
 #     request under the real learner's id with the largest incarnation, forged results, terminal
 #     control characters, non-finite arm commands from a commander nobody allowed, a forged
-#     arm state (a fake worker announcing 100000 slots, --fake-worker, is left out: it slows
-#     learning about 100x, measured in docs/security.md, and this test checks survival);
+#     arm state, and a fake worker announcing 100000 slots stamped INT64_MAX that never
+#     confirms the handshake (--fake-worker: it used to hold every new best's check for 3 s,
+#     about 100x slower learning; now one check waits for it, docs/security.md);
 #   hostile-raw: payloads no encoder writes (truncated, a 4 GB string, counts of 2^31, random
 #     bytes, over 1 MiB) under every topic's type name.
 # Checks: the learner completes with the embedded run's best (weights and value bit-identical);
@@ -41,7 +42,7 @@ start_worker w1 1
 start_bg logger "$SERVICE_LIMIT" "$LOGGER_BIN" --id logger --domain "$DOMAIN" --dir "$TMP/rec" --chunk-ms 200 --log-level info
 start_bg live "$SERVICE_LIMIT" "$PHYS_BIN" --role live --id live --scene "$SCENE" --arm-config "$ARM_CONFIG" --domain "$DOMAIN" --log-level info
 sleep 2
-start_bg fields $((ROGUE_S + 20)) "$ROGUE" --domain "$DOMAIN" --name rogue-fields hostile-fields --seconds "$ROGUE_S"
+start_bg fields $((ROGUE_S + 20)) "$ROGUE" --domain "$DOMAIN" --name rogue-fields hostile-fields --fake-worker --seconds "$ROGUE_S"
 start_bg raw $((ROGUE_S + 20)) "$ROGUE" --domain "$DOMAIN" --name rogue-raw hostile-raw --seconds "$ROGUE_S"
 sleep 3
 start_learner learner "$TMP/dist" --budget "$BUDGET"
