@@ -35,7 +35,7 @@ double cost_from_json(const nlohmann::json& j) { return j.is_string() ? kInf : j
 // uniform restarts, climbs that end at steps of 1e-5 of the box, and the opposite of a
 // successful vector kept at no less than a quarter of it. Yuret's literal rules
 // ({"restart": "diverse", "min_step": 1e-7, "opposite": "halve"}) fit the paper's 1-5-1
-// network on 7 of 20 seeds within 20000 evaluations; these on 18 of 20.
+// network on 7 of 20 seeds of the bench within 20000 evaluations; these on 14 of 20.
 struct Params {
   double initial_step = 0.25;
   double min_step = 1e-5;
