@@ -81,6 +81,15 @@ Qos common_qos(Qos q, TopicKind kind) {
 
 }  // namespace
 
+DataWriterQos lossless_writer_qos(TopicKind kind) {
+  DataWriterQos q = writer_qos(kind);
+  if (kind == TopicKind::stream) {
+    q.history().kind = KEEP_ALL_HISTORY_QOS;
+    q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(5, 0);
+  }
+  return q;
+}
+
 DataWriterQos writer_qos(TopicKind kind) {
   DataWriterQos q = common_qos(DATAWRITER_QOS_DEFAULT, kind);
   if (kind == TopicKind::stream) {

@@ -54,7 +54,9 @@ template <class PubSub, class Data>
 class TopicWriter final : public TopicWriterBase {
  public:
   TopicWriter(dds::Node& node, const lg::TopicInfo& info)
-      : writer_(node, info.topic, kind_of(info.qos)) {}
+      // Lossless: the services' stream writers keep the last 64 samples per instance, which a
+      // replay at speed outruns (a second logger recorded 125 of 128 replayed results).
+      : writer_(node, info.topic, dds::lossless_writer_qos(kind_of(info.qos))) {}
   bool publish(const std::vector<std::uint8_t>& cdr) override {
     if (cdr.size() < 4 || cdr.size() > lg::max_cdr_sample_bytes) return false;
     eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(cdr.size()));

@@ -42,6 +42,10 @@ inline constexpr int stream_writer_depth = 64;
 inline constexpr std::chrono::milliseconds command_deadline{100};
 
 eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind);
+/// writer_qos(kind), but a stream writer keeps every sample until each reader has it (and a
+/// write waits up to 5 s for room): for a tool that republishes a recording (imp replay),
+/// where a slow reader must throttle the tool, not lose samples to keep-last.
+eprosima::fastdds::dds::DataWriterQos lossless_writer_qos(TopicKind kind);
 eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind);
 
 /// An endpoint's GUID as 32 hex digits (what the request handshake exchanges).
@@ -111,9 +115,11 @@ class GuardedPubSub final : public PubSub {
 template <class PubSub, class Data>
 class Writer {
  public:
-  Writer(Node& node, const std::string& topic_name, TopicKind kind) {
+  Writer(Node& node, const std::string& topic_name, TopicKind kind)
+      : Writer(node, topic_name, writer_qos(kind)) {}
+  Writer(Node& node, const std::string& topic_name, const eprosima::fastdds::dds::DataWriterQos& qos) {
     auto* topic = node.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new GuardedPubSub<PubSub>()));
-    writer_ = node.publisher()->create_datawriter(topic, writer_qos(kind));
+    writer_ = node.publisher()->create_datawriter(topic, qos);
     if (!writer_) throw std::runtime_error("cannot create DDS writer on " + topic_name);
   }
   /// False when the middleware refused the sample (e.g. resources exhausted).
