@@ -65,16 +65,26 @@ run() {
   [ "$rc" = 0 ] || { echo "flood_fairness.sh: the $tag learner exited $rc: $(tail -n3 "$tmp/$tag.log")" >&2; exit 1; }
 }
 best() { grep -m1 '"value"' "$1"/*/best.json | sed 's/.*: *//; s/,$//'; }
+# The learner's time from its first request on (its summary: committed episodes / the rate
+# after the first request): the wall time without the start-up's discovery settling, which
+# varies by 0.5 s or more from run to run.
+after_first() {
+  python3 -c 'import json, sys
+j = json.load(open(sys.argv[1])); r = j.get("evaluations_per_s_after_first_request", 0)
+print("%.2f" % (j["evaluations_per_s_last_process"] * j["elapsed_s"] / r) if r else "-")' "$1"
+}
 
 echo "flood_fairness: $(basename "$experiment"), budget $budget, 1 worker with $slots slot(s); flood $rate requests/s under $ids learner ids"
 run alone "$domain" 0
 run flooded $((domain + 1)) 1
 alone=$(cat "$tmp/alone.time") flooded=$(cat "$tmp/flooded.time")
 report=$(tail -n1 "$tmp/flooded-rogue.out")
-echo "| run | wall s | best |"
-echo "|---|---|---|"
-echo "| alone | $alone | $(best "$tmp/alone") |"
-echo "| next to the flood | $flooded | $(best "$tmp/flooded") |"
+alone_a=$(after_first "$tmp/alone.json") flooded_a=$(after_first "$tmp/flooded.json")
+echo "| run | wall s | s after the first request | best |"
+echo "|---|---|---|---|"
+echo "| alone | $alone | $alone_a | $(best "$tmp/alone") |"
+echo "| next to the flood | $flooded | $flooded_a | $(best "$tmp/flooded") |"
 awk -v a="$alone" -v b="$flooded" 'BEGIN { printf "ratio flooded / alone: %.2f (target <= 1.5)\n", b / a }'
+awk -v a="$alone_a" -v b="$flooded_a" 'BEGIN { if (a > 0) printf "ratio after the first request: %.2f\n", b / a }'
 echo "rogue: $report"
 echo "worker (flooded run): $(grep -E "stopping: finishing" "$tmp/flooded-w1.log" | tail -n1)"
