@@ -3,46 +3,33 @@
 namespace imp::dds {
 namespace {
 
-constexpr std::size_t id_chars = 128, hash_chars = 64, word_chars = 32, host_chars = 255;
+// Only what the type does not bound: the string<N> members (ids, hashes, kinds, states,
+// hosts) are refused by the patched decoder when longer than N (idl/bounded_strings.cmake).
 constexpr std::size_t text_chars = 4096, document_chars = std::size_t{1} << 20;
-constexpr std::size_t max_request_writers = 1024, max_candidates = 256, max_weights = 10000;
+constexpr std::size_t max_request_writers = 1024, request_writer_chars = 32;
+constexpr std::size_t max_candidates = 256, max_weights = 10000;
 constexpr std::size_t max_joint_values = 16, max_trajectory_values = 1000001 * 16;
 
 bool fits(const std::string& s, std::size_t n) { return s.size() <= n; }
-// A string<N> member: the decoder already refused more than N (idl/bounded_strings.cmake).
-template <std::size_t N>
-bool fits(const eprosima::fastrtps::fixed_string<N>& s, std::size_t n) { return s.size() <= n; }
 
 }  // namespace
 
 bool within_contract(const msg::ServiceStatus& s) {
-  if (!fits(s.service_id(), id_chars) || !fits(s.kind(), word_chars) ||
-      !fits(s.host(), host_chars) || !fits(s.state(), word_chars) ||
-      !fits(s.build_id(), id_chars) || s.request_writers().size() > max_request_writers) {
-    return false;
-  }
+  if (s.request_writers().size() > max_request_writers) return false;
   for (const auto& w : s.request_writers()) {
-    if (!fits(w, word_chars)) return false;
+    if (!fits(w, request_writer_chars)) return false;
   }
   return true;
 }
 
-bool within_contract(const msg::Scene& s) {
-  return fits(s.scene_hash(), hash_chars) && fits(s.json(), document_chars);
-}
+bool within_contract(const msg::Scene& s) { return fits(s.json(), document_chars); }
 
-bool within_contract(const msg::Policy& s) {
-  return fits(s.policy_hash(), hash_chars) && fits(s.json(), document_chars);
-}
+bool within_contract(const msg::Policy& s) { return fits(s.json(), document_chars); }
 
-bool within_contract(const msg::TrajectoryRequest& s) {
-  return fits(s.trajectory_id(), hash_chars) && fits(s.scene_hash(), hash_chars) &&
-         fits(s.spec_json(), document_chars);
-}
+bool within_contract(const msg::TrajectoryRequest& s) { return fits(s.spec_json(), document_chars); }
 
 bool within_contract(const msg::Trajectory& s) {
-  return fits(s.trajectory_id(), hash_chars) && fits(s.error(), text_chars) &&
-         s.q_target().size() <= max_trajectory_values &&
+  return fits(s.error(), text_chars) && s.q_target().size() <= max_trajectory_values &&
          s.qd_target().size() <= max_trajectory_values &&
          s.partner_position().size() <= max_trajectory_values &&
          s.partner_velocity().size() <= max_trajectory_values &&
@@ -50,11 +37,7 @@ bool within_contract(const msg::Trajectory& s) {
 }
 
 bool within_contract(const msg::EpisodeRequest& s) {
-  if (!fits(s.worker_id(), id_chars) || !fits(s.learner_id(), id_chars) ||
-      !fits(s.scene_hash(), hash_chars) || !fits(s.trajectory_id(), hash_chars) ||
-      !fits(s.policy_hash(), hash_chars) || s.candidates().size() > max_candidates) {
-    return false;
-  }
+  if (s.candidates().size() > max_candidates) return false;
   for (const auto& c : s.candidates()) {
     if (c.weights().size() > max_weights) return false;
   }
@@ -62,10 +45,7 @@ bool within_contract(const msg::EpisodeRequest& s) {
 }
 
 bool within_contract(const msg::EpisodeResult& s) {
-  if (!fits(s.learner_id(), id_chars) || !fits(s.worker_id(), id_chars) ||
-      s.results().size() > max_candidates) {
-    return false;
-  }
+  if (s.results().size() > max_candidates) return false;
   for (const auto& r : s.results()) {
     if (!fits(r.message(), text_chars) || !fits(r.summary().reason(), text_chars) ||
         r.summary().tracking_rmse().size() > max_joint_values) {
@@ -76,16 +56,10 @@ bool within_contract(const msg::EpisodeResult& s) {
 }
 
 bool within_contract(const msg::LearnerProgress& s) {
-  return fits(s.learner_id(), id_chars) && fits(s.experiment(), text_chars) &&
-         fits(s.algorithm(), word_chars) && fits(s.state(), word_chars) &&
-         fits(s.run_dir(), text_chars);
+  return fits(s.experiment(), text_chars) && fits(s.run_dir(), text_chars);
 }
 
-bool within_contract(const msg::LogRecord& s) {
-  return fits(s.service(), word_chars) && fits(s.service_id(), id_chars) &&
-         fits(s.host(), host_chars) && fits(s.level(), word_chars) &&
-         fits(s.message(), text_chars);
-}
+bool within_contract(const msg::LogRecord& s) { return fits(s.message(), text_chars); }
 
 bool within_contract(const msg::ArmState& s) {
   return s.q().size() <= 16 && s.qd().size() <= 16 && s.effort().size() <= 16 &&

@@ -206,17 +206,17 @@ bool WorkQueue::pop(WorkItem& out, std::chrono::milliseconds wait) {
   if (!cv_.wait_for(lock, wait, [&] { return queued_ > 0; })) return false;
   const bool backlog_turn = ++turns_ % kRoundRobinEvery != 0;
   auto s = pick(backlog_turn);
-  if (backlog_turn && limits_.light_hold.count() > 0 &&
-      queued_items(s->second.queues) >= limits_.heavy_backlog &&
+  bool light = queued_items(s->second.queues) < limits_.heavy_backlog;
+  if (backlog_turn && limits_.light_hold.count() > 0 && !light &&
       light_source_awaited(Clock::now())) {
     // At most once per pop, and only in front of a backlog: a light source's next item is
     // probably a round trip away.
     cv_.wait_for(lock, limits_.light_hold, [&] { return light_source_back(); });
     if (queued_ == 0) return false;  // another slot took what there was meanwhile
     s = pick(true);  // the light source's item if it came; `s` may have been freed meanwhile
+    light = queued_items(s->second.queues) < limits_.heavy_backlog;
   }
   Source& src = s->second;
-  const bool light = queued_items(src.queues) < limits_.heavy_backlog;
   auto q = src.queues.upper_bound(src.last);
   if (q == src.queues.end()) q = src.queues.begin();
   out = std::move(q->second.front());
