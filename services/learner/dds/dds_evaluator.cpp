@@ -193,6 +193,7 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
       }
       continue;
     }
+    ++result_samples_;
     for (const msg::CandidateResult& c : r.results()) on_result(r.worker_id().to_string(), c);
   }
   send_batches();

@@ -54,6 +54,7 @@ class DdsEvaluator final : public Evaluator {
   std::size_t free_slots() const override;
   void submit(std::uint64_t id, const std::vector<double>& weights) override;
   std::optional<EvaluationResult> next_result(std::chrono::milliseconds timeout) override;
+  void set_generation(std::size_t candidates) override { dispatcher_.set_generation(candidates); }
 
   std::size_t live_workers() const { return dispatcher_.live_workers(); }
   const DispatcherCounters& counters() const { return dispatcher_.counters(); }
@@ -61,6 +62,9 @@ class DdsEvaluator final : public Evaluator {
   /// Statuses and results refused because their sender is not the worker they name.
   const WorkerSenders& senders() const { return senders_; }
   const FirstRequest& first_request() const { return first_request_; }
+  /// Messages of this run: requests written, and result samples taken that were ours.
+  std::uint64_t requests_sent() const { return batch_; }
+  std::uint64_t result_samples() const { return result_samples_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -75,6 +79,7 @@ class DdsEvaluator final : public Evaluator {
   std::string scene_json_, scene_hash_, trajectory_id_, policy_json_, policy_hash_;
   std::uint64_t incarnation_ = 0;
   std::uint64_t batch_ = 0;
+  std::uint64_t result_samples_ = 0;
   struct Endpoints;
   std::unique_ptr<Endpoints> io_;
   std::string request_writer_;  ///< our request writer's GUID, for the handshake

@@ -152,6 +152,10 @@ int main(int argc, char** argv) {
       summary["learner_cpu_us_per_evaluation_after_first_request"] =
           committed > 0 ? 1e6 * (cpu_s - first.cpu_s) / committed : 0.0;
     }
+    // What batching saved: a population leaves in one request per worker and comes back in
+    // few result samples (every message costs both sides thread wake-ups).
+    summary["messages"] = {{"requests_sent", evaluator.requests_sent()},
+                           {"result_samples", evaluator.result_samples()}};
     summary["sent_again"] = c.resent_lost + c.resent_deadline;
     summary["handed_over"] = c.handed_over;
     summary["results_dropped"] = {{"duplicate", c.dropped_duplicate},

@@ -140,6 +140,7 @@ class Cmaes final : public Optimizer {
   }
 
   std::string name() const override { return "cmaes"; }
+  std::size_t generation_size() const override { return lambda_; }
 
   std::optional<Candidate> ask() override {
     if (done()) return std::nullopt;

@@ -196,7 +196,17 @@ bool Dispatcher::usable(const Worker& w, Clock::time_point now) const {
   return w.confirmed && now >= w.resting_until && now >= w.demoted_until;
 }
 
-std::uint32_t Dispatcher::capacity(const Worker& w) const {
+std::uint32_t Dispatcher::generation_share() const {
+  if (generation_ <= 1) return 0;
+  const auto now = Clock::now();
+  std::size_t workers = 0;
+  for (const auto& [id, w] : workers_) workers += w.confirmed && now >= w.demoted_until ? 1 : 0;
+  if (workers == 0) return 0;
+  return static_cast<std::uint32_t>(std::min<std::size_t>((generation_ + workers - 1) / workers,
+                                                          1u << 20));
+}
+
+std::uint32_t Dispatcher::capacity(const Worker& w, std::uint32_t share) const {
   // Enough queued at the worker to cover the round trip: slots x rtt / episode more.
   // Episodes that take no measurable time (a stub worker, zero-step pings) need the deepest
   // pipeline: every round trip the worker would otherwise wait for is pure loss.
@@ -207,12 +217,15 @@ std::uint32_t Dispatcher::capacity(const Worker& w) const {
                             : 1e6;
     ahead = std::max(ahead, static_cast<std::uint32_t>(std::min(need, 1e6)));
   }
+  // A population's values are all needed before the next ask: queueing the worker's share at
+  // once costs it nothing and saves the round trips in between.
+  if (share > w.slots) ahead = std::max(ahead, share - w.slots);
   return w.slots + std::min(ahead, options_.max_ahead);
 }
 
 std::uint32_t Dispatcher::capacity(const std::string& worker) const {
   auto it = workers_.find(worker);
-  return it == workers_.end() ? 0 : capacity(it->second);
+  return it == workers_.end() ? 0 : capacity(it->second, generation_share());
 }
 
 std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
@@ -224,6 +237,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     if (!(recorders_ready && settled) && now - start_ < seconds(options_.recorder_wait_s)) return out;
   }
   std::map<std::string, std::size_t> batch_of;
+  const std::uint32_t share = generation_share();
   std::deque<std::uint64_t> skipped;  // checks whose only free workers are those to avoid
   while (!unassigned_.empty()) {
     const std::uint64_t id = unassigned_.front();
@@ -237,7 +251,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     double best_load = 0.0;
     bool any_room = false;
     for (const auto& [wid, w] : workers_) {
-      if (!usable(w, now) || w.outstanding.size() >= capacity(w)) continue;
+      if (!usable(w, now) || w.outstanding.size() >= capacity(w, share)) continue;
       any_room = true;
       // A check must be reproducible bit for bit: never on a real-time (hardware) worker.
       if (!p->second.avoid.empty() && (w.hardware || p->second.avoid.count(wid))) continue;
@@ -335,9 +349,10 @@ ResultAction Dispatcher::on_result(const std::string& worker, std::uint64_t cand
 std::size_t Dispatcher::free_slots() const {
   std::size_t free = 0;
   const auto now = Clock::now();
+  const std::uint32_t share = generation_share();
   for (const auto& [id, w] : workers_) {
     if (!w.confirmed || now < w.demoted_until) continue;
-    const std::size_t cap = capacity(w);
+    const std::size_t cap = capacity(w, share);
     free += cap > w.outstanding.size() ? cap - w.outstanding.size() : 0;
   }
   std::size_t waiting = 0;

@@ -292,6 +292,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       break;
     }
     bool nothing_to_ask = false;
+    evaluator.set_generation(optimizer->generation_size());
     while (evaluator.free_slots() > 0) {
       auto candidate = optimizer->ask();
       if (!candidate) {

@@ -21,6 +21,7 @@ class Restarting final : public Optimizer {
   }
 
   std::string name() const override { return name_; }
+  std::size_t generation_size() const override { return inner_->generation_size(); }
 
   std::optional<Candidate> ask() override {
     if (done()) return std::nullopt;

@@ -4,6 +4,7 @@
 # Each script finds the binaries under $IMP_BIN/services/... and exits 77 to skip.
 set(IMP_INTEGRATION_SCRIPTS
   distributed_matches_embedded
+  population_batches
   kill_worker
   late_worker
   late_worker_after_generator

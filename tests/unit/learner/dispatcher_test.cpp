@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace imp::learn {
 namespace {
 
@@ -71,6 +73,25 @@ TEST_F(DispatcherTest, TheLeastLoadedWorkerGetsTheNextCandidate) {
   EXPECT_EQ(batches[1].sends.size(), 2u);
   EXPECT_EQ(batches[0].sends[0].candidate, 1u);  // a, then b, then a: balanced
   EXPECT_EQ(batches[1].sends[0].candidate, 2u);
+}
+
+TEST_F(DispatcherTest, APopulationLeavesAtOnceSharedAmongTheWorkers) {
+  d.on_status(worker("a", 1), t0);
+  d.on_status(worker("b", 1), t0);
+  EXPECT_EQ(d.capacity("a"), 2u);  // sequential: 1 slot + min_ahead 1
+  d.set_generation(7);
+  EXPECT_EQ(d.capacity("a"), 4u);  // ceil(7 / 2)
+  EXPECT_EQ(d.free_slots(), 8u);
+  submit(7);
+  const auto batches = d.dispatch(t0);
+  ASSERT_EQ(batches.size(), 2u);  // one request per worker holds the whole generation
+  EXPECT_EQ(batches[0].sends.size() + batches[1].sends.size(), 7u);
+  EXPECT_EQ(std::max(batches[0].sends.size(), batches[1].sends.size()), 4u);
+  // Never deeper than max_ahead beyond the slots, however large the population.
+  d.set_generation(1000);
+  EXPECT_EQ(d.capacity("a"), 1u + 32u);
+  d.set_generation(1);
+  EXPECT_EQ(d.capacity("a"), 2u);
 }
 
 TEST_F(DispatcherTest, PipelineDepthFollowsTheMeasuredRoundTrip) {

@@ -7,7 +7,9 @@
 //   (its reader has matched it; a request written before that would be lost).
 // - Pipelining: a worker holds up to slots + ahead candidates, `ahead` following the
 //   measured round trip and episode time (the bandwidth-delay product), at least
-//   `min_ahead`. Candidates for one worker leave in one batch.
+//   `min_ahead`; with a population optimizer (set_generation), deep enough that a whole
+//   generation leaves at once, shared among the workers. Candidates for one worker leave in
+//   one batch.
 // - Nothing is lost: a candidate whose worker is lost (no status for lost_after) or passes
 //   its deadline is sent again to another worker; a worker announcing "stopping" hands its
 //   candidates back at once (a hand-over, not a loss); a worker that lets requests pass their
@@ -124,6 +126,11 @@ class Dispatcher {
                          std::vector<double>* weights = nullptr, double queue_s = 0.0);
 
   std::size_t free_slots() const;
+  /// The optimizer asks `candidates` at a time and needs every value before it asks again (a
+  /// population; 1 for a sequential method). Each usable worker then holds its share of a
+  /// generation (up to max_ahead beyond its slots): the generation leaves in one request per
+  /// worker and comes back in few results, instead of a round trip per candidate or two.
+  void set_generation(std::size_t candidates) { generation_ = candidates; }
   std::size_t live_workers() const;
   std::size_t in_flight() const { return pending_.size(); }
   const DispatcherCounters& counters() const { return counters_; }
@@ -158,7 +165,9 @@ class Dispatcher {
     Clock::time_point unplaceable_since{};  ///< no worker outside `avoid` since then
   };
   bool usable(const Worker& w, Clock::time_point now) const;
-  std::uint32_t capacity(const Worker& w) const;
+  std::uint32_t capacity(const Worker& w, std::uint32_t share) const;
+  /// A usable worker's share of a generation (0 without one): computed once per dispatch.
+  std::uint32_t generation_share() const;
   void requeue(std::uint64_t id, Pending& p, bool front);
 
   DispatcherOptions options_;
@@ -174,6 +183,7 @@ class Dispatcher {
   std::set<std::uint64_t> delivered_;
   double rtt_s_ = 0.0;      ///< EWMA of (result time - send time - queue time - run time)
   double episode_s_ = 0.0;  ///< EWMA of the workers' run time per episode
+  std::size_t generation_ = 1;
   DispatcherCounters counters_;
 };
 

@@ -29,6 +29,8 @@ class Evaluator {
   virtual void submit(std::uint64_t id, const std::vector<double>& weights) = 0;
   /// A finished evaluation, waiting at most `timeout`; nothing if none finished in time.
   virtual std::optional<EvaluationResult> next_result(std::chrono::milliseconds timeout) = 0;
+  /// The optimizer's Optimizer::generation_size(), told before each round of asks.
+  virtual void set_generation(std::size_t /*candidates*/) {}
 };
 
 /// Runs each episode in the calling thread when it is submitted (the embedded default).

@@ -76,6 +76,10 @@ class Optimizer {
   /// Candidates whose fate was settled since the last call (also ids asked but not told yet,
   /// when a success discards them). Nothing (the default): every tell commits at once.
   virtual std::optional<std::vector<Resolution>> take_resolved() { return std::nullopt; }
+  /// How many candidates it asks together and needs every value of before asking again (a
+  /// population method's generation); 1 for a sequential method, also a speculative one
+  /// (its extra asks may be discarded). Evaluators use it to send a generation at once.
+  virtual std::size_t generation_size() const { return 1; }
   virtual nlohmann::json save() const = 0;
   virtual void restore(const nlohmann::json& state) = 0;
 };

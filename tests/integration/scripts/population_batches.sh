@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# A population method (CMA-ES, 7 candidates per generation) on generator + two 1-slot workers
+# + learner versus `imp learn`: the best must be bit-identical, and each generation must leave
+# in one request per worker (the dispatcher's set_generation), not a candidate or two at a time
+# (what a sequential pipeline of slots + round trip would send): fewer than one request per
+# two evaluations (216 for 280 before; best checks add a few), and fewer result samples than
+# evaluations (302 before).
+set -euo pipefail
+# shellcheck disable=SC2034,SC2046,SC1091  # TEST_NAME/DOMAIN/EXPERIMENT* are read by common.sh
+TEST_NAME=population_batches
+DOMAIN=${IMP_TEST_DOMAIN:-48}
+BUDGET=280
+IMP_EXPERIMENT="$(cd "$(dirname "$0")/../../assets/experiments" && pwd)/tiny-config1-cmaes.json"
+source "$(dirname "$0")/common.sh"
+EXPERIMENT_NAME=tiny-config1-cmaes
+
+say "embedded reference: imp learn --budget $BUDGET (CMA-ES)"
+EMB=$(run_embedded "$TMP/embedded" --budget "$BUDGET")
+
+say "distributed on DDS domain $DOMAIN: generator + 2 workers (1 slot each) + learner"
+start_generator gen
+start_worker w1 1
+start_worker w2 1
+start_learner learner "$TMP/dist" --budget "$BUDGET"
+check "learner exits 0"
+wait_exit learner
+DIST=$(run_dir "$TMP/dist")
+[ -n "$DIST" ] || fail "learner created no run directory under $TMP/dist"
+expect_completed "$DIST" "$BUDGET" "distributed"
+expect_same_best "$DIST" "$EMB" "distributed"
+
+requests=$(sed -n 's/.*"requests_sent": *\([0-9][0-9]*\).*/\1/p' "$TMP/learner.out")
+samples=$(sed -n 's/.*"result_samples": *\([0-9][0-9]*\).*/\1/p' "$TMP/learner.out")
+check "the learner's summary counts its messages: $requests requests, $samples result samples for $BUDGET evaluations"
+[ -n "$requests" ] && [ -n "$samples" ] || fail "no messages.requests_sent / result_samples in the learner's summary"
+check "a generation leaves in one request per worker: $requests requests < $BUDGET / 2"
+[ "$requests" -lt $((BUDGET / 2)) ] || fail "$requests requests for $BUDGET evaluations: generations were not sent at once"
+check "results come back in fewer samples than evaluations: $samples < $BUDGET"
+[ "$samples" -lt "$BUDGET" ] || fail "$samples result samples for $BUDGET evaluations"
+say "PASS ($requests requests, $samples result samples, $BUDGET evaluations)"
