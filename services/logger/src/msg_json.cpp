@@ -57,6 +57,7 @@ json to_json(const imp::msg::EpisodeRequest& s) {
               {"learner_id", s.learner_id()},
               {"incarnation", s.incarnation()},
               {"batch", s.batch()},
+              {"answer_whole", s.answer_whole()},
               {"scene_hash", s.scene_hash()},
               {"trajectory_id", s.trajectory_id()},
               {"policy_hash", s.policy_hash()},

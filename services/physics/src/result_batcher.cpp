@@ -12,10 +12,13 @@ ResultGroup ResultBatcher::group_of(const Key& key, std::vector<WorkResult> resu
 }
 
 void ResultBatcher::expect(const std::string& source, const std::string& learner_id,
-                           std::uint64_t incarnation, std::uint64_t batch, std::size_t answers) {
+                           std::uint64_t incarnation, std::uint64_t batch, std::size_t answers,
+                           bool whole) {
   if (answers == 0) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  open_[Key{source, learner_id, incarnation, batch}].outstanding += answers;
+  Open& o = open_[Key{source, learner_id, incarnation, batch}];
+  o.outstanding += answers;
+  o.whole = whole;
 }
 
 std::vector<ResultGroup> ResultBatcher::add(WorkResult result, bool running_dry,
@@ -42,12 +45,16 @@ std::vector<ResultGroup> ResultBatcher::add(WorkResult result, bool running_dry,
     }
   }
   if (running_dry) {
-    for (const Key& k : holding_) {
-      Open& o = open_.at(k);
-      out.push_back(group_of(k, std::move(o.held)));
+    for (auto k = holding_.begin(); k != holding_.end();) {
+      Open& o = open_.at(*k);
+      if (o.whole) {
+        ++k;
+        continue;
+      }
+      out.push_back(group_of(*k, std::move(o.held)));
       o.held.clear();
+      k = holding_.erase(k);
     }
-    holding_.clear();
   }
   return out;
 }

@@ -211,7 +211,8 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
       refuse_over_share(source, m);
       continue;
     }
-    batcher_.expect(source, m.learner_id().to_string(), m.incarnation(), m.batch(), m.candidates().size());
+    batcher_.expect(source, m.learner_id().to_string(), m.incarnation(), m.batch(),
+                    m.candidates().size(), m.answer_whole());
     std::size_t index = 0;
     std::vector<WorkItem> evicted;
     for (const auto& c : m.candidates()) {

@@ -3,8 +3,9 @@
 # + learner versus `imp learn`: the best must be bit-identical, and each generation must leave
 # in one request per worker (the dispatcher's set_generation), not a candidate or two at a time
 # (what a sequential pipeline of slots + round trip would send): fewer than one request per
-# two evaluations (216 for 280 before; best checks add a few), and fewer result samples than
-# evaluations (302 before).
+# two evaluations (216 for 280 before; best checks add a few), and each request answered in
+# one result sample (EpisodeRequest.answer_whole): fewer samples than half the evaluations
+# (302 before set_generation, 182 before answer_whole).
 set -euo pipefail
 # shellcheck disable=SC2034,SC2046,SC1091  # TEST_NAME/DOMAIN/EXPERIMENT* are read by common.sh
 TEST_NAME=population_batches
@@ -35,6 +36,6 @@ check "the learner's summary counts its messages: $requests requests, $samples r
 [ -n "$requests" ] && [ -n "$samples" ] || fail "no messages.requests_sent / result_samples in the learner's summary"
 check "a generation leaves in one request per worker: $requests requests < $BUDGET / 2"
 [ "$requests" -lt $((BUDGET / 2)) ] || fail "$requests requests for $BUDGET evaluations: generations were not sent at once"
-check "results come back in fewer samples than evaluations: $samples < $BUDGET"
-[ "$samples" -lt "$BUDGET" ] || fail "$samples result samples for $BUDGET evaluations"
+check "a request's answers come back in one sample: $samples result samples < $BUDGET / 2"
+[ "$samples" -lt $((BUDGET / 2)) ] || fail "$samples result samples for $BUDGET evaluations: a population's answers were split"
 say "PASS ($requests requests, $samples result samples, $BUDGET evaluations)"

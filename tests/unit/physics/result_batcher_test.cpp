@@ -80,6 +80,27 @@ TEST(ResultBatcher, AWorkerRunningDryHandsOutEverythingHeld) {
   EXPECT_EQ(candidates(last[0]), (std::vector<std::uint64_t>{3}));
 }
 
+TEST(ResultBatcher, AWholeRequestWaitsForItsLastAnswerEvenWhenTheWorkerRunsDry) {
+  ResultBatcher b(20ms);
+  const auto t = Clock::now();
+  b.expect("src", "P", 1, 1, 3, /*whole=*/true);  // a population's share
+  b.expect("src", "L", 1, 2, 2);                  // a sequential learner's request
+  EXPECT_TRUE(b.add(answer("P", 1, 1), false, t).empty());
+  EXPECT_TRUE(b.add(answer("L", 2, 5), false, t).empty());
+  const auto dry = b.add(answer("P", 1, 2), true, t);
+  ASSERT_EQ(dry.size(), 1u) << "only the request that may be refilled early leaves";
+  EXPECT_EQ(dry[0].learner_id, "L");
+  const auto last = b.add(answer("P", 1, 3), true, t);
+  ASSERT_EQ(last.size(), 1u);
+  EXPECT_EQ(candidates(last[0]), (std::vector<std::uint64_t>{1, 2, 3})) << "one sample";
+  // Still bounded in time: a whole request held past max_hold reports what it has.
+  b.expect("src", "P", 1, 3, 2, true);
+  EXPECT_TRUE(b.add(answer("P", 3, 8), true, t).empty());
+  const auto stale = b.take_stale(t + 20ms);
+  ASSERT_EQ(stale.size(), 1u);
+  EXPECT_EQ(candidates(stale[0]), (std::vector<std::uint64_t>{8}));
+}
+
 TEST(ResultBatcher, RequestsOfOtherSourcesAndLearnersDoNotMix) {
   ResultBatcher b;
   b.expect("src", "L", 1, 1, 2);

@@ -131,6 +131,7 @@ class Dispatcher {
   /// generation (up to max_ahead beyond its slots): the generation leaves in one request per
   /// worker and comes back in few results, instead of a round trip per candidate or two.
   void set_generation(std::size_t candidates) { generation_ = candidates; }
+  std::size_t generation() const { return generation_; }
   std::size_t live_workers() const;
   std::size_t in_flight() const { return pending_.size(); }
   const DispatcherCounters& counters() const { return counters_; }

@@ -38,13 +38,16 @@ class ResultBatcher {
       : max_hold_(max_hold) {}
 
   /// A request was taken from `source` (the sending participant, WorkItem::source): `answers`
-  /// results will be given for it (run, refused or not ready).
+  /// results will be given for it (run, refused or not ready). `whole`: the learner asked for
+  /// the request's answers together (EpisodeRequest.answer_whole): they are not flushed when
+  /// the worker runs dry, only when complete or stale.
   void expect(const std::string& source, const std::string& learner_id,
-              std::uint64_t incarnation, std::uint64_t batch, std::size_t answers);
+              std::uint64_t incarnation, std::uint64_t batch, std::size_t answers,
+              bool whole = false);
   /// One answer; returns the groups to send now: its request's, if this answer completes it
   /// (a result for a request that was not expected leaves alone, at once), and, with
-  /// `running_dry` (the worker has at most one episode per slot left to run), everything held,
-  /// so that the learner can refill the worker before it idles.
+  /// `running_dry` (the worker has at most one episode per slot left to run), everything held
+  /// but the `whole` requests', so that the learner can refill the worker before it idles.
   std::vector<ResultGroup> add(WorkResult result, bool running_dry = false,
                                Clock::time_point now = Clock::now());
   /// An expected answer that will never be given (its item was evicted from a full queue):
@@ -71,6 +74,7 @@ class ResultBatcher {
     std::size_t outstanding = 0;  ///< answers still to come
     std::vector<WorkResult> held;
     Clock::time_point oldest{};   ///< when the first held answer came
+    bool whole = false;           ///< not flushed by running dry
   };
   static ResultGroup group_of(const Key& key, std::vector<WorkResult> results);
 
