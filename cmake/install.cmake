@@ -24,6 +24,10 @@ foreach(program imp-arm-bridge imp-arm-emulator)
 endforeach()
 message(STATUS "imp: install rules for ${IMP_INSTALLED_PROGRAMS}")
 
+# The discovery server's launcher (it binds the server to one address: docs/deployment.md).
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/deploy/discovery-server.sh
+        DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME imp-discovery-server)
+
 foreach(dir profiles scenes trajectories experiments)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/${dir}/
           DESTINATION ${CMAKE_INSTALL_DATADIR}/imp/${dir}

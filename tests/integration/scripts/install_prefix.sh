@@ -15,7 +15,7 @@ P=$TMP/prefix
 
 say "CHECK: cmake --install $IMP_BIN --prefix $P"
 cmake --install "$IMP_BIN" --prefix "$P" >"$TMP/install.log" 2>&1 || { tail -20 "$TMP/install.log" >&2; fail "cmake --install failed"; }
-for exe in imp imp-physics imp-generator imp-learner imp-logger; do
+for exe in imp imp-physics imp-generator imp-learner imp-logger imp-discovery-server; do
   [ -x "$P/bin/$exe" ] || fail "bin/$exe was not installed"
   "$P/bin/$exe" --help >"$TMP/help.out" 2>&1 || fail "installed $exe --help exited $?"
   grep -qi "usage\|options" "$TMP/help.out" || fail "installed $exe --help printed no usage"
