@@ -111,6 +111,11 @@ imp_add_test(plot_command_test
 target_compile_definitions(plot_command_test PRIVATE IMP_CLI_PATH="$<TARGET_FILE:imp>")
 add_dependencies(plot_command_test imp)
 
+# imp-link-emulator's delay line, loss and options (tools/netns/link_emulation.hpp, no sockets).
+imp_add_test(link_emulator_test
+  SOURCES unit/netns/link_emulator_test.cpp
+  LIBS imp::link_emulation)
+
 # libFuzzer targets (tests/fuzz, a clang project of its own): 10 s per target after the build
 # into <build>/fuzz; skipped with the reason (exit 77) when clang or libFuzzer is missing. In
 # ctest only the IDL readers and the Dynamixel parser (the JSON readers' sanitized build is the
