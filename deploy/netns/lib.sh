@@ -8,10 +8,18 @@
 #                        no default route; nothing links to the host's own namespace
 # Inside, use UDP only (IMP_DDS_INTERFACE=10.77.0.0/24: the DDS layer then turns shared memory
 # off, since namespaces share /dev/shm). Link faults act on hK, the host's port of the bridge:
-# a cut or random loss is a classic BPF filter of tc (both directions) that drops packets;
-# delay needs the kernel's netem qdisc, used when it is there (netns_have_netem).
+# a cut or random loss alone is a classic BPF filter of tc (both directions) that drops packets.
+# Delay (with or without loss) uses the kernel's netem qdisc when it is there
+# (netns_have_netem); without netem, imp-link-emulator (tools/netns/, user space) is inserted
+# into the link instead: in <prefix>-br, hK leaves br0 and a veth pair dK <-> eK is made, dK in
+# br0; the emulator forwards frames hK <-> eK with the delay and loss each way, its pid and log in
+# $NETNS_STATE_DIR/<prefix>-hK.{pid,log} (default /run/imp-netns). restore, cut, another impair
+# and netns_destroy stop it and put hK back into br0. The binary: $IMP_LINK_EMULATOR, else
+# $IMP_BIN/tools/netns/imp-link-emulator, else <repo>/build/tools/netns/imp-link-emulator.
 
 NETNS_SUBNET=10.77.0
+NETNS_LIB_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+NETNS_STATE_DIR=${IMP_NETNS_STATE_DIR:-/run/imp-netns}
 
 netns_check() {  # fails (status 1, a reason on stderr) when namespaces cannot be made here
   if [ "$(id -u)" != 0 ]; then echo "network namespaces need root" >&2; return 1; fi
@@ -57,7 +65,13 @@ netns_create() {
 # netns_destroy PREFIX: deletes every namespace of the cluster. Idempotent; processes still in
 # a host keep its namespace alive (unnamed) until they exit, but the bridge goes at once.
 netns_destroy() {
-  local p=$1 ns
+  local p=$1 ns f k
+  for f in "$NETNS_STATE_DIR/$p"-h*.pid; do  # the link emulators first (they live in $p-br)
+    [ -f "$f" ] || continue
+    k=${f#"$NETNS_STATE_DIR/$p"-h}
+    k=${k%.pid}
+    [[ "$k" =~ ^[0-9]+$ ]] && _netns_emulator_stop "$p" "$k" && rm -f "${f%.pid}.log"
+  done
   for ns in $(ip netns list 2>/dev/null | awk '{print $1}' | grep -E "^$p-(br|h[0-9]+)\$"); do
     ip netns del "$ns" 2>/dev/null || true
   done
@@ -87,8 +101,101 @@ _netns_drop_program() {
   fi
 }
 
+# --- the user-space link emulator (kernels without netem) ---------------------------------------
+
+_netns_emulator_state() { echo "$NETNS_STATE_DIR/$1-h$2"; }  # PREFIX K: path without .pid/.log
+
+_netns_is_emulator() {  # PID: a live imp-link-emulator (a zombie's cmdline is empty)
+  [ -n "$1" ] && [ -r "/proc/$1/cmdline" ] && tr '\0' ' ' <"/proc/$1/cmdline" 2>/dev/null | grep -q imp-link-emulator
+}
+
+# _netns_emulator_bin: the emulator's path, or status 3 naming every place looked at.
+_netns_emulator_bin() {
+  if [ -n "${IMP_LINK_EMULATOR:-}" ]; then
+    [ -f "$IMP_LINK_EMULATOR" ] && [ -x "$IMP_LINK_EMULATOR" ] && { echo "$IMP_LINK_EMULATOR"; return 0; }
+    echo "netns: the kernel has no netem qdisc and IMP_LINK_EMULATOR='$IMP_LINK_EMULATOR' is not an executable file (imp-link-emulator, the user-space delay)" >&2
+    return 3
+  fi
+  local c tried=() repo
+  repo=$(cd "$NETNS_LIB_DIR/../.." && pwd)
+  for c in ${IMP_BIN:+"$IMP_BIN/tools/netns/imp-link-emulator"} "$repo/build/tools/netns/imp-link-emulator"; do
+    [ -f "$c" ] && [ -x "$c" ] && { echo "$c"; return 0; }
+    tried+=("$c")
+  done
+  echo "netns: the kernel has no netem qdisc, and imp-link-emulator (the user-space delay) is missing: looked for \$IMP_LINK_EMULATOR (unset)$(printf ', %s' "${tried[@]}") (build it: make imp-link-emulator in the build directory)" >&2
+  return 3
+}
+
+_netns_emulator_stop() {  # PREFIX K: stops host K's emulator (TERM, KILL after 3 s), if any
+  local state pid
+  state=$(_netns_emulator_state "$1" "$2")
+  [ -f "$state.pid" ] || return 0
+  pid=$(cat "$state.pid" 2>/dev/null || true)
+  if _netns_is_emulator "$pid"; then
+    kill -TERM "$pid" 2>/dev/null || true
+    for _ in $(seq 1 30); do _netns_is_emulator "$pid" || break; sleep 0.1; done
+    if _netns_is_emulator "$pid"; then kill -KILL "$pid" 2>/dev/null || true; fi
+  fi
+  rm -f "$state.pid"
+}
+
+# _netns_emulator_off PREFIX K: no emulator on host K's link: stopped, dK/eK deleted, hK in br0.
+_netns_emulator_off() {
+  local br="$1-br" k=$2
+  _netns_emulator_stop "$1" "$k"
+  if ip -n "$br" link show "d$k" >/dev/null 2>&1; then ip -n "$br" link del "d$k" 2>/dev/null || true; fi
+  if ip -n "$br" link show "h$k" >/dev/null 2>&1 && ! ip -n "$br" link show "h$k" | grep -q ' master br0 '; then
+    ip -n "$br" link set "h$k" master br0 up
+  fi
+}
+
+# _netns_emulator_on PREFIX K DELAY_MS LOSS_PCT: imp-link-emulator between hK and eK (dK in br0).
+_netns_emulator_on() {
+  local p=$1 k=$2 delay=$3 loss=$4 br="$1-br" bin state pid dev
+  bin=$(_netns_emulator_bin) || return 3
+  mkdir -p "$NETNS_STATE_DIR" || { echo "netns: cannot create $NETNS_STATE_DIR (IMP_NETNS_STATE_DIR)" >&2; return 1; }
+  state=$(_netns_emulator_state "$p" "$k")
+  ip -n "$br" link add "d$k" type veth peer name "e$k"
+  for dev in "d$k" "e$k"; do  # no IPv6 chatter of their own on the link
+    ip netns exec "$br" sysctl -qw "net.ipv6.conf.$dev.disable_ipv6=1" >/dev/null 2>&1 || true
+  done
+  ip -n "$br" link set "h$k" nomaster
+  ip -n "$br" link set "d$k" master br0 up
+  ip -n "$br" link set "e$k" up
+  ip -n "$br" link set "h$k" up
+  # In the background, bounded by its own --max-seconds (default 3600). ip netns exec keeps the pid.
+  ip netns exec "$br" "$bin" --a "h$k" --b "e$k" --delay-ms "$delay" --loss "$loss" --seed "$k" \
+    </dev/null >"$state.log" 2>&1 &
+  pid=$!
+  echo "$pid" >"$state.pid"
+  for _ in $(seq 1 50); do  # ready once its sockets are bound (it says "forwarding"), at most 5 s
+    grep -q 'forwarding' "$state.log" 2>/dev/null && return 0
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  echo "netns: imp-link-emulator on host $k's link did not start: $(tr '\n' ' ' <"$state.log")" >&2
+  _netns_emulator_off "$p" "$k"
+  return 1
+}
+
+# netns_link_counters PREFIX K: the emulator's counters line now (SIGUSR1), empty without one.
+netns_link_counters() {
+  local state pid before
+  state=$(_netns_emulator_state "$1" "$2")
+  pid=$(cat "$state.pid" 2>/dev/null || true)
+  _netns_is_emulator "$pid" || return 0
+  before=$(grep -c 'forwarded=' "$state.log" 2>/dev/null || true)
+  kill -USR1 "$pid" 2>/dev/null || return 0
+  for _ in $(seq 1 20); do
+    [ "$(grep -c 'forwarded=' "$state.log" 2>/dev/null || true)" -gt "${before:-0}" ] && break
+    sleep 0.1
+  done
+  grep 'forwarded=' "$state.log" | tail -n1 | sed 's/^imp-link-emulator: //'
+}
+
 _netns_filters_off() {  # PREFIX K
   local br="$1-br" dev="h$2"
+  _netns_emulator_off "$1" "$2"
   ip netns exec "$br" tc qdisc del dev "$dev" clsact 2>/dev/null || true
   ip netns exec "$br" tc qdisc del dev "$dev" root 2>/dev/null || true
   ip netns exec "$(netns_name "$1" "$2")" tc qdisc del dev imp0 root 2>/dev/null || true
@@ -98,8 +205,9 @@ _netns_filters_off() {  # PREFIX K
 #   cut                      drop every packet, both ways (the interfaces stay up)
 #   restore | clear          remove every fault
 #   impair [--loss PCT] [--delay MS] [--rate RATE]
-#                            loss each way; delay (netem only) and a rate limit (tbf, e.g. 10mbit)
-#                            on the way to the host
+#                            loss each way (tc bpf); with --delay: delay and loss each way by
+#                            netem, or without netem by imp-link-emulator (exit 3 if it is not
+#                            found); a rate limit (tbf, e.g. 10mbit) on the way to the host
 netns_link() {
   local p=$1 k=$2 action=$3 br="$1-br" dev="h$2"
   shift 3
@@ -126,8 +234,15 @@ netns_link() {
       awk -v l="$loss" 'BEGIN { exit !(l ~ /^[0-9]+(\.[0-9]+)?$/ && l >= 0 && l <= 100) }' || { echo "netns: --loss must be 0..100, got '$loss'" >&2; return 2; }
       [[ "$delay" =~ ^[0-9]+$ ]] || { echo "netns: --delay must be whole milliseconds, got '$delay'" >&2; return 2; }
       _netns_filters_off "$p" "$k"
+      if [ "$delay" != 0 ] && ! netns_have_netem "$p" "$k"; then
+        # No netem: the user-space emulator takes the delay and the loss, each way.
+        _netns_emulator_on "$p" "$k" "$delay" "$loss" || return $?
+        if [ -n "$rate" ]; then
+          ip netns exec "$br" tc qdisc add dev "$dev" root tbf rate "$rate" burst 32kbit latency 400ms
+        fi
+        return 0
+      fi
       if [ "$delay" != 0 ]; then
-        netns_have_netem "$p" "$k" || { echo "netns: the kernel has no netem qdisc (sch_netem): --delay is not available; loss and rate work" >&2; return 3; }
         # netem on both ends' egress: the delay and loss apply each way.
         ip netns exec "$br" tc qdisc add dev "$dev" root netem delay "${delay}ms" loss "${loss}%"
         ip netns exec "$(netns_name "$p" "$k")" tc qdisc replace dev imp0 root netem delay "${delay}ms" loss "${loss}%"
@@ -146,8 +261,15 @@ netns_link() {
   esac
 }
 
-# netns_link_drops PREFIX K: packets the link's filters dropped so far (0 without filters).
+# netns_link_drops PREFIX K: packets the link's filters, or its emulator (loss and queue limit,
+# both ways), dropped so far (0 without either).
 netns_link_drops() {
+  local line
+  line=$(netns_link_counters "$1" "$2")
+  if [ -n "$line" ]; then
+    grep -o 'dropped-l[a-z]*=[0-9]*' <<<"$line" | awk -F= '{ s += $2 } END { print s + 0 }'
+    return 0
+  fi
   ip netns exec "$1-br" tc -s qdisc show dev "h$2" 2>/dev/null |
     awk '/qdisc clsact/ { c = 1; next } c && /dropped/ { gsub(/[(),]/, " "); for (i = 1; i <= NF; i++) if ($i == "dropped") { print $(i + 1); exit } }' |
     grep . || echo 0
