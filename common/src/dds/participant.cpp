@@ -424,6 +424,17 @@ Node::Node(const DdsConfig& config) {
     announcements.period = eprosima::fastrtps::Duration_t(0, 100000000);
   }
   const SecurityFiles security = resolve_security(config.security, config.identity, config.name);
+  if (!security.dir.empty() && !partition_.empty()) {
+    // Measured with Debian 12's Fast DDS 2.9.1: secured clients never matched through a server
+    // (its GUID prefix changes with security, so clients look for it in vain) and both the
+    // server and the clients aborted on an assertion in SecurityManager::encode_rtps_message.
+    // A secure discovery server arrived in Fast DDS 2.10. Say so now instead of hanging.
+    throw config::ConfigError(
+        "DDS-Security (" + security.dir + ") with a discovery server (" + network_ +
+        ") is not supported by this Fast DDS (2.9): a secure discovery server needs Fast DDS "
+        "2.10 or later. Secure the stack with multicast on one interface (--dds-interface) or "
+        "unicast peers (--dds-peers) instead (docs/security.md)");
+  }
   if (!security.dir.empty()) {
     apply_security(qos, security);
     identity_ = security.identity;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -142,4 +143,27 @@ TEST(DdsNetwork, ADiscoveryServerPutsTheNodeInItsDomainsPartition) {
   eprosima::fastdds::dds::SubscriberQos sq;
   node.subscriber()->get_qos(sq);
   EXPECT_EQ(sq.partition().names(), std::vector<std::string>{"imp.domain.7"});
+}
+
+// Fast DDS 2.9 has no secure discovery server: measured, secured clients never matched through
+// one and both sides aborted on an assertion inside Fast DDS. The combination is refused
+// before any participant exists, naming both settings.
+TEST(DdsNetwork, SecurityWithADiscoveryServerIsRefusedAsAConfigurationError) {
+  namespace fs = std::filesystem;
+  const fs::path ks = fs::temp_directory_path() / ("imp-ks-ds-" + std::to_string(::getpid()));
+  fs::create_directories(ks / "public");
+  fs::create_directories(ks / "identities" / "t");
+  for (const fs::path f : {ks / "public" / "ca.cert.pem", ks / "public" / "governance.p7s",
+                           ks / "identities" / "t" / "cert.pem", ks / "identities" / "t" / "key.pem",
+                           ks / "identities" / "t" / "permissions.p7s"}) {
+    std::ofstream(f) << "x";  // only looked for: the refusal comes before they are read
+  }
+  DdsConfig c{7, "", "t"};
+  c.discovery_server = "127.0.0.1:14999";
+  c.security = ks.string();
+  const std::string why = error_of([&] { Node node(c); });
+  fs::remove_all(ks);
+  EXPECT_NE(why.find("DDS-Security"), std::string::npos) << why;
+  EXPECT_NE(why.find("discovery server 127.0.0.1:14999"), std::string::npos) << why;
+  EXPECT_NE(why.find("2.10"), std::string::npos) << why;
 }
