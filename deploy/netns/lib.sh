@@ -261,13 +261,13 @@ netns_link() {
   esac
 }
 
-# netns_link_drops PREFIX K: packets the link's filters, or its emulator (loss and queue limit,
-# both ways), dropped so far (0 without either).
+# netns_link_drops PREFIX K: packets the link's filters, or its emulator (loss, queue limit and
+# full receive buffers, both ways), dropped so far (0 without either).
 netns_link_drops() {
   local line
   line=$(netns_link_counters "$1" "$2")
   if [ -n "$line" ]; then
-    grep -o 'dropped-l[a-z]*=[0-9]*' <<<"$line" | awk -F= '{ s += $2 } END { print s + 0 }'
+    grep -o 'dropped-[a-z]*=[0-9]*' <<<"$line" | awk -F= '{ s += $2 } END { print s + 0 }'
     return 0
   fi
   ip netns exec "$1-br" tc -s qdisc show dev "h$2" 2>/dev/null |

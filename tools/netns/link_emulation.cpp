@@ -203,8 +203,8 @@ std::string format_counters(const std::string& name, const DelayLine& line) {
   const DirectionCounters& c = line.counters();
   std::ostringstream s;
   s << name << " forwarded=" << c.forwarded << " dropped-loss=" << c.dropped_loss
-    << " dropped-limit=" << c.dropped_limit << " send-errors=" << c.send_errors
-    << " too-big=" << c.too_big << " queued=" << line.size();
+    << " dropped-limit=" << c.dropped_limit << " dropped-socket=" << c.dropped_socket
+    << " send-errors=" << c.send_errors << " too-big=" << c.too_big << " queued=" << line.size();
   return s.str();
 }
 

@@ -46,12 +46,14 @@ class Rng {
 };
 
 struct DirectionCounters {
-  std::uint64_t received = 0;       // frames offered to the line
-  std::uint64_t forwarded = 0;      // sent on the other interface
-  std::uint64_t dropped_loss = 0;   // lost on purpose (--loss)
-  std::uint64_t dropped_limit = 0;  // queue full (--limit)
-  std::uint64_t send_errors = 0;    // the kernel refused the send (counted by the caller)
-  std::uint64_t too_big = 0;        // over the buffer (counted by the caller)
+  std::uint64_t received = 0;        // frames offered to the line
+  std::uint64_t forwarded = 0;       // sent on the other interface
+  std::uint64_t dropped_loss = 0;    // lost on purpose (--loss)
+  std::uint64_t dropped_limit = 0;   // queue full (--limit)
+  std::uint64_t send_errors = 0;     // the kernel refused the send (counted by the caller)
+  std::uint64_t too_big = 0;         // over the buffer (counted by the caller)
+  std::uint64_t dropped_socket = 0;  // the kernel dropped them before they were read: the
+                                     // receive buffer was full (PACKET_STATISTICS, by the caller)
 };
 
 enum class Verdict { queued, dropped_loss, dropped_limit };
@@ -89,7 +91,8 @@ class DelayLine {
   DirectionCounters counters_;
 };
 
-// "NAME forwarded=.. dropped-loss=.. dropped-limit=.. send-errors=.. too-big=.. queued=.."
+// "NAME forwarded=.. dropped-loss=.. dropped-limit=.. dropped-socket=.. send-errors=.. too-big=..
+// queued=.."
 std::string format_counters(const std::string& name, const DelayLine& line);
 
 }  // namespace imp::netns

@@ -29,6 +29,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "link_emulation.hpp"
@@ -123,7 +124,19 @@ struct Emulator {
   std::vector<std::uint8_t> buffer;
   std::string gone;  // the interface that disappeared, with the error
 
-  void print_counters(const char* why) const {
+  // What the kernel dropped at each socket since the last call (the statistics reset on read).
+  void collect_socket_drops() {
+    for (auto [port, line] : {std::pair<const Port*, DelayLine*>{&a, &ab}, {&b, &ba}}) {
+      tpacket_stats st{};
+      socklen_t len = sizeof st;
+      if (getsockopt(port->fd, SOL_PACKET, PACKET_STATISTICS, &st, &len) == 0) {
+        line->counters().dropped_socket += st.tp_drops;
+      }
+    }
+  }
+
+  void print_counters(const char* why) {
+    collect_socket_drops();
     std::fprintf(stderr, "imp-link-emulator: %s; %s (%s)\n",
                  imp::netns::format_counters(name_ab, ab).c_str(),
                  imp::netns::format_counters(name_ba, ba).c_str(), why);

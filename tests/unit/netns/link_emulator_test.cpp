@@ -128,7 +128,8 @@ TEST(Counters, OneLineWithEveryCounter) {
   auto f = bytes(1);
   line.offer(0, f.data(), f.size());
   EXPECT_EQ(format_counters("h2->e2", line),
-            "h2->e2 forwarded=0 dropped-loss=1 dropped-limit=0 send-errors=0 too-big=0 queued=0");
+            "h2->e2 forwarded=0 dropped-loss=1 dropped-limit=0 dropped-socket=0 send-errors=0 "
+            "too-big=0 queued=0");
 }
 
 EmulatorOptions parse(std::vector<std::string> args) { return parse_options(args); }
