@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Three "hosts" on a private bridge (UDP only): generator + learner on h1, one worker on h2 and
-# one on h3, whose links lose LOSS_PCT % of the packets each way (a tc bpf filter) and, when
-# the kernel has netem, are delayed by DELAY_MS each way as well (without netem the delay is
-# skipped and the test says so). The run completes with the embedded run's best, bit for bit.
+# one on h3, whose links are delayed by DELAY_MS and lose LOSS_PCT % of the packets, each way:
+# by netem when the kernel has it, else by imp-link-emulator (user space, inserted into each
+# link by deploy/netns/lib.sh; the test fails if it is not built). Before the learner starts,
+# the ping round trip h1 -> h2 must be >= 35 ms (2 x 20 ms: the delay really holds packets).
+# The run completes with the embedded run's best, bit for bit; the links dropped packets.
 set -euo pipefail
 # shellcheck disable=SC2034,SC1091
 TEST_NAME=netns_lossy_link
@@ -16,15 +18,59 @@ source "$(dirname "$0")/netns_lib.sh"
 say "embedded reference: imp learn --budget $BUDGET"
 EMB=$(run_embedded "$TMP/embedded" --budget "$BUDGET")
 
-impair=(--loss "$LOSS_PCT")
 if netns_have_netem "$NETNS_PREFIX" 2; then
-  impair+=(--delay "$DELAY_MS")
   LINK="${DELAY_MS} ms delay and ${LOSS_PCT}% loss each way (netem)"
 else
-  LINK="${LOSS_PCT}% loss each way (tc bpf filter); NO DELAY: this kernel has no netem qdisc"
+  LINK="${DELAY_MS} ms delay and ${LOSS_PCT}% loss each way (imp-link-emulator: this kernel has no netem qdisc)"
 fi
-for k in 2 3; do netns_link "$NETNS_PREFIX" "$k" impair "${impair[@]}"; done
+for k in 2 3; do
+  netns_link "$NETNS_PREFIX" "$k" impair --delay "$DELAY_MS" --loss "$LOSS_PCT" ||
+    fail "cannot impair host $k's link (status $?; see the netns: line above)"
+done
 say "links of h2 and h3: $LINK"
+
+# rtt_ms K ADDR: "MIN AVG" of 5 ICMP echoes from host K to ADDR in ms, empty when none came back
+# (ping, or a raw ICMP socket in python3 where ping is not installed).
+rtt_ms() {
+  local ns
+  ns=$(netns_name "$NETNS_PREFIX" "$1")
+  if command -v ping >/dev/null; then
+    ip netns exec "$ns" ping -n -c 5 -i 0.2 -W 2 -q "$2" 2>/dev/null |
+      sed -n 's|^rtt min/avg/max/mdev = \([0-9.]*\)/\([0-9.]*\)/.*|\1 \2|p'
+    return 0
+  fi
+  ip netns exec "$ns" timeout 20 python3 - "$2" <<'PY'
+import os, socket, struct, sys, time
+def csum(b):
+    s = sum(struct.unpack("!%dH" % (len(b) // 2), b))
+    s = (s >> 16) + (s & 0xFFFF); s += s >> 16
+    return ~s & 0xFFFF
+sock = socket.socket(socket.AF_INET, socket.SOCK_RAW, socket.IPPROTO_ICMP)
+ident, rtts = os.getpid() & 0xFFFF, []
+for seq in range(5):
+    body = struct.pack("!HH", ident, seq) + b"imp-rtt-probe..."
+    sock.sendto(struct.pack("!BBH", 8, 0, csum(b"\x08\x00\x00\x00" + body)) + body, (sys.argv[1], 0))
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < 2:
+        sock.settimeout(max(0.01, 2 - (time.monotonic() - t0)))
+        try:
+            pkt = sock.recv(2048)
+        except socket.timeout:
+            break
+        icmp = pkt[(pkt[0] & 15) * 4:]
+        if icmp[0] == 0 and struct.unpack("!HH", icmp[4:8]) == (ident, seq):
+            rtts.append((time.monotonic() - t0) * 1000)
+            break
+    time.sleep(0.2)
+if rtts:
+    print("%.3f %.3f" % (min(rtts), sum(rtts) / len(rtts)))
+PY
+}
+check "ping round trip h1 -> h2 >= 35 ms (the link's delay, each way)"
+read -r rtt_min rtt_avg <<<"$(rtt_ms 1 "$NETNS_SUBNET.2")" || true
+[ -n "${rtt_min:-}" ] || fail "no echo reply from h2 in 5 tries"
+awk -v r="$rtt_min" 'BEGIN { exit !(r >= 35) }' || fail "round trip h1 -> h2 is ${rtt_min} ms (min of 5), expected >= 35: the delay is not applied"
+say "  round trip h1 -> h2: min ${rtt_min} ms, avg ${rtt_avg} ms"
 
 t0=$(now)
 host_generator 1 gen-h1
@@ -38,9 +84,13 @@ DIST=$(run_dir "$TMP/dist")
 [ -n "$DIST" ] || fail "learner created no run directory"
 expect_completed "$DIST" "$BUDGET" "lossy links"
 expect_same_best "$DIST" "$EMB" "lossy links"
-check "packets were dropped on the links (the filter acted)"
+check "packets were dropped on the links (the filter or the emulator acted)"
+for k in 2 3; do
+  c=$(netns_link_counters "$NETNS_PREFIX" "$k")
+  [ -z "$c" ] || say "  emulator on h$k's link: $c"
+done
 drops=0
 for k in 2 3; do drops=$((drops + $(netns_link_drops "$NETNS_PREFIX" "$k"))); done
-[ "$drops" -gt 0 ] || fail "the links dropped no packet: the loss filter did not act"
+[ "$drops" -gt 0 ] || fail "the links dropped no packet: the loss did not act"
 say "  $drops packets dropped on the two links"
 say "PASS (learner wall time ${T_DIST} s over $LINK, $(awk -v b="$BUDGET" -v t="$T_DIST" 'BEGIN { printf "%.1f", b / t }') committed evaluations/s)"
