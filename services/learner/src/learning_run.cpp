@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,10 +23,12 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The shortest text that reads back as the same double (std::to_chars): exact like "%.17g",
+// and several times cheaper (the CSV row was ~15% of the learner's CPU against a stub worker).
 std::string exact(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 double seconds_since(Clock::time_point t) {
@@ -44,8 +47,11 @@ nlohmann::json impedance_json(const physics::Impedance& imp) {
   return j;
 }
 
-// evaluations.csv, appended one flushed row per result. Its byte size is what a checkpoint
-// records, so that a resumed run can cut off rows written after the checkpoint.
+// evaluations.csv, appended a row per result and flushed at most every `flush_interval` (a
+// write per row was a system call per episode) and whenever its size is asked for: its byte
+// size is what a checkpoint records, so that a resumed run can cut off rows written after
+// the checkpoint (rows still buffered when the process dies are after it, so nothing a
+// resume needs is lost).
 class EvaluationLog {
  public:
   EvaluationLog(const std::string& path, const ExperimentSetup& setup, bool resume,
@@ -92,12 +98,21 @@ class EvaluationLog {
     for (double w : r.weights) row << ',' << exact(w);
     row << '\n';
     const std::string text = row.str();
-    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0) {
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
       throw std::runtime_error("cannot write " + path_);
     }
+    if (Clock::now() - last_flush_ >= flush_interval) flush();
   }
 
-  long bytes() const { return std::ftell(file_); }
+  void flush() {
+    if (std::fflush(file_) != 0) throw std::runtime_error("cannot write " + path_);
+    last_flush_ = Clock::now();
+  }
+  /// The file's size, every row written so far on disk.
+  long bytes() {
+    flush();
+    return std::ftell(file_);
+  }
 
  private:
   void write_header(const ExperimentSetup& setup) {
@@ -118,8 +133,10 @@ class EvaluationLog {
     }
   }
 
+  static constexpr std::chrono::milliseconds flush_interval{200};
   std::string path_;
   std::FILE* file_ = nullptr;
+  Clock::time_point last_flush_ = Clock::now();
 };
 
 struct Best {
