@@ -66,11 +66,14 @@ netns_create() {
 # a host keep its namespace alive (unnamed) until they exit, but the bridge goes at once.
 netns_destroy() {
   local p=$1 ns f k
-  for f in "$NETNS_STATE_DIR/$p"-h*.pid; do  # the link emulators first (they live in $p-br)
+  # The link emulators first (they live in $p-br), with their pid and log files.
+  for f in "$NETNS_STATE_DIR/$p"-h*.pid "$NETNS_STATE_DIR/$p"-h*.log; do
     [ -f "$f" ] || continue
     k=${f#"$NETNS_STATE_DIR/$p"-h}
-    k=${k%.pid}
-    [[ "$k" =~ ^[0-9]+$ ]] && _netns_emulator_stop "$p" "$k" && rm -f "${f%.pid}.log"
+    k=${k%.*}
+    [[ "$k" =~ ^[0-9]+$ ]] || continue
+    _netns_emulator_stop "$p" "$k"
+    rm -f "$NETNS_STATE_DIR/$p-h$k.log"
   done
   for ns in $(ip netns list 2>/dev/null | awk '{print $1}' | grep -E "^$p-(br|h[0-9]+)\$"); do
     ip netns del "$ns" 2>/dev/null || true
