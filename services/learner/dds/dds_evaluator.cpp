@@ -128,9 +128,9 @@ void DdsEvaluator::send_batches() {
     m.trajectory_id(trajectory_id_);
     m.policy_hash(policy_hash_);
     m.steps(static_cast<std::uint32_t>(setup_.scene().timing.steps));
-    // A population needs every value of its generation before it asks again: an early part
-    // of the answers would only cost both sides a message.
-    m.answer_whole(dispatcher_.generation() > 1);
+    // A population needs every value of its generation before it asks again: when this is
+    // the worker's whole share, an early part of the answers would only cost a message.
+    m.answer_whole(b.whole_share);
     m.candidates().reserve(b.sends.size());
     for (const Send& s : b.sends) {
       msg::CandidateRequest c;

@@ -219,8 +219,12 @@ std::uint32_t Dispatcher::capacity(const Worker& w, std::uint32_t share) const {
   }
   // A population's values are all needed before the next ask: queueing the worker's share at
   // once costs it nothing and saves the round trips in between.
-  if (share > w.slots) ahead = std::max(ahead, share - w.slots);
-  return w.slots + std::min(ahead, options_.max_ahead);
+  std::uint32_t limit = options_.max_ahead;
+  if (share > w.slots) {
+    ahead = std::max(ahead, share - w.slots);
+    limit = std::max(limit, options_.max_generation_ahead);
+  }
+  return w.slots + std::min(ahead, limit);
 }
 
 std::uint32_t Dispatcher::capacity(const std::string& worker) const {
@@ -275,7 +279,10 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     pending.sent_to.insert(best);
     workers_[best].outstanding.insert(id);
     auto [slot, added] = batch_of.try_emplace(best, out.size());
-    if (added) out.push_back(Batch{best, {}});
+    if (added) {
+      const Worker& w = workers_[best];
+      out.push_back(Batch{best, {}, generation_ > 1 && share > 0 && share <= capacity(w, share)});
+    }
     out[slot->second].sends.push_back(Send{id, pending.attempt, &pending.weights});
     started_ = true;
   }

@@ -87,9 +87,15 @@ TEST_F(DispatcherTest, APopulationLeavesAtOnceSharedAmongTheWorkers) {
   ASSERT_EQ(batches.size(), 2u);  // one request per worker holds the whole generation
   EXPECT_EQ(batches[0].sends.size() + batches[1].sends.size(), 7u);
   EXPECT_EQ(std::max(batches[0].sends.size(), batches[1].sends.size()), 4u);
-  // Never deeper than max_ahead beyond the slots, however large the population.
+  EXPECT_TRUE(batches[0].whole_share && batches[1].whole_share) << "answered in one sample each";
+  // Never deeper than max_generation_ahead beyond the slots, however large the population;
+  // a capped share is not answered whole (the learner must hear in time to send the rest).
   d.set_generation(1000);
-  EXPECT_EQ(d.capacity("a"), 1u + 32u);
+  EXPECT_EQ(d.capacity("a"), 1u + 255u);
+  d.submit(100, {1.0});
+  const auto capped = d.dispatch(t0);
+  ASSERT_EQ(capped.size(), 1u);
+  EXPECT_FALSE(capped[0].whole_share);
   d.set_generation(1);
   EXPECT_EQ(d.capacity("a"), 2u);
 }

@@ -38,6 +38,9 @@ struct DispatcherOptions {
   double hardware_extra_s = 0.0;    ///< added to hardware workers' deadline (2 x episode)
   std::uint32_t min_ahead = 1;      ///< candidates queued at a worker beyond its slots
   std::uint32_t max_ahead = 32;
+  /// The deepest queue for a population's share (it is evaluated whole anyway; a worker takes
+  /// at most 256 candidates per request).
+  std::uint32_t max_generation_ahead = 255;
   std::uint32_t max_slots = 64;     ///< announced slots above this are capped
   double not_ready_limit_s = 60.0;  ///< "not ready" answers retried this long, then failed
   double not_ready_backoff_s = 0.1; ///< a worker that answered "not ready" rests this long
@@ -69,6 +72,11 @@ struct Send {
 struct Batch {
   std::string worker;
   std::vector<Send> sends;
+  /// The worker holds its whole share of a population's generation: the learner will send it
+  /// nothing more until these are answered, so it may answer them in one sample
+  /// (EpisodeRequest.answer_whole). Not when the share was capped (the learner must hear in
+  /// time to send the rest).
+  bool whole_share = false;
 };
 
 enum class ResultAction {
