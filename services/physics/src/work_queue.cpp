@@ -163,18 +163,25 @@ std::map<std::string, WorkQueue::Source>::iterator WorkQueue::pick(bool backlog_
   // every round-robin turn); fewest-first turns break ties in round-robin order after the
   // source served last. A source may hold parked items only; queued_ > 0 guarantees one with
   // a queued item.
+  // A round-robin turn passes over over-asking sources (all but one of their turns in
+  // over_asking_turn_every) to the next source that is not; if there is none, the first one.
   auto best = sources_.end();
   std::size_t fewest = 0;
+  const bool over_asking_turn = over_askings_turn();
   auto c = sources_.upper_bound(backlog_turn ? last_source_ : round_robin_source_);
   for (std::size_t looked = 0; looked < sources_.size(); ++looked, ++c) {
     if (c == sources_.end()) c = sources_.begin();
     if (c->second.queues.empty()) continue;
     const std::size_t queued = queued_items(c->second.queues);
+    if (!backlog_turn) {
+      if (best == sources_.end()) best = c;  // the first in turn, in case all over-ask
+      if (over_asking_turn || queued <= limits_.over_asking) return c;
+      continue;
+    }
     if (best == sources_.end() || queued < fewest) {
       best = c;
       fewest = queued;
     }
-    if (!backlog_turn) break;
   }
   return best;
 }
@@ -206,16 +213,23 @@ bool WorkQueue::pop(WorkItem& out, std::chrono::milliseconds wait) {
   if (!cv_.wait_for(lock, wait, [&] { return queued_ > 0; })) return false;
   const bool backlog_turn = ++turns_ % kRoundRobinEvery != 0;
   auto s = pick(backlog_turn);
-  bool light = queued_items(s->second.queues) < limits_.heavy_backlog;
-  if (backlog_turn && limits_.light_hold.count() > 0 && !light &&
+  std::size_t queued = queued_items(s->second.queues);
+  // A round-robin turn that fell to an over-asking source only because no one else has an
+  // item queued waits for a light source like a fewest-first turn does.
+  const bool over_asking = queued > limits_.over_asking;
+  const bool may_hold = backlog_turn || (over_asking && !over_askings_turn());
+  const auto hold = over_asking ? std::max(limits_.light_hold, limits_.over_asking_hold)
+                                : limits_.light_hold;
+  if (may_hold && limits_.light_hold.count() > 0 && queued >= limits_.heavy_backlog &&
       light_source_awaited(Clock::now())) {
     // At most once per pop, and only in front of a backlog: a light source's next item is
     // probably a round trip away.
-    cv_.wait_for(lock, limits_.light_hold, [&] { return light_source_back(); });
+    cv_.wait_for(lock, hold, [&] { return light_source_back(); });
     if (queued_ == 0) return false;  // another slot took what there was meanwhile
-    s = pick(true);  // the light source's item if it came; `s` may have been freed meanwhile
-    light = queued_items(s->second.queues) < limits_.heavy_backlog;
+    s = pick(backlog_turn);  // the light source's item if it came; `s` may have been freed
+    queued = queued_items(s->second.queues);
   }
+  const bool light = queued < limits_.heavy_backlog;
   Source& src = s->second;
   auto q = src.queues.upper_bound(src.last);
   if (q == src.queues.end()) q = src.queues.begin();

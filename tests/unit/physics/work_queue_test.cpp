@@ -143,6 +143,33 @@ TEST(WorkQueue, ALearnerWaitingWithOneItemGoesBeforeAFloodsBacklogButTheFloodKee
   EXPECT_EQ(flood, 13u);  // pops 4, 12, 20, ..., 100
 }
 
+// A source holding more than the protocol lets learners hold at a worker (over_asking) gives
+// its round-robin turns to the others but one in over_asking_turn_every, and still runs
+// whenever nobody else has work.
+TEST(WorkQueue, AnOverAskingSourceGetsOneRoundRobinTurnInSixteenAndTheIdleTime) {
+  WorkQueue q;  // over_asking 1024, a turn in 16 of its round-robin turns: 1 pop in 64
+  for (std::uint64_t c = 0; c < 2000; ++c) ASSERT_TRUE(q.push(item("spoof", c, 1, "flooder"), true));
+  ASSERT_TRUE(q.push(item("real", 0, 1, "learner"), true));
+  WorkItem out;
+  std::size_t flood = 0;
+  for (std::uint64_t n = 1; n <= 128; ++n) {
+    ASSERT_TRUE(q.pop(out, milliseconds(0)));
+    if (out.source == "learner") {
+      ASSERT_TRUE(q.push(item("real", n, 1, "learner"), true));
+    } else {
+      ++flood;
+    }
+  }
+  EXPECT_EQ(flood, 2u);  // pops 64 and 128 (1000 queued items got 16: an eighth)
+  // Nobody else has work: the over-asking source runs.
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));  // the learner's last item
+  EXPECT_EQ(out.source, "learner");
+  for (int n = 0; n < 10; ++n) {
+    ASSERT_TRUE(q.pop(out, milliseconds(0)));
+    EXPECT_EQ(out.source, "flooder");
+  }
+}
+
 // Two sources that always have a little queued cannot shut out one with a long backlog (a
 // population method's generation): it still gets its share of the round-robin turns.
 TEST(WorkQueue, ALongBacklogIsNotShutOutBySourcesThatAlwaysHaveALittleQueued) {

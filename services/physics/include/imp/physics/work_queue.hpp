@@ -9,7 +9,10 @@
 // worker has picked its next item, so without the wait a flood's backlog would run one of its
 // episodes for each of the learner's (half the worker). A flood gets the round-robin turns; a
 // population method's long queue too, so next to sequential learners it gets less than an
-// equal share (docs/security.md, "Floods"). A learner id is any string a sender chooses, so sharing by learner
+// equal share (docs/security.md, "Floods"). A source holding more than `over_asking` queued
+// items — more than the protocol lets learners hold at a worker — gives its round-robin turns
+// to the others (but one in `over_asking_turn_every` of its own) and otherwise runs only when
+// no one else has work. A learner id is any string a sender chooses, so sharing by learner
 // alone let one participant spoofing 50 learner ids take 50 turns for each real learner's one;
 // a participant is a DDS participant, which costs the sender far more than an id (and under
 // DDS-Security needs a certificate). Items whose scene, policy or trajectory has not arrived
@@ -47,6 +50,16 @@ struct WorkQueueLimits {
   /// holds at most 80 kB, so memory stays bounded whatever the senders do.
   std::size_t max_items = 65536;
   std::size_t heavy_backlog = 8;  ///< queued items that make a source's backlog "heavy"
+  /// Queued items past what the protocol lets one learner hold at a worker (slots + ahead: at
+  /// most 64 + 255) several times over: such a source asks more than any learner of this
+  /// project can use (a flood, or many learners in one process). Its round-robin turns go to
+  /// the others but one in `over_asking_turn_every`; it still runs whenever nobody else has
+  /// an item queued (docs/security.md, "Over-asking sources").
+  std::size_t over_asking = 1024;
+  std::uint64_t over_asking_turn_every = 16;
+  /// In front of an over-asking source the wait for a light source's next item is this long
+  /// (longer than light_hold: it costs no legitimate backlog anything).
+  std::chrono::microseconds over_asking_hold{2000};
   std::chrono::microseconds light_hold{500};  ///< 0: never wait for a light source
   std::chrono::milliseconds light_window{2000};
 };
@@ -118,6 +131,11 @@ class WorkQueue {
   std::deque<Parked> parked_;
   // With mutex_ held: the source to serve now (queued_ > 0), as described above.
   std::map<std::string, Source>::iterator pick(bool backlog_turn);
+  // With mutex_ held: whether this pop's round-robin turn may go to an over-asking source.
+  bool over_askings_turn() const {
+    return limits_.over_asking_turn_every > 0 &&
+           turns_ % (kRoundRobinEvery * limits_.over_asking_turn_every) == 0;
+  }
   // With mutex_ held: whether a light source served within light_window has nothing queued.
   bool light_source_awaited(Clock::time_point now);
   // With mutex_ held: whether such a light source has an item queued again.
