@@ -279,6 +279,10 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     pending.sent_to.insert(best);
     workers_[best].outstanding.insert(id);
     auto [slot, added] = batch_of.try_emplace(best, out.size());
+    if (!added && out[slot->second].sends.size() >= options_.max_batch) {
+      slot->second = out.size();  // this worker's batch is full: a second request
+      added = true;
+    }
     if (added) {
       const Worker& w = workers_[best];
       out.push_back(Batch{best, {}, generation_ > 1 && share > 0 && share <= capacity(w, share)});

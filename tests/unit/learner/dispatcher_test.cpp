@@ -100,6 +100,19 @@ TEST_F(DispatcherTest, APopulationLeavesAtOnceSharedAmongTheWorkers) {
   EXPECT_EQ(d.capacity("a"), 2u);
 }
 
+TEST_F(DispatcherTest, ABatchOverTheContractsBoundLeavesInSeveralRequests) {
+  d.on_status(worker("big", 64), t0);
+  d.set_generation(400);
+  EXPECT_EQ(d.capacity("big"), 64u + 255u);
+  submit(300);
+  const auto batches = d.dispatch(t0);
+  ASSERT_EQ(batches.size(), 2u);  // 256 + 44: a worker refuses candidates past 256
+  EXPECT_EQ(batches[0].worker, "big");
+  EXPECT_EQ(batches[1].worker, "big");
+  EXPECT_EQ(batches[0].sends.size(), 256u);
+  EXPECT_EQ(batches[1].sends.size(), 44u);
+}
+
 TEST_F(DispatcherTest, PipelineDepthFollowsTheMeasuredRoundTrip) {
   d.on_status(worker("w1", 1), t0);
   submit(1);

@@ -38,9 +38,11 @@ struct DispatcherOptions {
   double hardware_extra_s = 0.0;    ///< added to hardware workers' deadline (2 x episode)
   std::uint32_t min_ahead = 1;      ///< candidates queued at a worker beyond its slots
   std::uint32_t max_ahead = 32;
-  /// The deepest queue for a population's share (it is evaluated whole anyway; a worker takes
-  /// at most 256 candidates per request).
+  /// The deepest queue for a population's share (it is evaluated whole anyway).
   std::uint32_t max_generation_ahead = 255;
+  /// Candidates per request at most (the contract's bound, idl/imp.idl: a worker refuses the
+  /// rest): a worker's batch larger than this leaves in several requests.
+  std::uint32_t max_batch = 256;
   std::uint32_t max_slots = 64;     ///< announced slots above this are capped
   double not_ready_limit_s = 60.0;  ///< "not ready" answers retried this long, then failed
   double not_ready_backoff_s = 0.1; ///< a worker that answered "not ready" rests this long
@@ -136,8 +138,9 @@ class Dispatcher {
   std::size_t free_slots() const;
   /// The optimizer asks `candidates` at a time and needs every value before it asks again (a
   /// population; 1 for a sequential method). Each usable worker then holds its share of a
-  /// generation (up to max_ahead beyond its slots): the generation leaves in one request per
-  /// worker and comes back in few results, instead of a round trip per candidate or two.
+  /// generation (up to max_generation_ahead beyond its slots): the generation leaves in one
+  /// request per worker (max_batch each) and comes back in one result per request, instead of
+  /// a round trip per candidate or two.
   void set_generation(std::size_t candidates) { generation_ = candidates; }
   std::size_t generation() const { return generation_; }
   std::size_t live_workers() const;
