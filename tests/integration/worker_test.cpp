@@ -20,6 +20,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <map>
 #include <cmath>
@@ -313,6 +314,44 @@ TEST(GuardedTypes, AnOverlongKeyOrATruncatedPayloadIsRefusedNotThrown) {
   payload.length = 40;  // cut inside the message string
   msg::EpisodeResult out;
   EXPECT_FALSE(results.deserialize(&payload, &out));
+}
+
+// A reader's gate runs in the receive thread: what it refuses never reaches wait_take (and
+// never wakes the thread waiting there), and is counted. The worker's gate drops requests for
+// other workers and a flood over its share this way.
+TEST(ReaderGate, RefusedSamplesAreDroppedOnArrivalAndCounted) {
+  imp::dds::DdsConfig c{kDomain + 1, "", "gate-test"};
+  imp::dds::Node node(c);
+  imp::dds::Reader<msg::EpisodeRequestPubSubType, msg::EpisodeRequest> reader(
+      node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream);
+  std::atomic<int> asked{0};
+  reader.set_gate([&](const msg::EpisodeRequest& m, const std::string& writer) {
+    ++asked;
+    EXPECT_EQ(writer.size(), 32u);
+    return m.worker_id() == "mine";
+  });
+  imp::dds::Writer<msg::EpisodeRequestPubSubType, msg::EpisodeRequest> writer(
+      node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream);
+  const auto until = Clock::now() + std::chrono::seconds(10);
+  while (writer.matched() == 0 && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_GT(writer.matched(), 0) << "the writer never matched the reader";
+  for (std::uint64_t b = 1; b <= 20; ++b) {
+    msg::EpisodeRequest m;
+    m.worker_id(b % 2 ? "mine" : "other");
+    m.batch(b);
+    ASSERT_TRUE(writer.write(m));
+  }
+  std::vector<std::uint64_t> batches;
+  while (batches.size() < 10 && Clock::now() < until) {
+    for (const auto& m : reader.wait_take(std::chrono::milliseconds(50))) {
+      EXPECT_EQ(m.worker_id(), "mine");
+      batches.push_back(m.batch());
+    }
+  }
+  EXPECT_EQ(batches, (std::vector<std::uint64_t>{1, 3, 5, 7, 9, 11, 13, 15, 17, 19}));
+  while (reader.gated() < 10 && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(reader.gated(), 10u);
+  EXPECT_EQ(asked.load(), 20);
 }
 
 }  // namespace

@@ -95,9 +95,37 @@ WorkerNode::WorkerNode(dds::ServiceRuntime& rt, WorkerCatalog& catalog, WorkQueu
       catalog_(catalog),
       queue_(queue),
       endpoints_(std::make_unique<Endpoints>(rt.node())),
-      last_status_(Clock::now() - std::chrono::seconds(1)) {}
+      last_status_(Clock::now() - std::chrono::seconds(1)) {
+  endpoints_->requests.set_gate([this](const msg::EpisodeRequest& m, const std::string& writer) {
+    return worth_waking_for(m, writer);
+  });
+}
 
-WorkerNode::~WorkerNode() = default;
+bool WorkerNode::worth_waking_for(const msg::EpisodeRequest& m, const std::string& writer) {
+  if (m.worker_id() != rt_.id()) return false;
+  const std::string source = writer.substr(0, 24);
+  const std::size_t n = std::min(m.candidates().size(), max_candidates_per_request);
+  if (queue_.admits(source, m.learner_id().to_string(), n)) return true;
+  std::lock_guard<std::mutex> lock(gate_mutex_);
+  const auto now = Clock::now();
+  if (gate_passed_.size() > 256) {  // bounded: sources not refused for 10 s are forgotten
+    for (auto it = gate_passed_.begin(); it != gate_passed_.end();) {
+      it = now - it->second > std::chrono::seconds(10) ? gate_passed_.erase(it) : std::next(it);
+    }
+    if (gate_passed_.size() > 256) return false;
+  }
+  auto [it, first] = gate_passed_.try_emplace(source, now);
+  if (!first && now - it->second < std::chrono::seconds(1)) return false;
+  it->second = now;
+  return true;  // the poll thread answers it (refuse_over_share), or takes it if room came
+}
+
+WorkerNode::~WorkerNode() {
+  // The request reader's gate calls into this object from the receive thread: the endpoints
+  // go first, while every member the gate uses is still alive.
+  endpoints_->requests.set_gate(nullptr);
+  endpoints_.reset();
+}
 
 void WorkerNode::send(const WorkResult& r) { write(batcher_.add(r, queue_.size() <= slots_)); }
 
@@ -162,8 +190,9 @@ void WorkerNode::refuse_over_share(const std::string& source, const msg::Episode
   if (o.last_log != Clock::time_point{} && now - o.last_log < std::chrono::seconds(10)) return;
   o.last_log = now;
   rt_.log().warn("requester {} is over its share of the queue: {} request(s) refused so far, "
-                 "{} of its items evicted to make room for others",
-                 source, o.refused, evicted_);
+                 "{} of its items evicted to make room for others; {} request(s) of over-share "
+                 "sources or for other workers dropped on arrival",
+                 source, o.refused, evicted_, endpoints_->requests.gated());
 }
 
 void WorkerNode::poll(std::chrono::milliseconds wait) {

@@ -13,6 +13,8 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include <atomic>
+#include <memory>
+#include <functional>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -179,6 +181,18 @@ class Reader {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
+  /// A test run in the middleware's receive thread on every sample before it is queued: false
+  /// drops it there (and counts it in gated()), so that the thread waiting in wait_take*() is
+  /// not woken for samples it would only discard (a flood). It must be thread-safe and cheap;
+  /// the writer is given as its GUID's 32 hex digits. Set it before samples arrive.
+  using Gate = std::function<bool(const Data&, const std::string& writer)>;
+  void set_gate(Gate gate) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    gate_ = gate ? std::make_shared<const Gate>(std::move(gate)) : nullptr;
+  }
+  /// Samples the gate dropped so far.
+  std::uint64_t gated() const { return gated_.load(); }
+
   /// Every sample received since the last call (possibly none).
   std::vector<Data> take() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -234,6 +248,15 @@ class Reader {
         eprosima::fastdds::dds::SampleInfo info;
         while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
           if (!info.valid_data) continue;
+          std::shared_ptr<const Gate> gate;
+          {
+            std::lock_guard<std::mutex> lock(owner_->mutex_);
+            gate = owner_->gate_;
+          }
+          if (gate && !(*gate)(sample, handle_hex(info.publication_handle))) {
+            ++owner_->gated_;
+            continue;
+          }
           {
             std::lock_guard<std::mutex> lock(owner_->mutex_);
             owner_->queue_.push_back(sample);
@@ -271,6 +294,8 @@ class Reader {
   std::deque<Data> queue_;
   std::deque<eprosima::fastrtps::rtps::InstanceHandle_t> writers_;  ///< queue_[i]'s writer
   std::set<std::string> matched_writers_;
+  std::shared_ptr<const Gate> gate_;
+  std::atomic<std::uint64_t> gated_{0};
 };
 
 }  // namespace imp::dds

@@ -64,6 +64,11 @@ class WorkerNode {
   // A request the queue cannot take (its source is over its share): dropped, and answered
   // (all its candidates not_ready) at most once a second per source.
   void refuse_over_share(const std::string& source, const msg::EpisodeRequest& m);
+  // The request reader's gate (receive thread): a request for another worker, or from a source
+  // over its share of the queue (but one a second per source, which the poll thread answers),
+  // is dropped before it wakes the poll thread: under a flood that thread otherwise woke for
+  // every request only to drop it.
+  bool worth_waking_for(const msg::EpisodeRequest& m, const std::string& writer);
   dds::ServiceRuntime& rt_;
   std::uint32_t slots_;
   WorkerCatalog& catalog_;
@@ -73,6 +78,8 @@ class WorkerNode {
   std::mutex results_mutex_;
   std::map<std::string, std::uint64_t> incarnations_;  // newest seen per learner id
   std::map<std::string, OverShare> refusals_;          // by source, while it is refused
+  std::mutex gate_mutex_;                               // guards gate_passed_ (receive thread)
+  std::map<std::string, std::chrono::steady_clock::time_point> gate_passed_;  // over-share sources
   std::uint64_t evicted_ = 0;           // items evicted from a full queue for a smaller source
   // Result instances (one per learner id) by their last write, guarded by results_mutex_.
   // The writer holds 256 instances and Fast DDS frees one only once it is unregistered and
