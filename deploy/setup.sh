@@ -28,7 +28,8 @@ done
 # liburdfdom-dev reads URDF arms (imp scene-from-urdf), graphviz renders docs/images/*.dot;
 # clang and libclang-rt-14-dev (libFuzzer, -fsanitize=fuzzer) build tests/fuzz.
 # libzstd-dev compresses the logger's MCAP chunks. openssl makes DDS-Security keystores
-# (deploy/security/make-keystore.sh).
+# (deploy/security/make-keystore.sh). iputils-ping measures the netns links' delay
+# (integration.netns_lossy_link, tests/bench/netns_link_throughput.sh).
 packages=(
   build-essential cmake pkg-config
   libbullet-dev libeigen3-dev libspdlog-dev nlohmann-json3-dev libcli11-dev
@@ -41,6 +42,7 @@ packages=(
   clang libclang-rt-14-dev
   libzstd-dev
   openssl
+  iputils-ping
 )
 
 missing=()

@@ -30,41 +30,11 @@ done
 say "links of h2 and h3: $LINK"
 
 # rtt_ms K ADDR: "MIN AVG" of 5 ICMP echoes from host K to ADDR in ms, empty when none came back
-# (ping, or a raw ICMP socket in python3 where ping is not installed).
+# (ping: iputils-ping, installed by deploy/setup.sh).
 rtt_ms() {
-  local ns
-  ns=$(netns_name "$NETNS_PREFIX" "$1")
-  if command -v ping >/dev/null; then
-    ip netns exec "$ns" ping -n -c 5 -i 0.2 -W 2 -q "$2" 2>/dev/null |
-      sed -n 's|^rtt min/avg/max/mdev = \([0-9.]*\)/\([0-9.]*\)/.*|\1 \2|p'
-    return 0
-  fi
-  ip netns exec "$ns" timeout 20 python3 - "$2" <<'PY'
-import os, socket, struct, sys, time
-def csum(b):
-    s = sum(struct.unpack("!%dH" % (len(b) // 2), b))
-    s = (s >> 16) + (s & 0xFFFF); s += s >> 16
-    return ~s & 0xFFFF
-sock = socket.socket(socket.AF_INET, socket.SOCK_RAW, socket.IPPROTO_ICMP)
-ident, rtts = os.getpid() & 0xFFFF, []
-for seq in range(5):
-    body = struct.pack("!HH", ident, seq) + b"imp-rtt-probe..."
-    sock.sendto(struct.pack("!BBH", 8, 0, csum(b"\x08\x00\x00\x00" + body)) + body, (sys.argv[1], 0))
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < 2:
-        sock.settimeout(max(0.01, 2 - (time.monotonic() - t0)))
-        try:
-            pkt = sock.recv(2048)
-        except socket.timeout:
-            break
-        icmp = pkt[(pkt[0] & 15) * 4:]
-        if icmp[0] == 0 and struct.unpack("!HH", icmp[4:8]) == (ident, seq):
-            rtts.append((time.monotonic() - t0) * 1000)
-            break
-    time.sleep(0.2)
-if rtts:
-    print("%.3f %.3f" % (min(rtts), sum(rtts) / len(rtts)))
-PY
+  command -v ping >/dev/null || fail "ping is not installed (iputils-ping: deploy/setup.sh installs it)"
+  ip netns exec "$(netns_name "$NETNS_PREFIX" "$1")" ping -n -c 5 -i 0.2 -W 2 -q "$2" 2>/dev/null |
+    sed -n 's|^rtt min/avg/max/mdev = \([0-9.]*\)/\([0-9.]*\)/.*|\1 \2|p'
 }
 check "ping round trip h1 -> h2 >= 35 ms (the link's delay, each way)"
 read -r rtt_min rtt_avg <<<"$(rtt_ms 1 "$NETNS_SUBNET.2")" || true
