@@ -142,7 +142,6 @@ class Dispatcher {
   /// request per worker (max_batch each) and comes back in one result per request, instead of
   /// a round trip per candidate or two.
   void set_generation(std::size_t candidates) { generation_ = candidates; }
-  std::size_t generation() const { return generation_; }
   std::size_t live_workers() const;
   std::size_t in_flight() const { return pending_.size(); }
   const DispatcherCounters& counters() const { return counters_; }
