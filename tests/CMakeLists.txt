@@ -42,6 +42,7 @@ imp_add_test(physics_test
           unit/physics/episode_test.cpp
           unit/physics/work_queue_test.cpp
           unit/physics/result_batcher_test.cpp
+          unit/physics/speculation_chains_test.cpp
   LIBS imp::physics imp::physics_worker)
 
 imp_add_test(learner_test

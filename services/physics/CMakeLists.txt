@@ -17,7 +17,8 @@ target_link_libraries(imp_physics
 imp_set_warnings(imp_physics)
 
 # The episode worker's logic (no DDS): what imp-physics runs for each request.
-add_library(imp_physics_worker src/episode_worker.cpp src/work_queue.cpp src/result_batcher.cpp)
+add_library(imp_physics_worker src/episode_worker.cpp src/work_queue.cpp src/result_batcher.cpp
+            src/speculation_chains.cpp)
 add_library(imp::physics_worker ALIAS imp_physics_worker)
 target_link_libraries(imp_physics_worker PUBLIC imp::physics imp::policy)
 imp_set_warnings(imp_physics_worker)

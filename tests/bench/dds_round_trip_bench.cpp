@@ -1,7 +1,7 @@
 // Benchmark (not a test): request-to-result round trip of a zero-step episode through
 // imp-physics, side by side with a bare Fast DDS ping-pong of the same payload (same types,
 // same loopback participants, an echo process that answers at once). Target: ours <= 1.1x.
-//   dds_round_trip_bench [--pings N] [--domain D] [--physics PATH]
+//   dds_round_trip_bench [--pings N] [--rounds R] [--domain D] [--physics PATH]
 #include "imp/common/hash.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/participant.hpp"
@@ -56,10 +56,10 @@ void on_echo_term(int) { echo_stop = 1; }
         out.incarnation(r.incarnation());
         out.batch(r.batch());
         out.worker_id(worker_id);
-        for (const auto& c : r.candidates()) {
+        for (const auto& asked : r.candidates()) {
           msg::CandidateResult a;
-          a.candidate(c.candidate());
-          a.attempt(c.attempt());
+          a.candidate(asked.candidate());
+          a.attempt(asked.attempt());
           out.results().push_back(std::move(a));
         }
         results.write(out);
@@ -67,6 +67,25 @@ void on_echo_term(int) { echo_stop = 1; }
     }
   }
   std::_Exit(0);
+}
+
+// A later bare peer: this process now has middleware threads, so the child execs this program
+// afresh (--echo-peer) instead of running on a forked copy of them.
+pid_t fork_echo(int domain) {
+  static char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) {
+    std::fprintf(stderr, "dds_round_trip_bench: cannot find its own executable\n");
+    std::exit(1);
+  }
+  self[n] = '\0';
+  const std::string domain_text = std::to_string(domain);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(self, self, "--echo-peer", domain_text.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
 }
 
 struct Stats {
@@ -130,17 +149,23 @@ void wait_unmatched(RequestWriter& w, ResultReader& r) {
 
 int main(int argc, char** argv) {
   int pings = 500;
+  int rounds = 3;
   int domain = 41;
   std::string physics = std::string(IMP_BINARY_DIR) + "/services/physics/imp-physics";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::printf("dds_round_trip_bench [--pings N] [--domain D] [--physics PATH]\n"
+      std::printf("dds_round_trip_bench [--pings N] [--rounds R] [--domain D] [--physics PATH]\n"
                   "Round trip of a zero-step episode through imp-physics vs a bare Fast DDS\n"
-                  "ping-pong of the same messages, loopback, sequential pings.\n");
+                  "ping-pong of the same messages, loopback, sequential pings; R rounds of\n"
+                  "bare then ours (default 3), each with a fresh peer.\n");
       return 0;
     } else if (a == "--pings" && i + 1 < argc) {
       pings = std::atoi(argv[++i]);
+    } else if (a == "--rounds" && i + 1 < argc) {
+      rounds = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--echo-peer" && i + 1 < argc) {
+      echo_main(std::atoi(argv[++i]), "echo");  // an exec'ed bare peer (fork_echo)
     } else if (a == "--domain" && i + 1 < argc) {
       domain = std::atoi(argv[++i]);
     } else if (a == "--physics" && i + 1 < argc) {
@@ -171,10 +196,11 @@ int main(int argc, char** argv) {
   request.candidates().push_back(candidate);
   request.steps(0);
 
-  // Fork the echo peer before this process creates any DDS entity: a fork copies no
+  // Fork the first echo peer before this process creates any DDS entity: a fork copies no
   // middleware threads, and a participant factory copied mid-use could deadlock the child.
-  const pid_t echo = fork();
-  if (echo == 0) echo_main(domain, "echo");
+  // Later ones are exec'ed (fork_echo) for the same reason.
+  const pid_t echo_first = fork();
+  if (echo_first == 0) echo_main(domain, "echo");
   const std::string domain_text = std::to_string(domain);  // no allocation between fork and exec
 
   imp::dds::DdsConfig c;
@@ -190,15 +216,8 @@ int main(int argc, char** argv) {
   imp::dds::Writer<msg::PolicyPubSubType, msg::Policy> policies(node, imp::dds::topic::policy,
                                                                 imp::dds::TopicKind::state);
 
-  // Bare ping-pong.
-  request.worker_id("echo");
-  wait_matched(writer, reader);
-  const Stats bare = ping(writer, reader, request, pings);
-  kill(echo, SIGTERM);
-  waitpid(echo, nullptr, 0);
-  wait_unmatched(writer, reader);
-
-  // Ours: the real worker service.
+  // The scene, policy and trajectory imp-physics needs (transient-local: they reach each new
+  // worker process).
   msg::Scene scene;
   scene.scene_hash(request.scene_hash());
   scene.json(scene_json);
@@ -208,26 +227,51 @@ int main(int argc, char** argv) {
   policy.policy_hash(request.policy_hash());
   policy.json(policy_json);
   policies.write(policy);
-  pid_t worker = fork();
-  if (worker == 0) {
-    execl(physics.c_str(), physics.c_str(), "--domain", domain_text.c_str(), "--id",
-          "bench-worker", "--log-level", "warn", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  request.worker_id("bench-worker");
-  wait_matched(writer, reader);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // scene and trajectory arrive
-  const Stats ours = ping(writer, reader, request, pings);
-  kill(worker, SIGTERM);
-  waitpid(worker, nullptr, 0);
 
-  std::printf("round trip of a zero-step episode, %d sequential pings, loopback (SHM + UDP)\n\n",
-              pings);
-  std::printf("| path | median (us) | p90 (us) |\n|---|---|---|\n");
-  std::printf("| bare Fast DDS ping-pong | %.1f | %.1f |\n", bare.median_us, bare.p90_us);
-  std::printf("| imp-physics | %.1f | %.1f |\n", ours.median_us, ours.p90_us);
-  std::printf("\nimp-physics's own time per ping (median): episode %.1f us, queued %.1f us\n",
+  // Rounds of bare, then ours, each with a fresh peer: the machine's speed drifts by 10-20 %
+  // between minutes on this virtual machine, and one block of each would compare two moments.
+  std::vector<double> bare_rtt, ours_rtt, ratios;
+  Stats ours{};
+  pid_t echo = echo_first;
+  for (int round = 0; round < rounds; ++round) {
+    if (round > 0) {
+      echo = fork_echo(domain);  // the first was forked before any DDS entity existed
+    }
+    request.worker_id("echo");
+    wait_matched(writer, reader);
+    const Stats bare = ping(writer, reader, request, pings);
+    kill(echo, SIGTERM);
+    waitpid(echo, nullptr, 0);
+    wait_unmatched(writer, reader);
+
+    pid_t worker = fork();
+    if (worker == 0) {
+      execl(physics.c_str(), physics.c_str(), "--domain", domain_text.c_str(), "--id",
+            "bench-worker", "--log-level", "warn", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    request.worker_id("bench-worker");
+    wait_matched(writer, reader);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // scene and trajectory arrive
+    ours = ping(writer, reader, request, pings);
+    kill(worker, SIGTERM);
+    waitpid(worker, nullptr, 0);
+    wait_unmatched(writer, reader);
+    std::printf("round %d: bare %.1f us, imp-physics %.1f us (median), ratio %.2f\n", round + 1,
+                bare.median_us, ours.median_us, ours.median_us / bare.median_us);
+    std::fflush(stdout);
+    bare_rtt.push_back(bare.median_us);
+    ours_rtt.push_back(ours.median_us);
+    ratios.push_back(ours.median_us / bare.median_us);
+  }
+
+  std::printf("\nround trip of a zero-step episode, %d rounds of %d sequential pings, loopback (SHM + UDP)\n\n",
+              rounds, pings);
+  std::printf("| path | median of the rounds' medians (us) |\n|---|---|\n");
+  std::printf("| bare Fast DDS ping-pong | %.1f |\n", median(bare_rtt));
+  std::printf("| imp-physics | %.1f |\n", median(ours_rtt));
+  std::printf("\nimp-physics's own time per ping (median, last round): episode %.1f us, queued %.1f us\n",
               ours.worker_run_us, ours.worker_queue_us);
-  std::printf("\nratio ours/bare (median) = %.2f (target <= 1.1)\n", ours.median_us / bare.median_us);
+  std::printf("\nratio ours/bare (median of the rounds' ratios) = %.2f (target <= 1.1)\n", median(ratios));
   return 0;
 }

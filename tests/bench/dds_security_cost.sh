@@ -50,12 +50,12 @@ round_trip() {
 run_stack() {
   local n=$1 d=$2 tag=$3
   pids=()
-  timeout 300 "$bin/services/generator/imp-generator" --id gen --domain "$d" --log-level warn 2>/dev/null & pids+=($!)
+  timeout -k 5 300 "$bin/services/generator/imp-generator" --id gen --domain "$d" --log-level warn 2>/dev/null & pids+=($!)
   for i in $(seq 1 "$n"); do
-    timeout 300 "$bin/services/physics/imp-physics" --domain "$d" --id "w$i" --log-level warn 2>/dev/null & pids+=($!)
+    timeout -k 5 300 "$bin/services/physics/imp-physics" --domain "$d" --id "w$i" --log-level warn 2>/dev/null & pids+=($!)
   done
   sleep 1
-  timeout 300 "$bin/services/learner/imp-learner" "$experiment" --id learner --budget "$budget" \
+  timeout -k 5 300 "$bin/services/learner/imp-learner" "$experiment" --id learner --budget "$budget" \
     --domain "$d" --out "$tmp/$tag" --log-level warn >"$tmp/$tag.json" 2>"$tmp/$tag.log"
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true

@@ -53,12 +53,12 @@ run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET]] -> "rate cpu_us rese
   local d=$((domain + n + ${#worker} % 7))
   local tag=dist$n-$(basename "$worker")
   pids=()
-  timeout 300 "$bin/services/generator/imp-generator" --domain $d --log-level warn 2>/dev/null & pids+=($!)
+  timeout -k 5 300 "$bin/services/generator/imp-generator" --domain $d --log-level warn 2>/dev/null & pids+=($!)
   for i in $(seq 1 "$n"); do
-    timeout 300 "$worker" --domain $d --id "w$i" --log-level warn 2>/dev/null & pids+=($!)
+    timeout -k 5 300 "$worker" --domain $d --id "w$i" --log-level warn 2>/dev/null & pids+=($!)
   done
   sleep 1
-  timeout 300 "$bin/services/learner/imp-learner" "$experiment" --budget "$b" --domain $d \
+  timeout -k 5 300 "$bin/services/learner/imp-learner" "$experiment" --budget "$b" --domain $d \
     --out "$out/$tag" --log-level warn > "$out/$tag.json" 2>"$out/$tag.log"
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true

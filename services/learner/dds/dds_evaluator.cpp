@@ -109,6 +109,11 @@ void DdsEvaluator::submit(std::uint64_t id, const std::vector<double>& weights) 
   dispatcher_.submit(id, weights);
 }
 
+void DdsEvaluator::submit_speculative(std::uint64_t id, const std::vector<double>& weights,
+                                      const Speculation& speculation) {
+  dispatcher_.submit(id, weights, speculation);
+}
+
 double process_cpu_seconds() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -137,6 +142,9 @@ void DdsEvaluator::send_batches() {
       c.candidate(s.candidate);
       c.attempt(s.attempt);
       c.weights(*s.weights);
+      c.chain(s.speculation->chain);
+      c.chain_beat(s.speculation->beat);
+      c.chain_maximize(s.speculation->maximize);
       m.candidates().push_back(std::move(c));
     }
     if (!io_->request.write(m)) rt_.log().error("could not send request {} to {}", batch_, b.worker);
@@ -205,11 +213,24 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
 void DdsEvaluator::on_result(const std::string& worker, const msg::CandidateResult& r) {
   const std::uint64_t id = r.candidate();
   const bool not_ready = r.status() == 4;
+  const bool moot = r.status() == 5;
   EvaluationResult e;
-  const ResultAction action = dispatcher_.on_result(worker, id, not_ready, r.run_time_s(),
-                                                    Clock::now(), &e.weights, r.queue_s());
+  // A moot answer ran nothing: its times would only skew the pipeline's estimates.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const ResultAction action =
+      dispatcher_.on_result(worker, id, not_ready, moot ? nan : r.run_time_s(), Clock::now(),
+                            &e.weights, moot ? nan : r.queue_s());
   if (action == ResultAction::drop || action == ResultAction::retry) return;
   e.id = id;
+  if (moot) {
+    // Nothing to verify or commit: the learning loop checks that the optimizer discards it
+    // (and sends it again, unchained, if it does not).
+    ++moot_answers_;
+    e.moot = true;
+    e.value = nan;
+    ready_.push_back(std::move(e));
+    return;
+  }
   e.value = r.status() == 0 ? r.value() : std::numeric_limits<double>::quiet_NaN();
   e.summary = physics::from_message(r.summary());
   if (r.status() == 3 || action == ResultAction::give_up) {

@@ -53,6 +53,8 @@ class DdsEvaluator final : public Evaluator {
 
   std::size_t free_slots() const override;
   void submit(std::uint64_t id, const std::vector<double>& weights) override;
+  void submit_speculative(std::uint64_t id, const std::vector<double>& weights,
+                          const Speculation& speculation) override;
   std::optional<EvaluationResult> next_result(std::chrono::milliseconds timeout) override;
   void set_generation(std::size_t candidates) override { dispatcher_.set_generation(candidates); }
 
@@ -65,6 +67,8 @@ class DdsEvaluator final : public Evaluator {
   /// Messages of this run: requests written, and result samples taken that were ours.
   std::uint64_t requests_sent() const { return batch_; }
   std::uint64_t result_samples() const { return result_samples_; }
+  /// Speculative candidates a worker skipped as moot (speculation.hpp).
+  std::uint64_t moot_answers() const { return moot_answers_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -80,6 +84,7 @@ class DdsEvaluator final : public Evaluator {
   std::uint64_t incarnation_ = 0;
   std::uint64_t batch_ = 0;
   std::uint64_t result_samples_ = 0;
+  std::uint64_t moot_answers_ = 0;
   struct Endpoints;
   std::unique_ptr<Endpoints> io_;
   std::string request_writer_;  ///< our request writer's GUID, for the handshake

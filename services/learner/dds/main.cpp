@@ -156,6 +156,9 @@ int main(int argc, char** argv) {
     // few result samples (every message costs both sides thread wake-ups).
     summary["messages"] = {{"requests_sent", evaluator.requests_sent()},
                            {"result_samples", evaluator.result_samples()}};
+    // Speculative candidates the workers skipped because an earlier one of their chain did
+    // better (they would have been run only to be discarded).
+    summary["moot_skipped"] = evaluator.moot_answers();
     summary["sent_again"] = c.resent_lost + c.resent_deadline;
     summary["handed_over"] = c.handed_over;
     summary["results_dropped"] = {{"duplicate", c.dropped_duplicate},

@@ -157,13 +157,19 @@ class Dhc final : public Optimizer {
     if (done()) return std::nullopt;
     if (!issued_.empty() && issued_.back().proposal.kind == Proposal::start) return std::nullopt;
     if (committed_.evaluations + issued_.size() >= settings_.budget) return std::nullopt;
-    if (issued_.empty()) speculative_ = committed_;
+    if (issued_.empty()) {
+      speculative_ = committed_;
+      ++chain_;  // every ask until the next commit is measured against committed_.fx
+    }
     Proposal p = propose(speculative_);
     if (p.kind == Proposal::step) fail(speculative_, p);  // assume it fails, for the next ask
     const std::uint64_t id = next_id_++;
     issued_.push_back({id, p});
     ++asked_;
-    return Candidate{id, to_real(p.u)};
+    // A later ask of this chain is moot once one before it beats the current point: that
+    // success moves the point and discards it (commit()).
+    Speculation chain{chain_, from_cost(committed_.fx), settings_.goal != Goal::minimize};
+    return Candidate{id, to_real(p.u), chain};
   }
 
   void tell(std::uint64_t id, double value) override {
@@ -509,6 +515,7 @@ class Dhc final : public Optimizer {
   std::vector<Resolution> resolved_;  // since the last take_resolved(); not saved (transient)
   std::uint64_t next_id_ = 1;
   std::size_t asked_ = 0;
+  std::uint64_t chain_ = 0;  // speculation chains so far (transient, like resolved_)
 };
 
 }  // namespace

@@ -67,7 +67,13 @@ std::vector<std::string> Dispatcher::on_status(const WorkerAnnouncement& a, Cloc
 }
 
 void Dispatcher::submit(std::uint64_t candidate, std::vector<double> weights) {
-  submit(candidate, std::move(weights), {});
+  submit(candidate, std::move(weights), std::set<std::string>{});
+}
+
+void Dispatcher::submit(std::uint64_t candidate, std::vector<double> weights,
+                        const Speculation& speculation) {
+  submit(candidate, std::move(weights), std::set<std::string>{});
+  pending_[candidate].speculation = speculation;
 }
 
 void Dispatcher::submit(std::uint64_t candidate, std::vector<double> weights,
@@ -287,7 +293,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
       const Worker& w = workers_[best];
       out.push_back(Batch{best, {}, generation_ > 1 && share > 0 && share <= capacity(w, share)});
     }
-    out[slot->second].sends.push_back(Send{id, pending.attempt, &pending.weights});
+    out[slot->second].sends.push_back(Send{id, pending.attempt, &pending.weights, &pending.speculation});
     started_ = true;
   }
   unassigned_.insert(unassigned_.begin(), skipped.begin(), skipped.end());

@@ -264,6 +264,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   };
   std::map<std::uint64_t, Row> unresolved;        // told, fate not known yet
   std::set<std::uint64_t> discarded_untold;        // discarded before their value came
+  std::map<std::uint64_t, std::vector<double>> moot;  // answered moot, not yet discarded
   auto write_row = [&](const Row& row, bool committed) {
     log.append(row.evaluation, row.result, row.best,
                setup.policy().impedance(row.result.weights, setup.base_impedance()),
@@ -308,22 +309,48 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       interrupted = true;
       break;
     }
-    bool nothing_to_ask = false;
+    // While a moot answer waits for its discard, whatever the optimizer would ask belongs to
+    // the same chain and would be moot too: asking waits for the commit that ends the chain.
+    bool nothing_to_ask = !moot.empty();
     evaluator.set_generation(optimizer->generation_size());
-    while (evaluator.free_slots() > 0) {
+    while (!nothing_to_ask && evaluator.free_slots() > 0) {
       auto candidate = optimizer->ask();
       if (!candidate) {
         nothing_to_ask = true;
         break;
       }
-      evaluator.submit(candidate->id, candidate->x);
+      if (candidate->speculation.chain != 0) {
+        evaluator.submit_speculative(candidate->id, candidate->x, candidate->speculation);
+      } else {
+        evaluator.submit(candidate->id, candidate->x);
+      }
       ++in_flight;
+    }
+    if (in_flight == 0 && nothing_to_ask && !moot.empty()) {
+      // The optimizer waits for a value a worker called moot: the earlier candidate that made
+      // it moot did not, in the end, do better here (a worker that lied, or a verification
+      // that outvoted it). Evaluated after all, unchained.
+      for (auto& [id, weights] : moot) {
+        evaluator.submit(id, weights);
+        ++in_flight;
+      }
+      if (options.progress) {
+        options.progress("warning: " + std::to_string(moot.size()) +
+                         " candidate(s) answered moot were still needed: sent again");
+      }
+      moot.clear();
+      continue;
     }
     // Nothing to wait for and nothing to ask: the run is over. (With no free slot, e.g. no
     // worker yet, keep waiting: next_result lets a distributed evaluator find workers.)
     if (in_flight == 0 && nothing_to_ask) break;
     auto result = evaluator.next_result(std::chrono::milliseconds(100));
-    if (result) {
+    if (result && result->moot) {
+      // Skipped by its worker; the optimizer discards it once the better candidate before it
+      // is committed (it may have been already).
+      --in_flight;
+      if (!discarded_untold.erase(result->id)) moot.emplace(result->id, std::move(result->weights));
+    } else if (result) {
       --in_flight;
       ++results_seen;
       if (result->summary.status == physics::EpisodeStatus::ok && std::isfinite(result->value)) {
@@ -341,7 +368,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
         for (const Resolution& r : *settled) {
           auto row = unresolved.find(r.id);
           if (row == unresolved.end()) {
-            if (!r.committed) discarded_untold.insert(r.id);
+            if (!r.committed && !moot.erase(r.id)) discarded_untold.insert(r.id);
             continue;
           }
           write_row(row->second, r.committed);

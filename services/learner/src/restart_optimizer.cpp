@@ -31,7 +31,10 @@ class Restarting final : public Optimizer {
     const std::uint64_t id = next_id_++;
     run_in_flight_[id] = c->id;
     ++asked_;
-    return Candidate{id, std::move(c->x)};
+    // Each run numbers its chains from 1: the run's number in the high half keeps them apart.
+    Speculation chain = c->speculation;
+    if (chain.chain != 0) chain.chain |= static_cast<std::uint64_t>(restarts_) << 32;
+    return Candidate{id, std::move(c->x), chain};
   }
 
   void tell(std::uint64_t id, double value) override {

@@ -51,7 +51,13 @@ json to_json(const imp::msg::Trajectory& s) {
 json to_json(const imp::msg::EpisodeRequest& s) {
   json candidates = json::array();
   for (const auto& c : s.candidates()) {
-    candidates.push_back({{"candidate", c.candidate()}, {"attempt", c.attempt()}, {"weights", c.weights()}});
+    // chain_beat may be infinite: JSON has no infinity, so it is written null (as NaN values are).
+    candidates.push_back({{"candidate", c.candidate()},
+                          {"attempt", c.attempt()},
+                          {"weights", c.weights()},
+                          {"chain", c.chain()},
+                          {"chain_beat", c.chain_beat()},
+                          {"chain_maximize", c.chain_maximize()}});
   }
   return json{{"worker_id", s.worker_id()},
               {"learner_id", s.learner_id()},

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
         while (!stop.load()) {
           if (!queue.pop(item, std::chrono::milliseconds(200))) continue;
           ++running;
-          const physics::WorkResult result = worker.run(item);
+          const physics::WorkResult result = node.run(worker, item);
           if (result.status == physics::WorkStatus::bad_request) {
             rt.log().warn("bad request from {} (candidate {}): {}",
                           imp::text::printable(item.learner_id, 256), item.candidate,

@@ -31,6 +31,9 @@ WorkItem item_from(const msg::EpisodeRequest& m, const msg::CandidateRequest& c)
   i.attempt = c.attempt();
   i.weights = c.weights();
   i.received = Clock::now();
+  i.chain = c.chain();
+  i.chain_beat = c.chain_beat();
+  i.chain_maximize = c.chain_maximize();
   return i;
 }
 
@@ -99,6 +102,9 @@ WorkerNode::WorkerNode(dds::ServiceRuntime& rt, WorkerCatalog& catalog, WorkQueu
   endpoints_->requests.set_gate([this](const msg::EpisodeRequest& m, const std::string& writer) {
     return worth_waking_for(m, writer);
   });
+  endpoints_->requests.set_consumer([this](msg::EpisodeRequest&& m, const std::string& writer) {
+    take_request(m, writer);
+  });
 }
 
 bool WorkerNode::worth_waking_for(const msg::EpisodeRequest& m, const std::string& writer) {
@@ -123,8 +129,16 @@ bool WorkerNode::worth_waking_for(const msg::EpisodeRequest& m, const std::strin
 WorkerNode::~WorkerNode() {
   // The request reader's gate calls into this object from the receive thread: the endpoints
   // go first, while every member the gate uses is still alive.
+  endpoints_->requests.set_consumer(nullptr);
   endpoints_->requests.set_gate(nullptr);
   endpoints_.reset();
+}
+
+WorkResult WorkerNode::run(EpisodeWorker& worker, const WorkItem& item) {
+  if (chains_.moot(item)) return moot_answer(item);
+  WorkResult r = worker.run(item);
+  chains_.finished(item, r);
+  return r;
 }
 
 void WorkerNode::send(const WorkResult& r) { write(batcher_.add(r, queue_.size() <= slots_)); }
@@ -195,6 +209,60 @@ void WorkerNode::refuse_over_share(const std::string& source, const msg::Episode
                  source, o.refused, evicted_, endpoints_->requests.gated());
 }
 
+void WorkerNode::take_request(const msg::EpisodeRequest& m, const std::string& writer) {
+  auto ready = [&](const WorkItem& i) { return catalog_.missing(i).empty(); };
+  std::lock_guard<std::mutex> lock(requests_mutex_);
+  if (m.worker_id() != rt_.id()) return;
+  // The sending participant (the writer GUID's prefix): the queue's unit of fairness, and
+  // the scope of a learner id's incarnation, so that another participant naming the same
+  // learner id with a huge incarnation cannot drop or shadow that learner's requests.
+  const std::string source = writer.substr(0, 24);
+  auto& newest = incarnations_[source + "/" + m.learner_id().to_string()];
+  if (m.incarnation() < newest) return;  // a dead incarnation's late request
+  if (m.incarnation() > newest) {
+    if (newest != 0) {
+      const std::size_t n = queue_.drop_learner(source, m.learner_id().to_string(), m.incarnation());
+      write(batcher_.forget(source, m.learner_id().to_string(), m.incarnation()));
+      rt_.log().info("learner {} restarted: dropped {} item(s) of its old run",
+                     text::printable(m.learner_id().to_string(), 256), n);
+    }
+    newest = m.incarnation();
+  }
+  rt_.log().debug("request {}/{} from {}: {} candidate(s)", m.incarnation(), m.batch(),
+                  text::printable(m.learner_id().to_string(), 256), m.candidates().size());
+  const std::size_t wanted = std::min(m.candidates().size(), max_candidates_per_request);
+  if (!queue_.admits(source, m.learner_id().to_string(), wanted)) {
+    refuse_over_share(source, m);
+    return;
+  }
+  batcher_.expect(source, m.learner_id().to_string(), m.incarnation(), m.batch(),
+                  m.candidates().size(), m.answer_whole());
+  std::size_t index = 0;
+  std::vector<WorkItem> evicted;
+  for (const auto& c : m.candidates()) {
+    WorkItem item = item_from(m, c);
+    item.source = source;
+    if (++index > max_candidates_per_request) {
+      send(refusal(item, WorkStatus::bad_request,
+                   "more than " + std::to_string(max_candidates_per_request) +
+                       " candidates in one request"));
+      continue;
+    }
+    const bool is_ready = ready(item);
+    if (!is_ready && !item_parked_) {  // the poll thread rechecks it as the catalog fills
+      item_parked_ = true;
+      request_cv_.notify_one();
+    }
+    if (!queue_.push(item, is_ready, Clock::now(), &evicted)) {
+      send(refusal(item, WorkStatus::not_ready, "worker queue full"));
+    }
+  }
+  // Items of the largest source that made room for this one: unanswered (that source is
+  // over its share, and answering each would be a flood of our own), only counted.
+  for (const WorkItem& e : evicted) write(batcher_.abandon(e));
+  evicted_ += evicted.size();
+}
+
 void WorkerNode::poll(std::chrono::milliseconds wait) {
   Endpoints& e = *endpoints_;
   for (const auto& s : e.scenes.take()) {
@@ -215,53 +283,13 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
     }
   }
   auto ready = [&](const WorkItem& i) { return catalog_.missing(i).empty(); };
-  for (const auto& from : e.requests.wait_take_from(wait)) {
-    const msg::EpisodeRequest& m = from.sample;
-    if (m.worker_id() != rt_.id()) continue;
-    // The sending participant (the writer GUID's prefix): the queue's unit of fairness, and
-    // the scope of a learner id's incarnation, so that another participant naming the same
-    // learner id with a huge incarnation cannot drop or shadow that learner's requests.
-    const std::string source = from.writer.substr(0, 24);
-    auto& newest = incarnations_[source + "/" + m.learner_id().to_string()];
-    if (m.incarnation() < newest) continue;  // a dead incarnation's late request
-    if (m.incarnation() > newest) {
-      if (newest != 0) {
-        const std::size_t n = queue_.drop_learner(source, m.learner_id().to_string(), m.incarnation());
-        write(batcher_.forget(source, m.learner_id().to_string(), m.incarnation()));
-        rt_.log().info("learner {} restarted: dropped {} item(s) of its old run",
-                       text::printable(m.learner_id().to_string(), 256), n);
-      }
-      newest = m.incarnation();
-    }
-    rt_.log().debug("request {}/{} from {}: {} candidate(s)", m.incarnation(), m.batch(),
-                    text::printable(m.learner_id().to_string(), 256), m.candidates().size());
-    const std::size_t wanted = std::min(m.candidates().size(), max_candidates_per_request);
-    if (!queue_.admits(source, m.learner_id().to_string(), wanted)) {
-      refuse_over_share(source, m);
-      continue;
-    }
-    batcher_.expect(source, m.learner_id().to_string(), m.incarnation(), m.batch(),
-                    m.candidates().size(), m.answer_whole());
-    std::size_t index = 0;
-    std::vector<WorkItem> evicted;
-    for (const auto& c : m.candidates()) {
-      WorkItem item = item_from(m, c);
-      item.source = source;
-      if (++index > max_candidates_per_request) {
-        send(refusal(item, WorkStatus::bad_request,
-                     "more than " + std::to_string(max_candidates_per_request) +
-                         " candidates in one request"));
-        continue;
-      }
-      const bool is_ready = ready(item);
-      if (!queue_.push(item, is_ready, Clock::now(), &evicted)) {
-        send(refusal(item, WorkStatus::not_ready, "worker queue full"));
-      }
-    }
-    // Items of the largest source that made room for this one: unanswered (that source is
-    // over its share, and answering each would be a flood of our own), only counted.
-    for (const WorkItem& e : evicted) write(batcher_.abandon(e));
-    evicted_ += evicted.size();
+  {
+    // Requests are taken in the receive thread (take_request); this thread wakes early only
+    // for an item parked for a scene, policy or trajectory still on its way (a wake-up per
+    // request would compete with the slot that runs it for the cores).
+    std::unique_lock<std::mutex> lock(requests_mutex_);
+    request_cv_.wait_for(lock, wait, [&] { return item_parked_; });
+    item_parked_ = false;
   }
   for (const auto& item : queue_.recheck(ready)) {
     send(refusal(item, WorkStatus::not_ready, catalog_.missing(item)));
@@ -270,6 +298,7 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
   // that a flood's damage ends when the flooder does.
   for (const auto& gone : queue_.drop_absent(
            [&](const std::string& s) { return rt_.node().participant_present(s); })) {
+    std::lock_guard<std::mutex> lock(requests_mutex_);
     incarnations_.erase(incarnations_.lower_bound(gone + "/"), incarnations_.lower_bound(gone + "0"));
     rt_.log().info("requester {} left: dropped its queued items", gone);
     batcher_.forget(gone);  // nobody is left to read what it held

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <set>
 
 namespace imp::learn {
 namespace {
@@ -107,6 +108,53 @@ TEST(Dhc, ParallelAsksAndOutOfOrderTellsGiveTheSequentialRun) {
   EXPECT_EQ(run_parallel(4, &asked_parallel), sequential);
   EXPECT_EQ(run_parallel(3), sequential);
   EXPECT_GT(asked_parallel, 2000u);  // it really speculated (and discarded some)
+}
+
+// The speculation chain of each ask: the asks made while earlier ones are pending share a
+// chain and the current point's value; a success that moves the point starts a new chain.
+// The worker-side rule (a later ask of a chain is moot once one before it beats the value)
+// must only ever skip what DHC then discards.
+TEST(Dhc, SpeculativeAsksCarryTheirChainAndOnlyDiscardedOnesWouldBeMoot) {
+  auto dhc = make_dhc(box(3, -5.12, 5.12, 400));
+  std::size_t moot_and_discarded = 0;
+  while (!dhc->done()) {
+    std::vector<Candidate> asked;
+    while (asked.size() < 4) {
+      auto c = dhc->ask();
+      if (!c) break;
+      asked.push_back(*c);
+    }
+    if (asked.empty()) break;
+    for (std::size_t i = 1; i < asked.size(); ++i) {
+      EXPECT_EQ(asked[i].speculation.chain, asked[0].speculation.chain);
+      EXPECT_EQ(asked[i].speculation.beat, asked[0].speculation.beat);
+      EXPECT_FALSE(asked[i].speculation.maximize) << "box() minimises";
+    }
+    EXPECT_NE(asked[0].speculation.chain, 0u);
+    // What a worker running them in order would call moot: after the first one that beats.
+    std::set<std::uint64_t> moot;
+    bool beaten = false;
+    for (const Candidate& c : asked) {
+      if (beaten) moot.insert(c.id);
+      beaten = beaten || sphere(c.x) < c.speculation.beat;
+    }
+    for (const Candidate& c : asked) {
+      if (!moot.count(c.id)) dhc->tell(c.id, sphere(c.x));
+    }
+    auto resolved = dhc->take_resolved();
+    ASSERT_TRUE(resolved.has_value());
+    for (const Resolution& r : *resolved) {
+      if (moot.count(r.id)) {
+        EXPECT_FALSE(r.committed) << "candidate " << r.id << " was moot but committed";
+        ++moot_and_discarded;
+        moot.erase(r.id);
+      }
+    }
+    EXPECT_TRUE(moot.empty()) << "a moot ask was left pending: DHC still needs its value";
+    if (!moot.empty()) break;
+  }
+  EXPECT_GT(moot_and_discarded, 10u);
+  EXPECT_EQ(dhc->progress().evaluations, 400u);
 }
 
 TEST(Dhc, SaveAndRestoreMidRunContinueIdentically) {

@@ -9,7 +9,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <algorithm>
+#include <cmath>
 #include <deque>
+#include <map>
+#include <set>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -45,6 +49,67 @@ class ReversingEvaluator final : public Evaluator {
   ExperimentSetup& setup_;
   std::size_t slots_;
   std::deque<std::pair<std::uint64_t, std::vector<double>>> held_;
+};
+
+// A worker of `slots` places that runs candidates in the order they came and, as imp-physics
+// does (physics/speculation_chains.hpp), answers a speculative one moot once an earlier one of
+// its chain did better than the chain's value. `liar`: it also calls the second and later
+// candidates of every chain moot with no winner (a worker that lies, or a verification that
+// overturned the winner): the learning loop must then send them again.
+class ChainingEvaluator final : public Evaluator {
+ public:
+  ChainingEvaluator(ExperimentSetup& setup, std::size_t slots, bool liar = false)
+      : setup_(setup), slots_(slots), liar_(liar) {}
+  std::size_t free_slots() const override {
+    return held_.size() < slots_ ? slots_ - held_.size() : 0;
+  }
+  void submit(std::uint64_t id, const std::vector<double>& weights) override {
+    held_.push_back({id, weights, Speculation{}});
+  }
+  void submit_speculative(std::uint64_t id, const std::vector<double>& weights,
+                          const Speculation& s) override {
+    held_.push_back({id, weights, s});
+  }
+  std::optional<EvaluationResult> next_result(std::chrono::milliseconds) override {
+    if (held_.empty()) return std::nullopt;
+    Held h = held_.front();
+    held_.pop_front();
+    EvaluationResult r;
+    r.id = h.id;
+    r.weights = h.weights;
+    const auto winner = winners_.find(h.spec.chain);
+    const bool moot = h.spec.chain != 0 && ((winner != winners_.end() && winner->second < h.id) ||
+                                            (liar_ && !firsts_.emplace(h.spec.chain).second));
+    if (moot) {
+      ++moot_;
+      r.moot = true;
+      r.value = std::numeric_limits<double>::quiet_NaN();
+      return r;
+    }
+    const PolicyEvaluation e = setup_.evaluate(h.weights);
+    r.value = e.value;
+    r.summary = e.episode.summary;
+    const bool better = h.spec.maximize ? r.value > h.spec.beat : r.value < h.spec.beat;
+    if (h.spec.chain != 0 && std::isfinite(r.value) && better) winners_.emplace(h.spec.chain, h.id);
+    ++evaluated_;
+    return r;
+  }
+  std::size_t moot() const { return moot_; }
+  std::size_t evaluated() const { return evaluated_; }
+
+ private:
+  struct Held {
+    std::uint64_t id;
+    std::vector<double> weights;
+    Speculation spec;
+  };
+  ExperimentSetup& setup_;
+  std::size_t slots_;
+  bool liar_;
+  std::deque<Held> held_;
+  std::map<std::uint64_t, std::uint64_t> winners_;
+  std::set<std::uint64_t> firsts_;
+  std::size_t moot_ = 0, evaluated_ = 0;
 };
 
 std::vector<std::vector<std::string>> read_csv(const std::string& path) {
@@ -91,6 +156,67 @@ TEST(LearningRun, SpeculativeRowsAreMarkedAndTheBestIsTheOptimizers) {
   ASSERT_FALSE(summary.at("best").is_null());
   EXPECT_EQ(summary.at("best").at("value").get<double>(), result.best_value);
   EXPECT_EQ(summary.at("best").at("weights").get<std::vector<double>>(), result.best_weights);
+}
+
+// The committed rows (evaluation, value) of a run's evaluations.csv, in order.
+std::vector<std::pair<std::string, std::string>> committed_rows(const std::string& dir) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const auto rows = read_csv(dir + "/evaluations.csv");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].size() > 12 && rows[i][12] == "1") out.emplace_back(rows[i][0], rows[i][2]);
+  }
+  return out;
+}
+
+std::string fresh_dir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(LearningRun, MootSpeculationsAreSkippedAndTheRunIsTheSequentialOne) {
+  ExperimentSpec spec = load_experiment(test::asset_path("experiments/tiny-config1.json"));
+  spec.budget = 80;
+  ExperimentSetup setup(spec);
+  LearnOptions options;
+  options.run_dir = fresh_dir("imp_learning_run_sequential");
+  InProcessEvaluator sequential(setup);
+  const LearnResult reference = learn(setup, sequential, options);
+  const auto reference_rows = committed_rows(options.run_dir);
+
+  ChainingEvaluator chaining(setup, 3);
+  options.run_dir = fresh_dir("imp_learning_run_chaining");
+  const LearnResult result = learn(setup, chaining, options);
+  EXPECT_GT(chaining.moot(), 0u) << "DHC speculates and succeeds: some asks must become moot";
+  EXPECT_EQ(result.evaluations, reference.evaluations);
+  EXPECT_EQ(result.best_value, reference.best_value);
+  EXPECT_EQ(result.best_weights, reference.best_weights);
+  EXPECT_EQ(committed_rows(options.run_dir), reference_rows);
+  // A moot candidate ran nothing and has no row: rows are the episodes evaluated.
+  EXPECT_EQ(read_csv(options.run_dir + "/evaluations.csv").size() - 1, chaining.evaluated());
+}
+
+TEST(LearningRun, AMootAnswerTheOptimizerStillNeedsIsSentAgain) {
+  ExperimentSpec spec = load_experiment(test::asset_path("experiments/tiny-config1.json"));
+  spec.budget = 40;
+  ExperimentSetup setup(spec);
+  LearnOptions options;
+  options.run_dir = fresh_dir("imp_learning_run_sequential_40");
+  InProcessEvaluator sequential(setup);
+  const LearnResult reference = learn(setup, sequential, options);
+
+  ChainingEvaluator liar(setup, 3, /*liar=*/true);
+  options.run_dir = fresh_dir("imp_learning_run_liar");
+  std::vector<std::string> lines;
+  options.progress = [&](const std::string& line) { lines.push_back(line); };
+  const LearnResult result = learn(setup, liar, options);
+  EXPECT_GT(liar.moot(), 0u);
+  EXPECT_EQ(result.evaluations, reference.evaluations);
+  EXPECT_EQ(result.best_value, reference.best_value);
+  EXPECT_TRUE(std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
+    return l.find("answered moot were still needed") != std::string::npos;
+  }));
 }
 
 }  // namespace

@@ -96,6 +96,9 @@ TEST(MsgJson, EveryFieldOfTheTypeSequencesAsArrays) {
   imp::msg::CandidateRequest c;
   c.candidate(7);
   c.weights({0.5, -0.5});
+  c.chain(3);
+  c.chain_beat(-std::numeric_limits<double>::infinity());
+  c.chain_maximize(true);
   req.candidates({c, c});
   req.answer_whole(true);
   const nlohmann::json jr = to_json(req);
@@ -103,6 +106,10 @@ TEST(MsgJson, EveryFieldOfTheTypeSequencesAsArrays) {
   EXPECT_EQ(jr.at("answer_whole"), true);
   EXPECT_EQ(jr.at("candidates").size(), 2u);
   EXPECT_EQ(jr.at("candidates")[1].at("weights"), nlohmann::json({0.5, -0.5}));
+  EXPECT_EQ(jr.at("candidates")[1].size(), 6u);
+  EXPECT_EQ(jr.at("candidates")[1].at("chain"), 3);
+  EXPECT_EQ(jr.at("candidates")[1].at("chain_beat").dump(), "null");  // JSON has no infinity
+  EXPECT_EQ(jr.at("candidates")[1].at("chain_maximize"), true);
   imp::msg::EpisodeResult res;
   res.results().resize(2);
   const nlohmann::json jres = to_json(res);

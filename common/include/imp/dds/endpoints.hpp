@@ -187,8 +187,19 @@ class Reader {
   /// the writer is given as its GUID's 32 hex digits. Set it before samples arrive.
   using Gate = std::function<bool(const Data&, const std::string& writer)>;
   void set_gate(Gate gate) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    gate_ = gate ? std::make_shared<const Gate>(std::move(gate)) : nullptr;
+    std::lock_guard<std::mutex> delivering(delivery_mutex_);
+    gate_ = std::move(gate);
+  }
+  /// Hands every sample that passes the gate to `consumer`, in the middleware's receive thread,
+  /// instead of queueing it for wait_take*(): one thread hop less between arrival and the
+  /// thread that acts on it (a worker's slot; the request round trip). It must be thread-safe
+  /// and must not block for long; exceptions it throws are swallowed (the sample is lost).
+  /// Setting another one (or none) returns only once no delivery uses the old one, so that
+  /// its owner may then go away.
+  using Consumer = std::function<void(Data&& sample, const std::string& writer)>;
+  void set_consumer(Consumer consumer) {
+    std::lock_guard<std::mutex> delivering(delivery_mutex_);
+    consumer_ = std::move(consumer);
   }
   /// Samples the gate dropped so far.
   std::uint64_t gated() const { return gated_.load(); }
@@ -248,13 +259,20 @@ class Reader {
         eprosima::fastdds::dds::SampleInfo info;
         while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
           if (!info.valid_data) continue;
-          std::shared_ptr<const Gate> gate;
-          {
-            std::lock_guard<std::mutex> lock(owner_->mutex_);
-            gate = owner_->gate_;
-          }
-          if (gate && !(*gate)(sample, handle_hex(info.publication_handle))) {
+          // Held while the gate and the consumer run (set_gate/set_consumer wait for it), not
+          // around take_next_sample: another receive thread may call this listener holding the
+          // middleware's reader lock, which take_next_sample needs.
+          std::lock_guard<std::mutex> delivering(owner_->delivery_mutex_);
+          if (owner_->gate_ && !owner_->gate_(sample, handle_hex(info.publication_handle))) {
             ++owner_->gated_;
+            continue;
+          }
+          if (owner_->consumer_) {
+            try {
+              owner_->consumer_(std::move(sample), handle_hex(info.publication_handle));
+            } catch (...) {
+            }
+            sample = Data();
             continue;
           }
           {
@@ -294,7 +312,9 @@ class Reader {
   std::deque<Data> queue_;
   std::deque<eprosima::fastrtps::rtps::InstanceHandle_t> writers_;  ///< queue_[i]'s writer
   std::set<std::string> matched_writers_;
-  std::shared_ptr<const Gate> gate_;
+  std::mutex delivery_mutex_;  ///< held by the listener while it delivers; guards gate_, consumer_
+  Gate gate_;
+  Consumer consumer_;
   std::atomic<std::uint64_t> gated_{0};
 };
 

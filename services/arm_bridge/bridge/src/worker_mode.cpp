@@ -53,13 +53,18 @@ int run_worker(dds::ServiceRuntime& rt, ArmBridge& bridge, const physics::Scene&
         continue;
       }
       running = true;
-      const physics::WorkResult result = worker.run(item);
-      const auto& t = episodes.last_timing();
-      rt.log().info("candidate {} of {}: status {}, value {:.6g}{}; homing {:.2f} s, settling "
-                    "{:.2f} s, episode {:.2f} s, {} overruns", item.candidate, item.learner_id,
-                    static_cast<int>(result.status), result.value,
-                    result.message.empty() ? "" : " (" + result.message + ")", t.homing_s,
-                    t.settle_s, t.episode_s, t.overruns);
+      const physics::WorkResult result = node.run(worker, item);
+      if (result.status == physics::WorkStatus::moot) {
+        rt.log().info("candidate {} of {}: moot, not run (an earlier candidate of its chain did "
+                      "better)", item.candidate, item.learner_id);
+      } else {
+        const auto& t = episodes.last_timing();
+        rt.log().info("candidate {} of {}: status {}, value {:.6g}{}; homing {:.2f} s, settling "
+                      "{:.2f} s, episode {:.2f} s, {} overruns", item.candidate, item.learner_id,
+                      static_cast<int>(result.status), result.value,
+                      result.message.empty() ? "" : " (" + result.message + ")", t.homing_s,
+                      t.settle_s, t.episode_s, t.overruns);
+      }
       node.send(result);
       running = false;
       ++completed;

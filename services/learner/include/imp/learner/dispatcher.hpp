@@ -21,6 +21,8 @@
 // - Deterministic where it matters: the committed run does not depend on which worker
 //   answers (workers of one build give bit-identical values); ties go to the first id.
 
+#include "imp/learner/speculation.hpp"
+
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -69,6 +71,7 @@ struct Send {
   std::uint64_t candidate = 0;
   std::uint32_t attempt = 0;
   const std::vector<double>* weights = nullptr;  ///< valid until the next call
+  const Speculation* speculation = nullptr;      ///< likewise; never null in a Batch
 };
 
 struct Batch {
@@ -111,6 +114,9 @@ class Dispatcher {
   /// waits for a quiet spell of `discovery_quiet_s` after the last one.
   void on_discovery(Clock::time_point now);
   void submit(std::uint64_t candidate, std::vector<double> weights);
+  /// A speculative ask: it travels with its chain, so that the worker may skip it once an
+  /// earlier candidate of the chain did better (answered "moot": speculation.hpp).
+  void submit(std::uint64_t candidate, std::vector<double> weights, const Speculation& speculation);
   /// The same, never to the workers in `avoid` (a check of another worker's result).
   void submit(std::uint64_t candidate, std::vector<double> weights, std::set<std::string> avoid);
   /// Stops using a worker for the rest of the run (its results were outvoted); what it
@@ -173,6 +179,7 @@ class Dispatcher {
     bool not_ready_seen = false;
     std::set<std::string> sent_to;
     std::set<std::string> avoid;  ///< never send it there
+    Speculation speculation{};
     Clock::time_point unplaceable_since{};  ///< no worker outside `avoid` since then
   };
   bool usable(const Worker& w, Clock::time_point now) const;

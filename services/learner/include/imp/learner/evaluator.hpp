@@ -4,6 +4,7 @@
 // in-process evaluator (one episode at a time, no DDS) and a distributed one (many workers).
 
 #include "imp/learner/experiment.hpp"
+#include "imp/learner/speculation.hpp"
 #include "imp/physics/episode.hpp"
 
 #include <chrono>
@@ -19,6 +20,9 @@ struct EvaluationResult {
   std::vector<double> weights;
   double value = 0.0;  ///< objective; NaN when the episode failed
   physics::EpisodeSummary summary;
+  /// Not evaluated: a worker skipped it because an earlier candidate of its speculation
+  /// chain did better (speculation.hpp). No value; the optimizer is expected to discard it.
+  bool moot = false;
 };
 
 class Evaluator {
@@ -27,6 +31,13 @@ class Evaluator {
   /// How many more candidates it takes now.
   virtual std::size_t free_slots() const = 0;
   virtual void submit(std::uint64_t id, const std::vector<double>& weights) = 0;
+  /// The same for a speculative ask: an evaluator that runs a chain's candidates in order may
+  /// answer a moot one without evaluating it (EvaluationResult::moot). By default it is
+  /// evaluated like any other.
+  virtual void submit_speculative(std::uint64_t id, const std::vector<double>& weights,
+                                  const Speculation& /*speculation*/) {
+    submit(id, weights);
+  }
   /// A finished evaluation, waiting at most `timeout`; nothing if none finished in time.
   virtual std::optional<EvaluationResult> next_result(std::chrono::milliseconds timeout) = 0;
   /// The optimizer's Optimizer::generation_size(), told before each round of asks.

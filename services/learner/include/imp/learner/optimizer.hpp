@@ -13,6 +13,7 @@
 // - save() captures the whole committed state; restore() on a fresh optimizer of the same
 //   settings continues exactly. Candidates in flight at save() are asked again after restore().
 
+#include "imp/learner/speculation.hpp"
 #include "imp/policy/goal.hpp"
 
 #include <nlohmann/json.hpp>
@@ -45,6 +46,7 @@ struct OptimizerSettings {
 struct Candidate {
   std::uint64_t id = 0;
   std::vector<double> x;
+  Speculation speculation{};  ///< its chain, for a speculative ask (speculation.hpp)
 };
 
 struct OptimizerProgress {

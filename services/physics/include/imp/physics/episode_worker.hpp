@@ -45,6 +45,11 @@ struct WorkItem {
   std::uint32_t attempt = 0;
   std::vector<double> weights;
   std::chrono::steady_clock::time_point received{};  ///< when the worker took it (queue time)
+  /// Its speculation chain (CandidateRequest.chain; 0: none) and the value a candidate of the
+  /// chain must do better than to make the later ones moot (speculation_chains.hpp).
+  std::uint64_t chain = 0;
+  double chain_beat = 0.0;
+  bool chain_maximize = true;
 };
 
 enum class WorkStatus : std::int32_t {
@@ -53,6 +58,7 @@ enum class WorkStatus : std::int32_t {
   diverged = 2,
   bad_request = 3,
   not_ready = 4,  ///< the scene, policy or trajectory it names has not arrived (yet)
+  moot = 5,       ///< skipped: an earlier candidate of its speculation chain did better
 };
 
 struct WorkResult {

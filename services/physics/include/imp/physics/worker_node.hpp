@@ -2,17 +2,20 @@
 // The episode worker's DDS side, shared by imp-physics and imp-arm-bridge --worker (kind
 // "hardware"), so that a learner cannot tell them apart: the scene, policy and trajectory
 // readers that fill a WorkerCatalog, the request reader that splits requests addressed to this
-// worker into WorkItems for a WorkQueue (newest learner incarnation only, at most 256
-// candidates a request), the result writer (a request's answers in one sample), and the imp/service/status heartbeat every 0.5 s
-// and at once when the set of matched request writers changes (the handshake,
-// docs/services.md "Episode protocol"). What runs the items is the owner's business.
+// worker into WorkItems for a WorkQueue as they arrive, in the middleware's receive thread
+// (newest learner incarnation only, at most 256 candidates a request), the result writer (a
+// request's answers in one sample), and the imp/service/status heartbeat every 0.5 s and at
+// once when the set of matched request writers changes (the handshake, docs/services.md
+// "Episode protocol"). What runs the items is the owner's business.
 
 #include "imp/dds/service_runtime.hpp"
 #include "imp/physics/episode_worker.hpp"
 #include "imp/physics/result_batcher.hpp"
+#include "imp/physics/speculation_chains.hpp"
 #include "imp/physics/work_queue.hpp"
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -42,6 +45,11 @@ class WorkerNode {
   /// Takes new scenes, policies and trajectories into the catalog and requests into the queue
   /// (waiting up to `wait` for requests), and answers parked items past their grace not_ready.
   void poll(std::chrono::milliseconds wait);
+  /// Runs one item on a slot's worker (thread-safe), or answers it moot without running it
+  /// when an earlier candidate of its speculation chain did better (speculation_chains.hpp).
+  WorkResult run(EpisodeWorker& worker, const WorkItem& item);
+  /// Speculative candidates answered moot so far.
+  std::uint64_t moot_skipped() const { return chains_.skipped(); }
   /// Gives one result (thread-safe: slot threads call it); it leaves with the rest of its
   /// request, in one sample (result_batcher.hpp).
   void send(const WorkResult& result);
@@ -69,13 +77,22 @@ class WorkerNode {
   // is dropped before it wakes the poll thread: under a flood that thread otherwise woke for
   // every request only to drop it.
   bool worth_waking_for(const msg::EpisodeRequest& m, const std::string& writer);
+  // A request that passed the gate, in the receive thread: split into items for the queue, so
+  // that an idle slot starts it without a hop through the poll thread (the round trip).
+  void take_request(const msg::EpisodeRequest& m, const std::string& writer);
   dds::ServiceRuntime& rt_;
   std::uint32_t slots_;
   WorkerCatalog& catalog_;
   WorkQueue& queue_;
   std::unique_ptr<Endpoints> endpoints_;
   ResultBatcher batcher_;
+  SpeculationChains chains_;
   std::mutex results_mutex_;
+  // Guards what take_request (receive thread) and poll share: incarnations_, refusals_,
+  // evicted_, item_parked_.
+  std::mutex requests_mutex_;
+  std::condition_variable request_cv_;  // an item was parked: poll rechecks it soon
+  bool item_parked_ = false;
   std::map<std::string, std::uint64_t> incarnations_;  // newest seen per learner id
   std::map<std::string, OverShare> refusals_;          // by source, while it is refused
   std::mutex gate_mutex_;                               // guards gate_passed_ (receive thread)

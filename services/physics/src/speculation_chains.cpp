@@ -1,0 +1,56 @@
+#include "imp/physics/speculation_chains.hpp"
+
+#include <cmath>
+
+namespace imp::physics {
+
+std::string SpeculationChains::key(const WorkItem& i) {
+  // A chain number is unique within one learner run: the source, learner id and incarnation
+  // scope it (another participant naming the same learner cannot make its items moot).
+  return i.source + '/' + i.learner_id + '/' + std::to_string(i.incarnation) + '/' +
+         std::to_string(i.chain);
+}
+
+bool SpeculationChains::moot(const WorkItem& item) const {
+  if (item.chain == 0) return false;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = winners_.find(key(item));
+  if (it == winners_.end() || it->second >= item.candidate) return false;
+  ++skipped_;
+  return true;
+}
+
+void SpeculationChains::finished(const WorkItem& item, const WorkResult& r) {
+  if (item.chain == 0 || r.status != WorkStatus::ok || !std::isfinite(r.value)) return;
+  // NaN never compares better, so a chain without a value to beat never makes anything moot.
+  const bool better = item.chain_maximize ? r.value > item.chain_beat : r.value < item.chain_beat;
+  if (!better) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string k = key(item);
+  auto [it, first] = winners_.try_emplace(k, item.candidate);
+  if (!first) {
+    if (item.candidate < it->second) it->second = item.candidate;
+    return;
+  }
+  order_.push_back(k);
+  while (order_.size() > capacity_) {
+    winners_.erase(order_.front());
+    order_.pop_front();
+  }
+}
+
+std::uint64_t SpeculationChains::skipped() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return skipped_;
+}
+
+WorkResult moot_answer(const WorkItem& item) {
+  WorkResult r = answer_to(item);
+  r.status = WorkStatus::moot;
+  r.message = "moot: an earlier candidate of its speculation chain did better";
+  r.summary.status = EpisodeStatus::invalid_input;
+  r.summary.reason = r.message;
+  return r;
+}
+
+}  // namespace imp::physics
