@@ -60,7 +60,7 @@ imp_set_warnings(dds_round_trip_bench)
 
 # A worker that answers at once: the learner's dispatch rate alone (dds_throughput.sh).
 add_executable(stub_worker stub_worker.cpp)
-target_link_libraries(stub_worker PRIVATE imp::dds imp::idl)
+target_link_libraries(stub_worker PRIVATE imp::dds imp::idl imp::physics_worker)
 imp_set_warnings(stub_worker)
 
 # Recording formats (docs/benchmarks.md, "Recording"): MCAP vs JSON lines on a real

@@ -2,12 +2,16 @@
 // without physics, so that a learner's dispatch rate is measured alone (tests/bench/
 // dds_throughput.sh, "stub worker" row). It speaks the real contract: status with the
 // handshake, one result sample per request; the value is -sum(w^2) (a smooth problem, so the
-// optimizer commits a realistic share of its asks). With --forge VALUE it is the rogue of
-// tests/integration/scripts/forged_results.sh: every answer carries VALUE.
+// optimizer commits a realistic share of its asks), and a speculative candidate is answered
+// moot, as imp-physics answers it, once an earlier one of its chain did better
+// (physics::SpeculationChains). With --forge VALUE it is the rogue of
+// tests/integration/scripts/forged_results.sh: every answer carries VALUE (and, since VALUE
+// beats every chain, the rest of each chain is answered moot: forged too).
 //   stub_worker [--domain D] [--id NAME] [--slots K] [--forge VALUE]
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
+#include "imp/physics/speculation_chains.hpp"
 
 #include <CLI/CLI.hpp>
 #include <imp/msg/impPubSubTypes.h>
@@ -33,10 +37,12 @@ int main(int argc, char** argv) {
     imp::dds::Writer<msg::EpisodeResultPubSubType, msg::EpisodeResult> results(
         rt.node(), imp::dds::topic::episode_result, imp::dds::TopicKind::stream);
     std::uint64_t completed = 0;
+    imp::physics::SpeculationChains chains;
     auto last_status = std::chrono::steady_clock::now() - std::chrono::seconds(1);
     std::vector<std::string> announced;
     while (!rt.stopping()) {
-      for (const auto& r : requests.wait_take(std::chrono::milliseconds(20))) {
+      for (const auto& from : requests.wait_take_from(std::chrono::milliseconds(20))) {
+        const msg::EpisodeRequest& r = from.sample;
         if (r.worker_id() != rt.id()) continue;
         msg::EpisodeResult out;  // a request's answers in one sample, as imp-physics sends them
         out.learner_id(r.learner_id());
@@ -47,11 +53,27 @@ int main(int argc, char** argv) {
           double v = 0.0;
           for (double w : c.weights()) v -= w * w;
           if (*forge_option) v = forge;
+          imp::physics::WorkItem item;
+          item.source = from.writer.substr(0, 24);
+          item.learner_id = r.learner_id().to_string();
+          item.incarnation = r.incarnation();
+          item.candidate = c.candidate();
+          item.chain = c.chain();
+          item.chain_beat = c.chain_beat();
+          item.chain_maximize = c.chain_maximize();
           msg::CandidateResult a;
           a.candidate(c.candidate());
           a.attempt(c.attempt());
-          a.status(0);
-          a.value(v);
+          if (chains.moot(item)) {
+            a.status(5);
+          } else {
+            imp::physics::WorkResult done = imp::physics::answer_to(item);
+            done.status = imp::physics::WorkStatus::ok;
+            done.value = v;
+            chains.finished(item, done);
+            a.status(0);
+            a.value(v);
+          }
           out.results().push_back(std::move(a));
           ++completed;
         }
