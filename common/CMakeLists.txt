@@ -3,6 +3,7 @@ add_library(imp_common
   src/json_guard.cpp
   src/regular_file.cpp
   src/printable.cpp
+  src/teardown_watchdog.cpp
 )
 add_library(imp::common ALIAS imp_common)
 target_include_directories(imp_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

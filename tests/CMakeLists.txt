@@ -20,6 +20,7 @@ imp_add_test(common_test
   SOURCES unit/common/json_config_test.cpp
           unit/common/json_limits_test.cpp
           unit/common/printable_test.cpp
+          unit/common/teardown_watchdog_test.cpp
   LIBS imp::common)
 
 # Mutated project files through every JSON reader: only ConfigError, never a crash.

@@ -6,6 +6,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "imp/common/json_config.hpp"
+#include "imp/common/teardown_watchdog.hpp"
 #include "imp/dds/security.hpp"
 
 #include <arpa/inet.h>
@@ -473,6 +474,8 @@ Node::Node(const DdsConfig& config) {
 }
 
 Node::~Node() {
+  // Bounded (teardown_watchdog.hpp: Fast DDS 2.9.1 once spun here for good).
+  TeardownWatchdog watchdog("the DDS teardown", std::chrono::seconds(10));
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
