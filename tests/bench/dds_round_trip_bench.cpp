@@ -265,7 +265,7 @@ int main(int argc, char** argv) {
     ratios.push_back(ours.median_us / bare.median_us);
   }
 
-  std::printf("\nround trip of a zero-step episode, %d rounds of %d sequential pings, loopback (SHM + UDP)\n\n",
+  std::printf("\nround trip of a zero-step episode, %d rounds of %d sequential pings, loopback (user data over UDP on 127.0.0.1)\n\n",
               rounds, pings);
   std::printf("| path | median of the rounds' medians (us) |\n|---|---|\n");
   std::printf("| bare Fast DDS ping-pong | %.1f |\n", median(bare_rtt));

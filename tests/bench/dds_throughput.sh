@@ -48,10 +48,10 @@ mkdir -p "$out"
 "$bin/services/cli/imp" learn "$experiment" --budget "$budget" --out "$out/embedded" --quiet > "$out/embedded.json" 2>/dev/null
 embedded=$(field evaluations_per_s_last_process "$out/embedded.json")
 
-run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET]] -> "rate cpu_us resent rows rate_after cpu_after start_s"
-  local n=$1 worker=${2:-$bin/services/physics/imp-physics} b=${3:-$budget}
-  local d=$((domain + n + ${#worker} % 7))
-  local tag=dist$n-$(basename "$worker")
+run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET [LEARNER_FLAG]]] -> "rate cpu_us resent rows rate_after cpu_after start_s"
+  local n=$1 worker=${2:-$bin/services/physics/imp-physics} b=${3:-$budget} flag=${4:-}
+  local d=$((domain + n + ${#worker} % 7 + ${#flag} % 5))
+  local tag=dist$n-$(basename "$worker")${flag:+-nocheck}
   pids=()
   timeout -k 5 300 "$bin/services/generator/imp-generator" --domain $d --log-level warn 2>/dev/null & pids+=($!)
   for i in $(seq 1 "$n"); do
@@ -59,7 +59,7 @@ run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET]] -> "rate cpu_us rese
   done
   sleep 1
   timeout -k 5 300 "$bin/services/learner/imp-learner" "$experiment" --budget "$b" --domain $d \
-    --out "$out/$tag" --log-level warn > "$out/$tag.json" 2>"$out/$tag.log"
+    --out "$out/$tag" --log-level warn ${flag:+"$flag"} > "$out/$tag.json" 2>"$out/$tag.log"
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
   local rows
@@ -70,6 +70,9 @@ run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET]] -> "rate cpu_us rese
 }
 read -r one cpu1 resent1 rows1 one_a cpu1_a start1 <<<"$(run_stack 1)"
 read -r two cpu2 resent2 rows2 two_a cpu2_a start2 <<<"$(run_stack 2)"
+# The same without the learner's best checks (docs/services.md rule 8: every new best is run
+# again on the other worker before the optimizer may use it): what they cost.
+read -r twon cpu2n resent2n rows2n twon_a cpu2n_a start2n <<<"$(run_stack 2 "$bin/services/physics/imp-physics" "$budget" --no-verify-best)"
 stub_budget=$((budget * 10))
 read -r stub cpus resents rowss stub_a cpus_a starts <<<"$(run_stack 1 "$bin/tests/bench/stub_worker" "$stub_budget")"
 
@@ -84,6 +87,7 @@ row() {  # row LABEL RATE CPU ROWS BUDGET RATE_AFTER CPU_AFTER START [stub]
 }
 row "services, 1 worker (target >= 0.95)" "$one" "$cpu1" "$rows1" "$budget" "$one_a" "$cpu1_a" "$start1"
 row "services, 2 workers (target >= 1.7)" "$two" "$cpu2" "$rows2" "$budget" "$two_a" "$cpu2_a" "$start2"
+row "services, 2 workers, best checks off (--no-verify-best)" "$twon" "$cpu2n" "$rows2n" "$budget" "$twon_a" "$cpu2n_a" "$start2n"
 # No ratio to the embedded run for instant episodes.
 row "learner + stub worker, budget $stub_budget (target >= 20000/s, 10 us)" "$stub" "$cpus" "$rowss" "$stub_budget" "$stub_a" "$cpus_a" "$starts" stub
 awk -v ep="$episode_us" -v c="$cpu2_a" 'BEGIN { printf "\nan episode takes about %d us here; one learner could keep about %.0f workers busy (episode time / learner CPU per episode)\n", ep, ep / c }'
