@@ -152,6 +152,23 @@ void DdsEvaluator::send_batches() {
   }
 }
 
+void DdsEvaluator::send_moot_notice(const std::string& worker, std::uint64_t chain,
+                                    std::uint64_t after) {
+  msg::EpisodeRequest m;
+  m.worker_id(worker);
+  m.learner_id(rt_.id());
+  m.incarnation(incarnation_);
+  m.batch(++batch_);
+  m.scene_hash(scene_hash_);
+  m.trajectory_id(trajectory_id_);
+  m.policy_hash(policy_hash_);
+  m.steps(static_cast<std::uint32_t>(setup_.scene().timing.steps));
+  m.moot_chain(chain);
+  m.moot_after(after);
+  if (!io_->request.write(m)) rt_.log().error("could not send a moot notice to {}", worker);
+  ++moot_notices_;
+}
+
 void DdsEvaluator::pump(std::chrono::milliseconds wait) {
   const auto now = Clock::now();
   if (const std::uint64_t d = rt_.node().discoveries(); d != discoveries_) {
@@ -214,6 +231,17 @@ void DdsEvaluator::on_result(const std::string& worker, const msg::CandidateResu
   const std::uint64_t id = r.candidate();
   const bool not_ready = r.status() == 4;
   const bool moot = r.status() == 5;
+  // A speculation that did better than its chain's value: the chain's later candidates are
+  // moot, also those queued at other workers, who cannot know it: tell them.
+  if (r.status() == 0 && std::isfinite(r.value())) {
+    if (const Speculation* s = dispatcher_.speculation_of(id)) {
+      if (s->chain != 0 && (s->maximize ? r.value() > s->beat : r.value() < s->beat)) {
+        for (const std::string& other : dispatcher_.chain_holders(s->chain, id, worker)) {
+          send_moot_notice(other, s->chain, id);
+        }
+      }
+    }
+  }
   EvaluationResult e;
   // A moot answer ran nothing: its times would only skew the pipeline's estimates.
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -69,6 +69,8 @@ class DdsEvaluator final : public Evaluator {
   std::uint64_t result_samples() const { return result_samples_; }
   /// Speculative candidates a worker skipped as moot (speculation.hpp).
   std::uint64_t moot_answers() const { return moot_answers_; }
+  /// Notices sent to workers holding a chain's later candidates (speculation.hpp).
+  std::uint64_t moot_notices() const { return moot_notices_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -76,6 +78,8 @@ class DdsEvaluator final : public Evaluator {
   void send_batches();
   /// One candidate's answer from `worker` (already checked to be that worker's participant).
   void on_result(const std::string& worker, const msg::CandidateResult& r);
+  /// Tells `worker` that candidate `after` of speculation chain `chain` did better.
+  void send_moot_notice(const std::string& worker, std::uint64_t chain, std::uint64_t after);
 
   dds::ServiceRuntime& rt_;
   const ExperimentSetup& setup_;
@@ -85,6 +89,7 @@ class DdsEvaluator final : public Evaluator {
   std::uint64_t batch_ = 0;
   std::uint64_t result_samples_ = 0;
   std::uint64_t moot_answers_ = 0;
+  std::uint64_t moot_notices_ = 0;
   struct Endpoints;
   std::unique_ptr<Endpoints> io_;
   std::string request_writer_;  ///< our request writer's GUID, for the handshake

@@ -159,6 +159,7 @@ int main(int argc, char** argv) {
     // Speculative candidates the workers skipped because an earlier one of their chain did
     // better (they would have been run only to be discarded).
     summary["moot_skipped"] = evaluator.moot_answers();
+    summary["moot_notices"] = evaluator.moot_notices();
     summary["sent_again"] = c.resent_lost + c.resent_deadline;
     summary["handed_over"] = c.handed_over;
     summary["results_dropped"] = {{"duplicate", c.dropped_duplicate},

@@ -85,6 +85,22 @@ void Dispatcher::submit(std::uint64_t candidate, std::vector<double> weights,
   unassigned_.push_back(candidate);
 }
 
+const Speculation* Dispatcher::speculation_of(std::uint64_t candidate) const {
+  const auto p = pending_.find(candidate);
+  return p == pending_.end() ? nullptr : &p->second.speculation;
+}
+
+std::set<std::string> Dispatcher::chain_holders(std::uint64_t chain, std::uint64_t after,
+                                                const std::string& except) const {
+  std::set<std::string> out;
+  if (chain == 0) return out;
+  for (auto p = pending_.upper_bound(after); p != pending_.end(); ++p) {
+    const Pending& c = p->second;
+    if (c.speculation.chain == chain && !c.worker.empty() && c.worker != except) out.insert(c.worker);
+  }
+  return out;
+}
+
 void Dispatcher::distrust(const std::string& worker) {
   distrusted_.insert(worker);
   auto it = workers_.find(worker);

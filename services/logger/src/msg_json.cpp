@@ -64,6 +64,8 @@ json to_json(const imp::msg::EpisodeRequest& s) {
               {"incarnation", s.incarnation()},
               {"batch", s.batch()},
               {"answer_whole", s.answer_whole()},
+              {"moot_chain", s.moot_chain()},
+              {"moot_after", s.moot_after()},
               {"scene_hash", s.scene_hash()},
               {"trajectory_id", s.trajectory_id()},
               {"policy_hash", s.policy_hash()},

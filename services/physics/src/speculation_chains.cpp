@@ -26,10 +26,21 @@ void SpeculationChains::finished(const WorkItem& item, const WorkResult& r) {
   const bool better = item.chain_maximize ? r.value > item.chain_beat : r.value < item.chain_beat;
   if (!better) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  const std::string k = key(item);
-  auto [it, first] = winners_.try_emplace(k, item.candidate);
+  record(key(item), item.candidate);
+}
+
+void SpeculationChains::notice(const WorkItem& scope, std::uint64_t chain, std::uint64_t candidate) {
+  if (chain == 0) return;
+  WorkItem at = scope;
+  at.chain = chain;
+  std::lock_guard<std::mutex> lock(mutex_);
+  record(key(at), candidate);
+}
+
+void SpeculationChains::record(const std::string& k, std::uint64_t candidate) {
+  auto [it, first] = winners_.try_emplace(k, candidate);
   if (!first) {
-    if (item.candidate < it->second) it->second = item.candidate;
+    if (candidate < it->second) it->second = candidate;
     return;
   }
   order_.push_back(k);

@@ -228,6 +228,14 @@ void WorkerNode::take_request(const msg::EpisodeRequest& m, const std::string& w
     }
     newest = m.incarnation();
   }
+  if (m.moot_chain() != 0) {  // a chain's success elsewhere (docs/services.md rule 10)
+    WorkItem scope;
+    scope.source = source;
+    scope.learner_id = m.learner_id().to_string();
+    scope.incarnation = m.incarnation();
+    chains_.notice(scope, m.moot_chain(), m.moot_after());
+    if (m.candidates().empty()) return;
+  }
   rt_.log().debug("request {}/{} from {}: {} candidate(s)", m.incarnation(), m.batch(),
                   text::printable(m.learner_id().to_string(), 256), m.candidates().size());
   const std::size_t wanted = std::min(m.candidates().size(), max_candidates_per_request);

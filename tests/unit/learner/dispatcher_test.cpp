@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
+#include <set>
 
 namespace imp::learn {
 namespace {
@@ -388,6 +390,36 @@ TEST_F(DispatcherTest, ChecksNeverGoToHardwareWorkers) {
   const auto batches = d.dispatch(t0);
   ASSERT_EQ(total_sends(batches), 1u);
   EXPECT_EQ(batches[0].sends[0].candidate, 1u);
+}
+
+// A speculation chain's candidates travel with their chain (Send::speculation), and the
+// workers holding the chain's later candidates are found to be told of a success elsewhere.
+TEST_F(DispatcherTest, SpeculativeCandidatesCarryTheirChainAndItsHoldersAreFound) {
+  d.on_status(worker("w1", 1), t0);
+  d.on_status(worker("w2", 1), t0);
+  for (std::uint64_t i = 1; i <= 4; ++i) d.submit(i, {double(i)}, Speculation{9, 2.5, true});
+  d.submit(5, {5.0});  // not speculative
+  const auto batches = d.dispatch(t0);
+  ASSERT_EQ(total_sends(batches), 4u);  // two workers, 1 slot + 1 ahead each
+  std::map<std::uint64_t, std::string> holder;
+  for (const auto& b : batches) {
+    for (const auto& s : b.sends) {
+      ASSERT_NE(s.speculation, nullptr);
+      EXPECT_EQ(s.speculation->chain, 9u);
+      EXPECT_EQ(s.speculation->beat, 2.5);
+      holder[s.candidate] = b.worker;
+    }
+  }
+  ASSERT_NE(d.speculation_of(1), nullptr);
+  EXPECT_EQ(d.speculation_of(1)->chain, 9u);
+  EXPECT_EQ(d.speculation_of(5)->chain, 0u);
+  EXPECT_EQ(d.speculation_of(99), nullptr);
+  // Candidate 1 did better on its worker: who else holds 2..4?
+  const std::string w = holder.at(1), other = w == "w1" ? "w2" : "w1";
+  EXPECT_EQ(d.chain_holders(9, 1, w), std::set<std::string>{other});
+  EXPECT_TRUE(d.chain_holders(9, 4, w).empty()) << "nothing of the chain after 4";
+  EXPECT_TRUE(d.chain_holders(8, 1, w).empty()) << "another chain";
+  EXPECT_TRUE(d.chain_holders(0, 0, "").empty()) << "chain 0 is no chain";
 }
 
 }  // namespace

@@ -102,7 +102,7 @@ TEST(MsgJson, EveryFieldOfTheTypeSequencesAsArrays) {
   req.candidates({c, c});
   req.answer_whole(true);
   const nlohmann::json jr = to_json(req);
-  EXPECT_EQ(jr.size(), 10u);
+  EXPECT_EQ(jr.size(), 12u);
   EXPECT_EQ(jr.at("answer_whole"), true);
   EXPECT_EQ(jr.at("candidates").size(), 2u);
   EXPECT_EQ(jr.at("candidates")[1].at("weights"), nlohmann::json({0.5, -0.5}));

@@ -89,6 +89,20 @@ TEST(SpeculationChains, AnotherSourceOrLearnerRunCannotMakeAChainMoot) {
   EXPECT_FALSE(chains.moot(item(2, 1, 0.0)));
 }
 
+TEST(SpeculationChains, ALearnersNoticeOfASuccessElsewhereMakesTheRestMoot) {
+  SpeculationChains chains;
+  WorkItem scope = item(0, 0, 0.0);
+  chains.notice(scope, 6, 20);  // candidate 20 of chain 6 did better on another worker
+  EXPECT_TRUE(chains.moot(item(21, 6, 1.0)));
+  EXPECT_FALSE(chains.moot(item(19, 6, 1.0)));
+  EXPECT_FALSE(chains.moot(item(21, 7, 1.0)));
+  chains.notice(scope, 0, 5);  // chain 0 is "not speculative": never moot
+  EXPECT_FALSE(chains.moot(item(6, 0, 1.0)));
+  scope.source = "source-b";  // a notice from another participant touches only its own items
+  chains.notice(scope, 8, 1);
+  EXPECT_FALSE(chains.moot(item(2, 8, 1.0)));
+}
+
 TEST(SpeculationChains, OnlyTheNewestChainsAreKept) {
   SpeculationChains chains(2);
   for (std::uint64_t chain = 1; chain <= 3; ++chain) {

@@ -153,6 +153,12 @@ class Dispatcher {
   const DispatcherCounters& counters() const { return counters_; }
   /// The per-worker pipeline depth in use now (slots + ahead), for reports.
   std::uint32_t capacity(const std::string& worker) const;
+  /// The speculation a pending candidate was submitted with (nullptr: not pending).
+  const Speculation* speculation_of(std::uint64_t candidate) const;
+  /// Workers other than `except` holding a candidate of speculation chain `chain` with an id
+  /// above `after`: those to tell that `after` did better (their copies are moot).
+  std::set<std::string> chain_holders(std::uint64_t chain, std::uint64_t after,
+                                      const std::string& except) const;
   /// Workers a candidate was sent to (for tests and logs).
   const std::set<std::string>* sent_to(std::uint64_t candidate) const;
 

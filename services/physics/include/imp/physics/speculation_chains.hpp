@@ -26,11 +26,15 @@ class SpeculationChains {
   bool moot(const WorkItem& item) const;
   /// Notes an item's result: an ok, finite value better than the chain's makes the rest moot.
   void finished(const WorkItem& item, const WorkResult& result);
+  /// Notes a learner's notice (EpisodeRequest.moot_chain): `candidate` of `chain` did better on
+  /// another worker. `scope` is a WorkItem naming the source, learner and incarnation.
+  void notice(const WorkItem& scope, std::uint64_t chain, std::uint64_t candidate);
   /// Candidates found moot so far.
   std::uint64_t skipped() const;
 
  private:
   static std::string key(const WorkItem& item);
+  void record(const std::string& key, std::uint64_t candidate);  // with mutex_ held
   mutable std::mutex mutex_;
   std::size_t capacity_;
   std::map<std::string, std::uint64_t> winners_;  ///< chain -> its smallest better candidate
