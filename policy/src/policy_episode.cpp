@@ -5,9 +5,11 @@ namespace imp::policy {
 PolicyEvaluation evaluate_policy(physics::EpisodeRunner& runner,
                                  const gen::SampledTrajectory& trajectory, const Policy& policy,
                                  const physics::Impedance& base, const ObjectiveSpec& objective,
-                                 const std::vector<double>& weights, bool record) {
+                                 const std::vector<double>& weights, bool record,
+                                 std::function<bool()> keep_going) {
   physics::EpisodeOptions options;
   options.record = record;
+  options.keep_going = std::move(keep_going);
   FeatureState state;  // this episode's estimates
   if (policy.state_dependent()) {
     options.on_step = [&](const physics::StepObservation& obs, physics::Impedance& imp) {

@@ -263,6 +263,10 @@ EpisodeResult EpisodeRunner::run(const gen::SampledTrajectory& traj, const Imped
   };
 
   for (std::size_t k = 0; k < timing.steps; ++k) {
+    if (options.keep_going && k % 32 == 0 && k > 0 && !options.keep_going()) {
+      result.stopped = true;
+      return fail(EpisodeStatus::invalid_input, "stopped at step " + std::to_string(k));
+    }
     for (std::size_t i = 0; i < nj; ++i) {
       const ArmSpec& arm = scene_.arms[arm_of[i]];
       const bool driven = arm.targets == TargetSource::trajectory;

@@ -119,7 +119,7 @@ WorkResult answer_to(const WorkItem& item) {
   return r;
 }
 
-WorkResult EpisodeWorker::run(const WorkItem& item) {
+WorkResult EpisodeWorker::run(const WorkItem& item, std::function<bool()> keep_going) {
   const auto start = std::chrono::steady_clock::now();
   WorkResult out = answer_to(item);
   if (item.received != std::chrono::steady_clock::time_point{}) {
@@ -172,7 +172,16 @@ WorkResult EpisodeWorker::run(const WorkItem& item) {
     e.value = policy::objective_value(setup->objective, e.episode.summary);
   } else {
     e = policy::evaluate_policy(*setup->runner, *trajectory, *setup->policy, setup->base,
-                                setup->objective, item.weights, false);
+                                setup->objective, item.weights, false, std::move(keep_going));
+    if (e.episode.stopped) {
+      out.status = WorkStatus::moot;
+      out.message = "moot: " + e.episode.summary.reason +
+                    " (an earlier candidate of its speculation chain did better)";
+      out.value = std::numeric_limits<double>::quiet_NaN();
+      out.summary = e.episode.summary;
+      out.run_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return out;
+    }
   }
   const EpisodeSummary& s = e.episode.summary;
   out.status = s.status == EpisodeStatus::ok              ? WorkStatus::ok

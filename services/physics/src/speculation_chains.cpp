@@ -12,12 +12,22 @@ std::string SpeculationChains::key(const WorkItem& i) {
 }
 
 bool SpeculationChains::moot(const WorkItem& item) const {
-  if (item.chain == 0) return false;
-  std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = winners_.find(key(item));
-  if (it == winners_.end() || it->second >= item.candidate) return false;
-  ++skipped_;
+  if (!became_moot(item)) return false;
+  count_stopped();
   return true;
+}
+
+bool SpeculationChains::became_moot(const WorkItem& item) const {
+  if (item.chain == 0) return false;
+  const std::string k = key(item);
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = winners_.find(k);
+  return it != winners_.end() && it->second < item.candidate;
+}
+
+void SpeculationChains::count_stopped() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++skipped_;
 }
 
 void SpeculationChains::finished(const WorkItem& item, const WorkResult& r) {

@@ -136,7 +136,12 @@ WorkerNode::~WorkerNode() {
 
 WorkResult WorkerNode::run(EpisodeWorker& worker, const WorkItem& item) {
   if (chains_.moot(item)) return moot_answer(item);
-  WorkResult r = worker.run(item);
+  // A speculation may become moot while it runs (a notice of a success on another worker):
+  // it is stopped then, instead of running to the end for a value the learner will discard.
+  std::function<bool()> keep_going;
+  if (item.chain != 0) keep_going = [&] { return !chains_.became_moot(item); };
+  WorkResult r = worker.run(item, std::move(keep_going));
+  if (r.status == WorkStatus::moot) chains_.count_stopped();
   chains_.finished(item, r);
   return r;
 }

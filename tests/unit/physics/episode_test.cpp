@@ -81,6 +81,35 @@ TEST(Episode, IsBitIdenticalWhateverRanBefore) {
   EXPECT_NE(first, fingerprint(runner.run(cfg.trajectory, soft)));
 }
 
+// A worker stops a speculation found moot while it runs (EpisodeOptions::keep_going): the
+// episode ends there, marked stopped, and the next one on the same runner is bit-identical to
+// a fresh runner's, in both configurations (2: velocity motors and their limits).
+TEST(Episode, AnEpisodeStoppedEarlyLeavesTheNextOneUntouched) {
+  for (int c : {1, 2}) {
+    Config cfg = load_config(c);
+    const Impedance base = scene_impedance(cfg.scene);
+    Impedance soft = base;
+    for (auto& j : soft.joints) j.kp *= 0.1;
+    EpisodeRunner runner(cfg.scene);
+    EpisodeOptions stop;
+    int asked = 0;
+    stop.keep_going = [&] { return ++asked < 3; };
+    const EpisodeResult stopped = runner.run(cfg.trajectory, soft, stop);
+    EXPECT_TRUE(stopped.stopped);
+    EXPECT_EQ(asked, 3);
+    EXPECT_EQ(stopped.summary.steps_completed, 96u) << "asked at steps 32, 64, 96";
+    EXPECT_NE(stopped.summary.reason.find("stopped at step 96"), std::string::npos);
+    const std::string after = fingerprint(runner.run(cfg.trajectory, base));
+    EpisodeRunner fresh(cfg.scene);
+    EXPECT_EQ(after, fingerprint(fresh.run(cfg.trajectory, base))) << "configuration " << c;
+    EpisodeOptions go_on;
+    go_on.keep_going = [] { return true; };
+    const EpisodeResult full = fresh.run(cfg.trajectory, base, go_on);
+    EXPECT_FALSE(full.stopped);
+    EXPECT_EQ(fingerprint(full), after) << "asking alone changes nothing";
+  }
+}
+
 // The defect: configuration 2 (velocity motors, limit hits) counted limit_hits from a stale
 // solver impulse, so the count depended on the episodes run before in the same process: the
 // sixth evaluation of `imp learn config2-impulse` (these gains, in this order) showed 343

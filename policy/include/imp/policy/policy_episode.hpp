@@ -8,6 +8,7 @@
 #include "imp/policy/policy_file.hpp"
 #include "imp/physics/episode.hpp"
 
+#include <functional>
 #include <vector>
 
 namespace imp::policy {
@@ -20,6 +21,7 @@ struct PolicyEvaluation {
 PolicyEvaluation evaluate_policy(physics::EpisodeRunner& runner,
                                  const gen::SampledTrajectory& trajectory, const Policy& policy,
                                  const physics::Impedance& base, const ObjectiveSpec& objective,
-                                 const std::vector<double>& weights, bool record);
+                                 const std::vector<double>& weights, bool record,
+                                 std::function<bool()> keep_going = {});
 
 }  // namespace imp::policy

@@ -70,6 +70,7 @@ struct EpisodeSummary {
 struct EpisodeResult {
   EpisodeSummary summary;
   EpisodeRecord record;  ///< empty unless EpisodeOptions::record
+  bool stopped = false;  ///< EpisodeOptions::keep_going said no: the summary is partial
 };
 
 /// What a per-step callback sees: the learner arm at the start of a control step.
@@ -93,6 +94,10 @@ using ImpedanceCallback = std::function<void(const StepObservation&, Impedance&)
 struct EpisodeOptions {
   bool record = true;
   ImpedanceCallback on_step;
+  /// Asked every 32 control steps: false stops the episode there (EpisodeResult::stopped), as a
+  /// worker does for a speculation found moot while it runs. The next run() starts from a reset
+  /// world, as after a diverged episode.
+  std::function<bool()> keep_going;
 };
 
 /// The coupling spring's factors as functions of time (scene key partner.spring_modulation),

@@ -142,7 +142,8 @@ class EpisodeWorker {
   explicit EpisodeWorker(const WorkerCatalog& catalog) : catalog_(catalog) {}
   EpisodeWorker(const WorkerCatalog& catalog, Backend backend, SceneCheck scene_check)
       : catalog_(catalog), backend_(std::move(backend)), scene_check_(std::move(scene_check)) {}
-  WorkResult run(const WorkItem& item);
+  /// `keep_going` (simulator only): asked during the episode; false stops it, answered moot.
+  WorkResult run(const WorkItem& item, std::function<bool()> keep_going = {});
 
  private:
   struct Setup {  // one per (scene, steps, policy): reused across items

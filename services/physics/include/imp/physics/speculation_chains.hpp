@@ -22,8 +22,13 @@ namespace imp::physics {
 class SpeculationChains {
  public:
   explicit SpeculationChains(std::size_t capacity = 1024) : capacity_(capacity) {}
-  /// Whether `item` is moot: a candidate of its chain with a smaller id did better.
+  /// Whether `item` is moot: a candidate of its chain with a smaller id did better. Counted
+  /// in skipped().
   bool moot(const WorkItem& item) const;
+  /// The same, asked while `item` runs (not counted; a worker stops the episode on true).
+  bool became_moot(const WorkItem& item) const;
+  /// Counts an item stopped while running because it became moot.
+  void count_stopped() const;
   /// Notes an item's result: an ok, finite value better than the chain's makes the rest moot.
   void finished(const WorkItem& item, const WorkResult& result);
   /// Notes a learner's notice (EpisodeRequest.moot_chain): `candidate` of `chain` did better on
