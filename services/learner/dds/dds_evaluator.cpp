@@ -121,18 +121,23 @@ double process_cpu_seconds() {
          1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
+msg::EpisodeRequest DdsEvaluator::next_request_to(const std::string& worker) {
+  msg::EpisodeRequest m;
+  m.worker_id(worker);
+  m.learner_id(rt_.id());
+  m.incarnation(incarnation_);
+  m.batch(++batch_);
+  m.scene_hash(scene_hash_);
+  m.trajectory_id(trajectory_id_);
+  m.policy_hash(policy_hash_);
+  m.steps(static_cast<std::uint32_t>(setup_.scene().timing.steps));
+  return m;
+}
+
 void DdsEvaluator::send_batches() {
   for (const Batch& b : dispatcher_.dispatch(Clock::now())) {
     if (!first_request_.sent) first_request_ = {true, Clock::now(), process_cpu_seconds()};
-    msg::EpisodeRequest m;
-    m.worker_id(b.worker);
-    m.learner_id(rt_.id());
-    m.incarnation(incarnation_);
-    m.batch(++batch_);
-    m.scene_hash(scene_hash_);
-    m.trajectory_id(trajectory_id_);
-    m.policy_hash(policy_hash_);
-    m.steps(static_cast<std::uint32_t>(setup_.scene().timing.steps));
+    msg::EpisodeRequest m = next_request_to(b.worker);
     // A population needs every value of its generation before it asks again: when this is
     // the worker's whole share, an early part of the answers would only cost a message.
     m.answer_whole(b.whole_share);
@@ -154,15 +159,7 @@ void DdsEvaluator::send_batches() {
 
 void DdsEvaluator::send_moot_notice(const std::string& worker, std::uint64_t chain,
                                     std::uint64_t after) {
-  msg::EpisodeRequest m;
-  m.worker_id(worker);
-  m.learner_id(rt_.id());
-  m.incarnation(incarnation_);
-  m.batch(++batch_);
-  m.scene_hash(scene_hash_);
-  m.trajectory_id(trajectory_id_);
-  m.policy_hash(policy_hash_);
-  m.steps(static_cast<std::uint32_t>(setup_.scene().timing.steps));
+  msg::EpisodeRequest m = next_request_to(worker);
   m.moot_chain(chain);
   m.moot_after(after);
   if (!io_->request.write(m)) rt_.log().error("could not send a moot notice to {}", worker);

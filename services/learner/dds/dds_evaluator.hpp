@@ -76,6 +76,8 @@ class DdsEvaluator final : public Evaluator {
   using Clock = std::chrono::steady_clock;
   void pump(std::chrono::milliseconds wait);
   void send_batches();
+  /// A request to `worker` with this run's ids and references and the next batch number.
+  msg::EpisodeRequest next_request_to(const std::string& worker);
   /// One candidate's answer from `worker` (already checked to be that worker's participant).
   void on_result(const std::string& worker, const msg::CandidateResult& r);
   /// Tells `worker` that candidate `after` of speculation chain `chain` did better.

@@ -175,17 +175,34 @@ std::string fresh_dir(const std::string& name) {
   return dir;
 }
 
-TEST(LearningRun, MootSpeculationsAreSkippedAndTheRunIsTheSequentialOne) {
-  ExperimentSpec spec = load_experiment(test::asset_path("experiments/tiny-config1.json"));
-  spec.budget = 80;
-  ExperimentSetup setup(spec);
+// The embedded (sequential) run that every other evaluator must reproduce, and its committed rows.
+struct Reference {
+  LearnResult result;
+  std::vector<std::pair<std::string, std::string>> rows;
+};
+Reference sequential_run(ExperimentSetup& setup, const std::string& name) {
   LearnOptions options;
-  options.run_dir = fresh_dir("imp_learning_run_sequential");
+  options.run_dir = fresh_dir(name);
   InProcessEvaluator sequential(setup);
-  const LearnResult reference = learn(setup, sequential, options);
-  const auto reference_rows = committed_rows(options.run_dir);
+  Reference r{learn(setup, sequential, options), {}};
+  r.rows = committed_rows(options.run_dir);
+  return r;
+}
+
+ExperimentSpec tiny_experiment(std::size_t budget) {
+  ExperimentSpec spec = load_experiment(test::asset_path("experiments/tiny-config1.json"));
+  spec.budget = budget;
+  return spec;
+}
+
+TEST(LearningRun, MootSpeculationsAreSkippedAndTheRunIsTheSequentialOne) {
+  ExperimentSetup setup(tiny_experiment(80));
+  const Reference reference_run = sequential_run(setup, "imp_learning_run_sequential");
+  const LearnResult& reference = reference_run.result;
+  const auto& reference_rows = reference_run.rows;
 
   ChainingEvaluator chaining(setup, 3);
+  LearnOptions options;
   options.run_dir = fresh_dir("imp_learning_run_chaining");
   const LearnResult result = learn(setup, chaining, options);
   EXPECT_GT(chaining.moot(), 0u) << "DHC speculates and succeeds: some asks must become moot";
@@ -198,15 +215,11 @@ TEST(LearningRun, MootSpeculationsAreSkippedAndTheRunIsTheSequentialOne) {
 }
 
 TEST(LearningRun, AMootAnswerTheOptimizerStillNeedsIsSentAgain) {
-  ExperimentSpec spec = load_experiment(test::asset_path("experiments/tiny-config1.json"));
-  spec.budget = 40;
-  ExperimentSetup setup(spec);
-  LearnOptions options;
-  options.run_dir = fresh_dir("imp_learning_run_sequential_40");
-  InProcessEvaluator sequential(setup);
-  const LearnResult reference = learn(setup, sequential, options);
+  ExperimentSetup setup(tiny_experiment(40));
+  const LearnResult reference = sequential_run(setup, "imp_learning_run_sequential_40").result;
 
   ChainingEvaluator liar(setup, 3, /*liar=*/true);
+  LearnOptions options;
   options.run_dir = fresh_dir("imp_learning_run_liar");
   std::vector<std::string> lines;
   options.progress = [&](const std::string& line) { lines.push_back(line); };
