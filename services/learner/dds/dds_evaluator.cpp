@@ -228,17 +228,8 @@ void DdsEvaluator::on_result(const std::string& worker, const msg::CandidateResu
   const std::uint64_t id = r.candidate();
   const bool not_ready = r.status() == 4;
   const bool moot = r.status() == 5;
-  // A speculation that did better than its chain's value: the chain's later candidates are
-  // moot, also those queued at other workers, who cannot know it: tell them.
-  if (r.status() == 0 && std::isfinite(r.value())) {
-    if (const Speculation* s = dispatcher_.speculation_of(id)) {
-      if (s->chain != 0 && (s->maximize ? r.value() > s->beat : r.value() < s->beat)) {
-        for (const std::string& other : dispatcher_.chain_holders(s->chain, id, worker)) {
-          send_moot_notice(other, s->chain, id);
-        }
-      }
-    }
-  }
+  const Speculation* pending_speculation = dispatcher_.speculation_of(id);
+  const Speculation speculation = pending_speculation ? *pending_speculation : Speculation{};
   EvaluationResult e;
   // A moot answer ran nothing: its times would only skew the pipeline's estimates.
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -246,6 +237,15 @@ void DdsEvaluator::on_result(const std::string& worker, const msg::CandidateResu
       dispatcher_.on_result(worker, id, not_ready, moot ? nan : r.run_time_s(), Clock::now(),
                             &e.weights, moot ? nan : r.queue_s());
   if (action == ResultAction::drop || action == ResultAction::retry) return;
+  // A delivered speculation that did better than its chain's value: the chain's later
+  // candidates are moot, also those at other workers, who cannot know it: tell them.
+  if (action == ResultAction::deliver && r.status() == 0 && std::isfinite(r.value()) &&
+      speculation.chain != 0 &&
+      (speculation.maximize ? r.value() > speculation.beat : r.value() < speculation.beat)) {
+    for (const std::string& other : dispatcher_.chain_holders(speculation.chain, id, worker)) {
+      send_moot_notice(other, speculation.chain, id);
+    }
+  }
   e.id = id;
   if (moot) {
     // Nothing to verify or commit: the learning loop checks that the optimizer discards it

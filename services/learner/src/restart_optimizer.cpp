@@ -31,10 +31,10 @@ class Restarting final : public Optimizer {
     const std::uint64_t id = next_id_++;
     run_in_flight_[id] = c->id;
     ++asked_;
-    // Each run numbers its chains from 1: the run's number in the high half keeps them apart.
-    Speculation chain = c->speculation;
-    if (chain.chain != 0) chain.chain |= static_cast<std::uint64_t>(restarts_) << 32;
-    return Candidate{id, std::move(c->x), chain};
+    // No speculation chain passes through: this wrapper reports no resolutions
+    // (take_resolved), so a candidate answered moot would never be seen discarded. (The
+    // methods it wraps, NLopt's local ones, ask one candidate at a time anyway.)
+    return Candidate{id, std::move(c->x)};
   }
 
   void tell(std::uint64_t id, double value) override {
