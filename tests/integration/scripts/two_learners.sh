@@ -36,4 +36,11 @@ for seed in 1 2; do
   expect_completed "$DIST" "$BUDGET" "L$seed (seed $seed)"
   expect_same_best "$DIST" "${EMB[$seed]}" "L$seed (seed $seed)"
 done
+check "a speculation's success on one worker was told to the other (moot_notices in the summaries)"
+notices=0
+for l in L1 L2; do
+  n=$(grep -o '"moot_notices": *[0-9]*' "$TMP/$l.out" | grep -o '[0-9]*$')
+  notices=$((notices + ${n:-0}))
+done
+[ "$notices" -ge 1 ] || fail "no moot notice in either summary (DHC on two workers speculates across them)"
 say "PASS (L1 ${T1} s, L2 ${T2} s wall time; sent again: L1 $(resent_count L1), L2 $(resent_count L2))"
