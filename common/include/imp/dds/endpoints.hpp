@@ -216,7 +216,9 @@ class Reader {
   /// Waits up to `timeout` for at least one sample, then takes all.
   std::vector<Data> wait_take(std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); });
+    // No wait at all for a zero timeout: a condition wait that has already expired still costs
+    // a futex system call (a learner polls its status reader this way on every pump).
+    if (timeout.count() > 0) cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); });
     std::vector<Data> out(std::make_move_iterator(queue_.begin()),
                           std::make_move_iterator(queue_.end()));
     queue_.clear();
@@ -227,7 +229,7 @@ class Reader {
   /// a result comes from the worker it names).
   std::vector<FromWriter<Data>> wait_take_from(std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); });
+    if (timeout.count() > 0) cv_.wait_for(lock, timeout, [&] { return !queue_.empty(); });
     std::vector<FromWriter<Data>> out;
     out.reserve(queue_.size());
     for (std::size_t i = 0; i < queue_.size(); ++i) {
