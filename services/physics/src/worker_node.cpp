@@ -296,6 +296,11 @@ void WorkerNode::poll(std::chrono::milliseconds wait) {
     }
   }
   auto ready = [&](const WorkItem& i) { return catalog_.missing(i).empty(); };
+  // A request that arrived before the constructor set the consumer sits in the reader's queue
+  // (none should: learners wait for the handshake, which comes later; a rogue need not).
+  for (const auto& from : e.requests.wait_take_from(std::chrono::milliseconds(0))) {
+    take_request(from.sample, from.writer);
+  }
   {
     // Requests are taken in the receive thread (take_request); this thread wakes early only
     // for an item parked for a scene, policy or trajectory still on its way (a wake-up per
