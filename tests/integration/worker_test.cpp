@@ -354,4 +354,59 @@ TEST(ReaderGate, RefusedSamplesAreDroppedOnArrivalAndCounted) {
   EXPECT_EQ(asked.load(), 20);
 }
 
+// A consumer takes what passes the gate on arrival (the worker's requests, so that an idle slot
+// starts one without a hop through the poll thread): nothing reaches the queue, order is kept,
+// and once the consumer is unset nothing more reaches it. (Here writer and reader share a
+// process, so Fast DDS delivers in the writing thread; across processes it is the receive
+// thread.)
+TEST(ReaderConsumer, SamplesThatPassTheGateGoToTheConsumerInOrderAndNotToTheQueue) {
+  imp::dds::DdsConfig c{kDomain + 2, "", "consumer-test"};
+  imp::dds::Node node(c);
+  imp::dds::Reader<msg::EpisodeRequestPubSubType, msg::EpisodeRequest> reader(
+      node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream);
+  reader.set_gate([](const msg::EpisodeRequest& m, const std::string&) {
+    return m.worker_id() == "mine";
+  });
+  std::mutex mutex;
+  std::vector<std::uint64_t> consumed;
+  reader.set_consumer([&](msg::EpisodeRequest&& m, const std::string& writer) {
+    EXPECT_EQ(writer.size(), 32u);
+    std::lock_guard<std::mutex> lock(mutex);
+    consumed.push_back(m.batch());
+  });
+  imp::dds::Writer<msg::EpisodeRequestPubSubType, msg::EpisodeRequest> writer(
+      node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream);
+  const auto until = Clock::now() + std::chrono::seconds(10);
+  while (writer.matched() == 0 && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_GT(writer.matched(), 0) << "the writer never matched the reader";
+  for (std::uint64_t b = 1; b <= 20; ++b) {
+    msg::EpisodeRequest m;
+    m.worker_id(b % 2 ? "mine" : "other");
+    m.batch(b);
+    ASSERT_TRUE(writer.write(m));
+  }
+  auto count = [&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return consumed.size();
+  };
+  while (count() < 10 && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    EXPECT_EQ(consumed, (std::vector<std::uint64_t>{1, 3, 5, 7, 9, 11, 13, 15, 17, 19}));
+  }
+  EXPECT_TRUE(reader.wait_take(std::chrono::milliseconds(100)).empty()) << "nothing queued";
+  EXPECT_EQ(reader.gated(), 10u);
+
+  reader.set_consumer(nullptr);  // back to the queue
+  msg::EpisodeRequest m;
+  m.worker_id("mine");
+  m.batch(21);
+  ASSERT_TRUE(writer.write(m));
+  std::vector<msg::EpisodeRequest> queued;
+  while (queued.empty() && Clock::now() < until) queued = reader.wait_take(std::chrono::milliseconds(50));
+  ASSERT_EQ(queued.size(), 1u);
+  EXPECT_EQ(queued[0].batch(), 21u);
+  EXPECT_EQ(count(), 10u);
+}
+
 }  // namespace

@@ -190,8 +190,9 @@ class Reader {
     std::lock_guard<std::mutex> delivering(delivery_mutex_);
     gate_ = std::move(gate);
   }
-  /// Hands every sample that passes the gate to `consumer`, in the middleware's receive thread,
-  /// instead of queueing it for wait_take*(): one thread hop less between arrival and the
+  /// Hands every sample that passes the gate to `consumer`, in the middleware's receive thread
+  /// (in the writing thread when the writer is in this process: Fast DDS delivers within the
+  /// process synchronously), instead of queueing it for wait_take*(): one thread hop less between arrival and the
   /// thread that acts on it (a worker's slot; the request round trip). It must be thread-safe
   /// and must not block for long; exceptions it throws are swallowed (the sample is lost).
   /// Setting another one (or none) returns only once no delivery uses the old one, so that
