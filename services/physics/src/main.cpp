@@ -72,8 +72,9 @@ int main(int argc, char** argv) {
     // work to others at once (a hand-over, not a loss); running episodes still finish.
     node.announce_stopping(slots, static_cast<std::uint32_t>(queue.size() + running.load()),
                            completed.load());
-    rt.log().info("stopping: finishing {} running episode(s), {} queued handed back",
-                  running.load(), queue.size());
+    rt.log().info("stopping: finishing {} running episode(s), {} queued handed back; {} "
+                  "speculative candidate(s) answered moot since start",
+                  running.load(), queue.size(), node.moot_skipped());
     stop.store(true);
     queue.wake_all();
     for (auto& t : threads) t.join();
