@@ -73,9 +73,9 @@ class WorkerNode {
   // (all its candidates not_ready) at most once a second per source.
   void refuse_over_share(const std::string& source, const msg::EpisodeRequest& m);
   // The request reader's gate (receive thread): a request for another worker, or from a source
-  // over its share of the queue (but one a second per source, which the poll thread answers),
-  // is dropped before it wakes the poll thread: under a flood that thread otherwise woke for
-  // every request only to drop it.
+  // over its share of the queue (but one a second per source, which take_request answers), is
+  // dropped on arrival and counted: under a flood the worker otherwise decoded and split
+  // every request only to drop it (the gate's name is from when the poll thread took them).
   bool worth_waking_for(const msg::EpisodeRequest& m, const std::string& writer);
   // A request that passed the gate, in the receive thread: split into items for the queue, so
   // that an idle slot starts it without a hop through the poll thread (the round trip).
