@@ -319,6 +319,22 @@ TEST(GuardedTypes, AnOverlongKeyOrATruncatedPayloadIsRefusedNotThrown) {
 // A reader's gate runs in the receive thread: what it refuses never reaches wait_take (and
 // never wakes the thread waiting there), and is counted. The worker's gate drops requests for
 // other workers and a flood over its share this way.
+// Waits (until `until`) for `writer` to match, then writes requests 1..20, the odd ones to
+// worker "mine" and the even ones to "other": what the gate and consumer tests filter.
+::testing::AssertionResult write_mine_and_others(
+    imp::dds::Writer<msg::EpisodeRequestPubSubType, msg::EpisodeRequest>& writer,
+    Clock::time_point until) {
+  while (writer.matched() == 0 && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (writer.matched() == 0) return ::testing::AssertionFailure() << "the writer never matched the reader";
+  for (std::uint64_t b = 1; b <= 20; ++b) {
+    msg::EpisodeRequest m;
+    m.worker_id(b % 2 ? "mine" : "other");
+    m.batch(b);
+    if (!writer.write(m)) return ::testing::AssertionFailure() << "request " << b << " was not written";
+  }
+  return ::testing::AssertionSuccess();
+}
+
 TEST(ReaderGate, RefusedSamplesAreDroppedOnArrivalAndCounted) {
   imp::dds::DdsConfig c{kDomain + 1, "", "gate-test"};
   imp::dds::Node node(c);
@@ -333,14 +349,7 @@ TEST(ReaderGate, RefusedSamplesAreDroppedOnArrivalAndCounted) {
   imp::dds::Writer<msg::EpisodeRequestPubSubType, msg::EpisodeRequest> writer(
       node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream);
   const auto until = Clock::now() + std::chrono::seconds(10);
-  while (writer.matched() == 0 && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_GT(writer.matched(), 0) << "the writer never matched the reader";
-  for (std::uint64_t b = 1; b <= 20; ++b) {
-    msg::EpisodeRequest m;
-    m.worker_id(b % 2 ? "mine" : "other");
-    m.batch(b);
-    ASSERT_TRUE(writer.write(m));
-  }
+  ASSERT_TRUE(write_mine_and_others(writer, until));
   std::vector<std::uint64_t> batches;
   while (batches.size() < 10 && Clock::now() < until) {
     for (const auto& m : reader.wait_take(std::chrono::milliseconds(50))) {
@@ -377,14 +386,7 @@ TEST(ReaderConsumer, SamplesThatPassTheGateGoToTheConsumerInOrderAndNotToTheQueu
   imp::dds::Writer<msg::EpisodeRequestPubSubType, msg::EpisodeRequest> writer(
       node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream);
   const auto until = Clock::now() + std::chrono::seconds(10);
-  while (writer.matched() == 0 && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_GT(writer.matched(), 0) << "the writer never matched the reader";
-  for (std::uint64_t b = 1; b <= 20; ++b) {
-    msg::EpisodeRequest m;
-    m.worker_id(b % 2 ? "mine" : "other");
-    m.batch(b);
-    ASSERT_TRUE(writer.write(m));
-  }
+  ASSERT_TRUE(write_mine_and_others(writer, until));
   auto count = [&] {
     std::lock_guard<std::mutex> lock(mutex);
     return consumed.size();

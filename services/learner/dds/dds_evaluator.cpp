@@ -7,6 +7,7 @@
 #include "imp/dds/topics.hpp"
 #include "imp/generator/trajectory_message.hpp"
 #include "imp/physics/summary_message.hpp"
+#include "imp/policy/goal.hpp"
 
 #include <sys/resource.h>
 
@@ -239,9 +240,8 @@ void DdsEvaluator::on_result(const std::string& worker, const msg::CandidateResu
   if (action == ResultAction::drop || action == ResultAction::retry) return;
   // A delivered speculation that did better than its chain's value: the chain's later
   // candidates are moot, also those at other workers, who cannot know it: tell them.
-  if (action == ResultAction::deliver && r.status() == 0 && std::isfinite(r.value()) &&
-      speculation.chain != 0 &&
-      (speculation.maximize ? r.value() > speculation.beat : r.value() < speculation.beat)) {
+  if (action == ResultAction::deliver && r.status() == 0 && speculation.chain != 0 &&
+      policy::does_better(r.value(), speculation.beat, speculation.maximize)) {
     for (const std::string& other : dispatcher_.chain_holders(speculation.chain, id, worker)) {
       send_moot_notice(other, speculation.chain, id);
     }

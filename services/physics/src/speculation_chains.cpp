@@ -1,6 +1,6 @@
 #include "imp/physics/speculation_chains.hpp"
 
-#include <cmath>
+#include "imp/policy/goal.hpp"
 
 namespace imp::physics {
 
@@ -31,10 +31,11 @@ void SpeculationChains::count_stopped() const {
 }
 
 void SpeculationChains::finished(const WorkItem& item, const WorkResult& r) {
-  if (item.chain == 0 || r.status != WorkStatus::ok || !std::isfinite(r.value)) return;
   // NaN never compares better, so a chain without a value to beat never makes anything moot.
-  const bool better = item.chain_maximize ? r.value > item.chain_beat : r.value < item.chain_beat;
-  if (!better) return;
+  if (item.chain == 0 || r.status != WorkStatus::ok ||
+      !policy::does_better(r.value, item.chain_beat, item.chain_maximize)) {
+    return;
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   record(key(item), item.candidate);
 }

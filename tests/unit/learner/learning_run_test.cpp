@@ -4,6 +4,7 @@
 // it is committed while another result is handled.
 #include "imp/learner/learning_run.hpp"
 #include "imp/learner/experiment.hpp"
+#include "imp/policy/goal.hpp"
 #include "imp_test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -89,8 +90,9 @@ class ChainingEvaluator final : public Evaluator {
     const PolicyEvaluation e = setup_.evaluate(h.weights);
     r.value = e.value;
     r.summary = e.episode.summary;
-    const bool better = h.spec.maximize ? r.value > h.spec.beat : r.value < h.spec.beat;
-    if (h.spec.chain != 0 && std::isfinite(r.value) && better) winners_.emplace(h.spec.chain, h.id);
+    if (h.spec.chain != 0 && policy::does_better(r.value, h.spec.beat, h.spec.maximize)) {
+      winners_.emplace(h.spec.chain, h.id);
+    }
     ++evaluated_;
     return r;
   }
