@@ -13,8 +13,8 @@
 # the generated decoder refuses every forged payload; during phases 1-2 no emulated servo ever
 # had torque on (the emulator's own state), the bridge's state and status never left inactive,
 # ArmStatus counts 0 accepted and 0 stale commands, and counts the near misses as unknown
-# commanders; the bridge counted rejected samples (REJECTED of `imp ps --json`), more after
-# phase 1 than before it, logged the unknown commander and the rejected samples, logged no
+# commanders; the bridge counted rejected samples (REJECTED of `imp ps --json`), one per forged
+# sample in phase 1 and more after phase 2, logged the unknown commander and the rejected samples, logged no
 # e-stop and no activation; after the attack the bridge still runs and publishes its state and
 # status, and the operator's command is applied: the arm goes active, torque on at the servos,
 # and moves to the target; the bridge stops cleanly (exit 0) on SIGTERM.
@@ -139,7 +139,15 @@ check "phase 1: nothing accepted, the near misses counted as unknown commanders,
 [ "$(counter s1 accepted)" = 0 ] || fail "the bridge accepted a command: $(cat "$TMP/s1.txt")"
 [ "$(counter s1 stale)" = 0 ] || fail "the bridge saw a stale command (a forged sequence number got in): $(cat "$TMP/s1.txt")"
 [ "$(counter s1 unknown)" -ge 10 ] || fail "the near misses did not reach the bridge's commander check: $(cat "$TMP/s1.txt")"
-[ "$R1" -ge $((R0 + 10)) ] || fail "the bridge counted $((R1 - R0)) rejected samples in phase 1 (want >= 10)"
+# Each forged sample is one rejection: Fast DDS decodes a sample sent without its key twice
+# (once for the key, once when taken), which once counted every forged sample two times.
+FORGED1=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["forged_written"])' "$TMP/arm1.json")
+for _ in 1 2 3; do  # the status that carries the last of them may be one period behind
+  [ "$((R1 - R0))" -lt "$FORGED1" ] || break
+  sleep 1; R1=$(rejected r1)
+done
+[ "$((R1 - R0))" -eq "$FORGED1" ] ||
+  fail "the bridge counted $((R1 - R0)) rejected samples in phase 1 for $FORGED1 forged ones (want one each)"
 
 say "phase 2: hostile-arm, hostile-fields and hostile-raw for $PHASE2_S s"
 start_bg arm2 40 "$ROGUE" --domain "$DOMAIN" --name rogue-arm2 hostile-arm --arm omx \

@@ -91,6 +91,33 @@ TEST(ContractBounds, UndecodablePayloadsAreDroppedAndCounted) {
   EXPECT_EQ(Guarded::rejected(), before + 2);
 }
 
+// Fast DDS 2.9 finds the key of a sample sent without one by decoding it into a key object
+// and calling getKey on that object (whatever the decode returned); the take decodes it again.
+// Both refuse a bad sample: it must still count once.
+TEST(ContractBounds, ASampleDecodedForItsKeyAndThenTakenCountsOnce) {
+  Guarded guarded;
+  const auto before = Guarded::rejected();
+  auto cut = wire(status("w1"));
+  cut.length = 9;
+  msg::ServiceStatus key_object, taken;
+  eprosima::fastrtps::rtps::InstanceHandle_t handle;
+  EXPECT_FALSE(guarded.deserialize(&cut, &key_object));  // the key path
+  EXPECT_TRUE(guarded.getKey(&key_object, &handle, false));
+  EXPECT_FALSE(guarded.deserialize(&cut, &taken));  // the take
+  EXPECT_EQ(Guarded::rejected(), before + 1);
+  // A refusal not followed by getKey on its object (a sample that carried its key) counts,
+  // and a getKey on another object undoes nothing.
+  EXPECT_FALSE(guarded.deserialize(&cut, &taken));
+  EXPECT_TRUE(guarded.getKey(&key_object, &handle, false));
+  EXPECT_EQ(Guarded::rejected(), before + 2);
+  // A good decode in between forgets the refusal: its getKey undoes nothing.
+  EXPECT_FALSE(guarded.deserialize(&cut, &key_object));
+  auto fine = wire(status("w1"));
+  EXPECT_TRUE(guarded.deserialize(&fine, &taken));
+  EXPECT_TRUE(guarded.getKey(&key_object, &handle, false));
+  EXPECT_EQ(Guarded::rejected(), before + 3);
+}
+
 TEST(ContractBounds, EveryCheckedTypeHasItsBounds) {
   msg::EpisodeRequest r;
   r.worker_id("w1");

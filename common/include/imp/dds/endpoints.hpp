@@ -76,16 +76,25 @@ class GuardedPubSub final : public PubSub {
     }
   }
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
-    if (payload->length > max_payload_bytes<Data>()) return reject();
+    last_refused_object() = nullptr;
+    if (payload->length > max_payload_bytes<Data>()) return reject(data);
     try {
-      if (!PubSub::deserialize(payload, data)) return reject();  // undecodable: counted too
+      if (!PubSub::deserialize(payload, data)) return reject(data);  // undecodable: counted too
     } catch (...) {
-      return reject();
+      return reject(data);
     }
-    return within_contract(*static_cast<const Data*>(data)) || reject();
+    return within_contract(*static_cast<const Data*>(data)) || reject(data);
   }
   bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
               bool force_md5) override {
+    // A sample that arrives without its key (a writer whose type has none, as a rogue's raw
+    // one) is decoded twice by Fast DDS 2.9: once into a key object, right before this call on
+    // it in the same thread (DataReaderHistory ignores whether that decode succeeded), and
+    // again when it is taken. Only the take's refusal counts, so one sample is one rejection.
+    if (data != nullptr && last_refused_object() == data) {
+      last_refused_object() = nullptr;
+      --rejected_count();
+    }
     try {
       if (PubSub::getKey(data, handle, force_md5)) return true;
     } catch (...) {
@@ -107,8 +116,14 @@ class GuardedPubSub final : public PubSub {
     static std::atomic<std::uint64_t> n{0};
     return n;
   }
-  static bool reject() {
+  /// The object the last refused decode of this thread wrote into (see getKey).
+  static void*& last_refused_object() {
+    thread_local void* object = nullptr;
+    return object;
+  }
+  static bool reject(void* data) {
     ++rejected_count();
+    last_refused_object() = data;
     return false;
   }
 };
