@@ -20,8 +20,9 @@ foreach(name imp live)
     OUTPUT ${out} ${gen}/${name}.h ${gen}/${name}PubSubTypes.h
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}
     COMMAND ${FASTDDSGEN} -replace -d ${gen} ${idl}
-    # string<N> decoders refuse what does not fit instead of cutting it (see the script).
-    COMMAND ${CMAKE_COMMAND} -DFILE=${gen}/${name}.cxx -P ${CMAKE_CURRENT_SOURCE_DIR}/bounded_strings.cmake
+    # Decoders refuse what does not fit instead of cutting it; long strings are held as
+    # imp::msg::bounded_text<N> (see the script).
+    COMMAND ${CMAKE_COMMAND} -DFILE=${gen}/${name}.cxx -DIDL=${idl} -P ${CMAKE_CURRENT_SOURCE_DIR}/bounded_strings.cmake
     DEPENDS ${idl} ${CMAKE_CURRENT_SOURCE_DIR}/bounded_strings.cmake
     COMMENT "fastddsgen: generating the imp::msg types from ${name}.idl"
     VERBATIM)
@@ -31,7 +32,8 @@ endforeach()
 add_library(imp_idl ${IMP_IDL_SOURCES})
 add_library(imp::idl ALIAS imp_idl)
 # Generated code: compiled without our warning flags, included as a system directory.
-target_include_directories(imp_idl SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(imp_idl SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated
+  ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imp_idl PUBLIC fastrtps fastcdr)
 
 # ROS 2 message types (idl/ros2/): generated with fastddsgen -typeros2, in a library of their own.

@@ -84,13 +84,15 @@ if(FASTDDSGEN AND fastcdr_FOUND AND fastrtps_FOUND)
                ${gen}/${name}PubSubTypes.h
         COMMAND ${CMAKE_COMMAND} -E make_directory ${gen}
         COMMAND ${FASTDDSGEN} -replace -d ${gen} ${IMP_ROOT}/idl/${name}.idl
-        COMMAND ${CMAKE_COMMAND} -DFILE=${gen}/${name}.cxx -P ${IMP_ROOT}/idl/bounded_strings.cmake
+        COMMAND ${CMAKE_COMMAND} -DFILE=${gen}/${name}.cxx -DIDL=${IMP_ROOT}/idl/${name}.idl
+                -P ${IMP_ROOT}/idl/bounded_strings.cmake
         DEPENDS ${IMP_ROOT}/idl/${name}.idl ${IMP_ROOT}/idl/bounded_strings.cmake VERBATIM)
       list(APPEND idl_sources ${gen}/${name}.cxx ${gen}/${name}PubSubTypes.cxx)
     endif()
   endforeach()
   add_library(imp_fuzz_idl STATIC ${idl_sources} ${IMP_ROOT}/common/src/dds/contract_bounds.cpp)
-  target_include_directories(imp_fuzz_idl SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  target_include_directories(imp_fuzz_idl SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated
+                             ${IMP_ROOT}/idl/include)
   target_include_directories(imp_fuzz_idl PUBLIC ${IMP_ROOT}/common/include)
   target_link_libraries(imp_fuzz_idl PUBLIC fastrtps fastcdr)
   imp_fuzz_target(fuzz_idl_readers imp_fuzz_idl)

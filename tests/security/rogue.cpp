@@ -193,7 +193,8 @@ int main(int argc, char** argv) {
           s.pid(static_cast<std::uint32_t>(::getpid()));
           s.state("idle");
           s.slots(1);
-          s.request_writers(req.matched_writers());
+          s.request_writers(imp::msg::to_sequence<std::remove_reference_t<decltype(s.request_writers())>>(
+              req.matched_writers()));
           status.writer->write(s);
           next_status = Clock::now() + std::chrono::milliseconds(200);
         }

@@ -208,7 +208,7 @@ void hostile_fields(idds::Node& node, bool fake_worker, const std::function<bool
       put(status, s, "status.long_kind_host");
       s.kind("physics");
       s.host("h");
-      s.request_writers(std::vector<std::string>(1100, std::string(32, '0')));
+      s.request_writers(std::remove_reference_t<decltype(s.request_writers())>(1100, std::string(32, '0')));
       put(status, s, "status.many_writers");
       s.request_writers({});
     }

@@ -3,33 +3,37 @@
 namespace imp::dds {
 namespace {
 
-// Only what the type does not bound: the string<N> members (ids, hashes, kinds, states,
-// hosts) are refused by the patched decoder when longer than N (idl/bounded_strings.cmake).
-constexpr std::size_t text_chars = 4096, document_chars = std::size_t{1} << 20;
-constexpr std::size_t max_request_writers = 1024, request_writer_chars = 32;
+// Sequence bounds, as in the IDL's types (no generated decoder checks them). Strings know
+// their own bound (fixed_string<N>, bounded_text<N>): the patched decoder refuses a longer one
+// on the wire; these checks also hold a sample built in this process to it.
+constexpr std::size_t max_request_writers = 1024;
 constexpr std::size_t max_candidates = 256, max_weights = 10000;
 constexpr std::size_t max_joint_values = 16, max_trajectory_values = 1000001 * 16;
+constexpr std::size_t max_faults = 16;
 
-bool fits(const std::string& s, std::size_t n) { return s.size() <= n; }
+template <class Text>
+bool fits(const Text& s) {
+  return s.size() <= Text::max_size;
+}
 
 }  // namespace
 
 bool within_contract(const msg::ServiceStatus& s) {
   if (s.request_writers().size() > max_request_writers) return false;
   for (const auto& w : s.request_writers()) {
-    if (!fits(w, request_writer_chars)) return false;
+    if (!fits(w)) return false;
   }
   return true;
 }
 
-bool within_contract(const msg::Scene& s) { return fits(s.json(), document_chars); }
+bool within_contract(const msg::Scene& s) { return fits(s.json()); }
 
-bool within_contract(const msg::Policy& s) { return fits(s.json(), document_chars); }
+bool within_contract(const msg::Policy& s) { return fits(s.json()); }
 
-bool within_contract(const msg::TrajectoryRequest& s) { return fits(s.spec_json(), document_chars); }
+bool within_contract(const msg::TrajectoryRequest& s) { return fits(s.spec_json()); }
 
 bool within_contract(const msg::Trajectory& s) {
-  return fits(s.error(), text_chars) && s.q_target().size() <= max_trajectory_values &&
+  return fits(s.error()) && s.q_target().size() <= max_trajectory_values &&
          s.qd_target().size() <= max_trajectory_values &&
          s.partner_position().size() <= max_trajectory_values &&
          s.partner_velocity().size() <= max_trajectory_values &&
@@ -47,7 +51,7 @@ bool within_contract(const msg::EpisodeRequest& s) {
 bool within_contract(const msg::EpisodeResult& s) {
   if (s.results().size() > max_candidates) return false;
   for (const auto& r : s.results()) {
-    if (!fits(r.message(), text_chars) || !fits(r.summary().reason(), text_chars) ||
+    if (!fits(r.message()) || !fits(r.summary().reason()) ||
         r.summary().tracking_rmse().size() > max_joint_values) {
       return false;
     }
@@ -56,10 +60,10 @@ bool within_contract(const msg::EpisodeResult& s) {
 }
 
 bool within_contract(const msg::LearnerProgress& s) {
-  return fits(s.experiment(), text_chars) && fits(s.run_dir(), text_chars);
+  return fits(s.experiment()) && fits(s.run_dir());
 }
 
-bool within_contract(const msg::LogRecord& s) { return fits(s.message(), text_chars); }
+bool within_contract(const msg::LogRecord& s) { return fits(s.message()); }
 
 bool within_contract(const msg::ArmState& s) {
   return s.q().size() <= 16 && s.qd().size() <= 16 && s.effort().size() <= 16 &&
@@ -74,9 +78,9 @@ bool within_contract(const msg::ImpedanceCommand& s) {
 bool within_contract(const msg::Setpoint& s) { return s.q().size() <= 16 && s.qd().size() <= 16; }
 
 bool within_contract(const msg::ArmStatus& s) {
-  if (s.faults().size() > 16) return false;
+  if (s.faults().size() > max_faults) return false;
   for (const auto& f : s.faults()) {
-    if (f.size() > 64) return false;
+    if (!fits(f)) return false;
   }
   return true;
 }

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "imp/dds/service_runtime.hpp"
 
 #include "imp/common/version.hpp"
@@ -161,7 +162,13 @@ void ServiceRuntime::publish_status(const std::string& state, std::uint32_t slot
   s.time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
                 std::chrono::system_clock::now().time_since_epoch())
                 .count());
-  s.request_writers(request_writers);
+  // The contract holds 1024 (a learner past them is not confirmed and waits), of 32 hex digits.
+  auto& listed = s.request_writers();
+  listed.reserve(std::min<std::size_t>(request_writers.size(), 1024));
+  for (const auto& w : request_writers) {
+    if (listed.size() == 1024) break;
+    if (w.size() <= 32) listed.emplace_back(w);
+  }
   const std::uint64_t rejected = rejected_samples();
   s.rejected(rejected);
   status_->write(s);

@@ -71,7 +71,7 @@ std::string status_line(const msg::ArmStatus& m, bool utc) {
     << " (" << m.service_id().to_string() << ", " << m.mode().to_string() << ")";
   if (!m.faults().empty()) {
     s << " faults:";
-    for (const auto& f : m.faults()) s << " [" << f << "]";
+    for (const auto& f : m.faults()) s << " [" << f.to_string() << "]";
   }
   if (!m.last_error().to_string().empty()) s << " last error: " << m.last_error().to_string();
   s << " cycles=" << m.cycles() << " overruns=" << m.overruns() << " accepted="

@@ -54,7 +54,7 @@ json to_json(const imp::msg::EStop& s) {
 
 json to_json(const imp::msg::ArmStatus& s) {
   json faults = json::array();
-  for (const auto& f : s.faults()) faults.push_back(f);
+  for (const auto& f : s.faults()) faults.push_back(f.to_string());
   return json{{"arm_id", s.arm_id().to_string()},
               {"service_id", s.service_id().to_string()},
               {"state", s.state().to_string()},

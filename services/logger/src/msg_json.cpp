@@ -6,6 +6,15 @@ namespace imp::logger {
 
 using nlohmann::json;
 
+namespace {
+template <class Strings>
+json texts(const Strings& strings) {
+  json out = json::array();
+  for (const auto& s : strings) out.push_back(s.to_string());
+  return out;
+}
+}  // namespace
+
 json to_json(const imp::msg::ServiceStatus& s) {
   return json{{"service_id", s.service_id().to_string()},
               {"kind", s.kind()},
@@ -17,7 +26,7 @@ json to_json(const imp::msg::ServiceStatus& s) {
               {"completed", s.completed()},
               {"build_id", s.build_id()},
               {"time_ns", s.time_ns()},
-              {"request_writers", s.request_writers()}};
+              {"request_writers", texts(s.request_writers())}};
 }
 
 json to_json(const imp::msg::Scene& s) {

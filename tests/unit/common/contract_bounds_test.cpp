@@ -11,12 +11,14 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <sys/resource.h>
 #include <string>
 
 namespace imp::dds {
 namespace {
 
 using Guarded = GuardedPubSub<msg::ServiceStatusPubSubType>;
+using Writers = std::remove_reference_t<decltype(msg::ServiceStatus().request_writers())>;
 
 // Serialized by the generated type support, which checks no bounds: what a rogue would send.
 test::Payload wire(const msg::ServiceStatus& s) { return test::wire<msg::ServiceStatusPubSubType>(s); }
@@ -53,7 +55,7 @@ TEST(ContractBounds, OverLongStringsAndSequencesAreDroppedAndCounted) {
   auto p2 = test::grow_string(host_fits, 255, 'h', 8);
   EXPECT_FALSE(guarded.deserialize(p2.get(), &out));
   auto many_writers = status("w1");
-  many_writers.request_writers(std::vector<std::string>(1025, std::string(32, '0')));
+  many_writers.request_writers(Writers(1025, std::string(32, '0')));
   auto p3 = wire(many_writers);
   EXPECT_FALSE(guarded.deserialize(&p3, &out));
   EXPECT_EQ(Guarded::rejected(), before + 3);
@@ -63,8 +65,8 @@ TEST(ContractBounds, APayloadLargerThanItsTypesBoundIsDroppedBeforeDecoding) {
   Guarded guarded;
   const auto before = Guarded::rejected();
   auto s = status("w1");
-  // 2 MiB: above ServiceStatus's 1 MiB payload bound (and past request_writers' bounds).
-  s.request_writers(std::vector<std::string>(60000, std::string(32, '0')));
+  // 2 MiB: far above the largest ServiceStatus (1024 request writers of 32 digits: ~38 kB).
+  s.request_writers(Writers(60000, std::string(32, '0')));
   auto p = wire(s);
   msg::ServiceStatus out;
   EXPECT_FALSE(guarded.deserialize(&p, &out));
@@ -116,6 +118,67 @@ TEST(ContractBounds, ASampleDecodedForItsKeyAndThenTakenCountsOnce) {
   EXPECT_TRUE(guarded.deserialize(&fine, &taken));
   EXPECT_TRUE(guarded.getKey(&key_object, &handle, false));
   EXPECT_EQ(Guarded::rejected(), before + 3);
+}
+
+// fastddsgen's reader for a sequence<string<N>, M> sizes the vector from the count on the
+// wire before it reads an element: a 2^24 count in a small payload made it allocate and zero
+// 16.7 M fixed_string<32> (550 MB) before the first string failed to decode. The patched
+// reader refuses a count over M first (idl/bounded_strings.cmake): shown by the peak memory.
+TEST(ContractBounds, ASequenceOfBoundedStringsRefusesACountOverItsBoundBeforeSizingIt) {
+  Guarded guarded;
+  auto s = status("w1");
+  s.request_writers(Writers(1, std::string(32, 'Q')));
+  auto lying = wire(s);
+  const long at = test::find_string(lying, 32, 'Q');
+  ASSERT_GT(at, 4);
+  msg::ServiceStatus out;
+  for (const std::uint32_t count : {1025u, 1u << 24}) {
+    std::memcpy(lying.data + at - 4, &count, sizeof count);  // the sequence's count
+    rusage before{};
+    getrusage(RUSAGE_SELF, &before);
+    EXPECT_FALSE(guarded.deserialize(&lying, &out)) << count;
+    rusage after{};
+    getrusage(RUSAGE_SELF, &after);
+    EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 64 * 1024) << count << ": peak memory grew (kB)";
+  }
+  const std::uint32_t one = 1;
+  std::memcpy(lying.data + at - 4, &one, sizeof one);
+  EXPECT_TRUE(guarded.deserialize(&lying, &out));  // the untouched sample still decodes
+  ASSERT_EQ(out.request_writers().size(), 1u);
+  EXPECT_EQ(out.request_writers()[0].to_string(), std::string(32, 'Q'));
+}
+
+// Fast CDR's reader of a sequence refuses only a count larger than the bytes left, then sizes
+// the vector from it: 4 MB of weights declaring 4 million candidates made it construct 4 million
+// CandidateRequests (~300 MB) before failing. imp::msg::read_bounded refuses a count over the
+// sequence's bound (256) first.
+TEST(ContractBounds, ASequenceRefusesACountOverItsBoundBeforeSizingIt) {
+  GuardedPubSub<msg::EpisodeRequestPubSubType> guarded;
+  msg::EpisodeRequest r;
+  r.worker_id("w1");
+  r.steps(0xDEADBEEFu);  // a marker: the candidates' count follows it
+  r.candidates().resize(52);
+  for (auto& c : r.candidates()) c.weights(std::vector<double>(10000, 0.5));
+  auto lying = test::wire<msg::EpisodeRequestPubSubType>(r);
+  long at = -1;
+  for (std::size_t i = 4; i + 8 <= lying.length; i += 4) {
+    std::uint32_t v;
+    std::memcpy(&v, lying.data + i, 4);
+    if (v == 0xDEADBEEFu) at = static_cast<long>(i) + 4;
+  }
+  ASSERT_GT(at, 0);
+  msg::EpisodeRequest out;
+  EXPECT_TRUE(guarded.deserialize(&lying, &out));
+  EXPECT_EQ(out.candidates().size(), 52u);
+  for (const std::uint32_t count : {257u, 4000000u}) {
+    std::memcpy(lying.data + at, &count, sizeof count);
+    rusage before{};
+    getrusage(RUSAGE_SELF, &before);
+    EXPECT_FALSE(guarded.deserialize(&lying, &out)) << count;
+    rusage after{};
+    getrusage(RUSAGE_SELF, &after);
+    EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 64 * 1024) << count << ": peak memory grew (kB)";
+  }
 }
 
 TEST(ContractBounds, EveryCheckedTypeHasItsBounds) {

@@ -1,14 +1,15 @@
 // The bounds the IDL states are the bounds the readers enforce. Reads idl/imp.idl and
-// idl/live.idl, finds every string and sequence field, takes its bound (from "[<= N]" in its
-// comment, or from string<N> / sequence<T, N> in the type), and checks that a sample with the
-// field at its bound is accepted and one past it refused:
-// - string<N> members on the wire, through the reader's decoder (GuardedPubSub): a payload
-//   with the string at N characters decodes; the same payload with it 8 characters longer, or
-//   with a NUL inside, is refused (the generated decoder would cut both to an allowed-looking
-//   value; idl/bounded_strings.cmake makes it refuse them);
-// - every other string and sequence with imp::dds::within_contract, one past the bound.
-// A field without a stated bound, or without a check here, fails the test: a new field cannot
-// slip in unbounded.
+// idl/live.idl, finds every string and sequence field, takes its bound from its type
+// (string<N>, sequence<T, N>), and checks that a sample with the field at its bound is
+// accepted and one past it refused:
+// - every string<N> (also the strings of a sequence<string<N>, M>) on the wire, through the
+//   reader's decoder (GuardedPubSub): a payload with the string at N characters decodes; the
+//   same payload with it 8 characters longer, or with a NUL inside, is refused (the generated
+//   decoder would cut both to an allowed-looking value; idl/bounded_strings.cmake makes it
+//   refuse them);
+// - every sequence with imp::dds::within_contract, one element past the bound.
+// A field without a bound in its type, or without a check here, fails the test: a new field
+// cannot slip in unbounded.
 #include "imp/dds/contract_bounds.hpp"
 #include "imp/dds/endpoints.hpp"
 
@@ -32,17 +33,17 @@ namespace {
 
 struct IdlField {
   std::string name;        ///< "Struct.field", or "Struct.field[]" for the strings of a sequence
-  std::size_t bound = 0;   ///< 0: none stated
-  bool fixed_string = false;  ///< string<N>: checked on the wire (the struct cannot hold more)
+  std::size_t bound = 0;   ///< 0: none in its type
+  bool text = false;       ///< a string: checked on the wire
 };
 
 std::vector<IdlField> read_idl(const std::string& path) {
   std::ifstream in(path);
   EXPECT_TRUE(in) << "cannot read " << path;
   const std::regex struct_open(R"(^\s*struct\s+(\w+)\s*\{)");
+  // string, string<N>, sequence<T>, sequence<T, N>, sequence<string<M>, N>, then the name.
   const std::regex field(
-      R"(^\s*(?:@key\s+)?(string(?:<(\d+)>)?|sequence<\s*(string(?:<\d+>)?|\w+)\s*(?:,\s*(\d+))?\s*>)\s+(\w+)\s*;(.*)$)");
-  const std::regex marker(R"(\[(?:<= (\d+))?(?:,? ?each <= (\d+))?\])");
+      R"(^\s*(?:@key\s+)?(string(?:<(\d+)>)?|sequence<\s*(string(?:<(\d+)>)?|\w+)\s*(?:,\s*(\d+))?\s*>)\s+(\w+)\s*;)");
   std::vector<IdlField> out;
   std::string current, line;
   while (std::getline(in, line)) {
@@ -52,21 +53,14 @@ std::vector<IdlField> read_idl(const std::string& path) {
       continue;
     }
     if (current.empty() || !std::regex_search(line, m, field)) continue;
-    const std::string type = m[1], name = current + "." + m[5].str(), comment = m[6];
-    std::smatch b;
-    const bool marked = std::regex_search(comment, b, marker);
-    IdlField f{name, 0, false};
+    const std::string type = m[1], name = current + "." + m[6].str();
     if (type.rfind("string", 0) == 0) {
-      f.fixed_string = m[2].matched;
-      f.bound = m[2].matched ? std::stoul(m[2]) : (marked && b[1].matched ? std::stoul(b[1]) : 0);
-      out.push_back(f);
+      out.push_back({name, m[2].matched ? std::stoul(m[2]) : 0, true});
       continue;
     }
-    f.bound = m[4].matched ? std::stoul(m[4]) : (marked && b[1].matched ? std::stoul(b[1]) : 0);
-    out.push_back(f);
+    out.push_back({name, m[5].matched ? std::stoul(m[5]) : 0, false});
     if (m[3].str().rfind("string", 0) == 0) {  // a sequence of strings: their bound too
-      IdlField each{name + "[]", marked && b[2].matched ? std::stoul(b[2]) : 0, false};
-      out.push_back(each);
+      out.push_back({name + "[]", m[4].matched ? std::stoul(m[4]) : 0, true});
     }
   }
   return out;
@@ -83,7 +77,6 @@ Check check(Set set) {
     return within_contract(sample);
   };
 }
-std::string chars(std::size_t n) { return std::string(n, 'a'); }
 std::vector<double> values(std::size_t n) { return std::vector<double>(n, 0.5); }
 
 msg::EpisodeResult one_result() {
@@ -160,23 +153,37 @@ std::map<std::string, WireCheck> wire_checks() {
   IMP_WIRE(ArmStatus, last_error);
   IMP_WIRE(ArmStatus, estop_operator);
   IMP_WIRE(PartnerState, arm_id);
+  IMP_WIRE(Scene, json);
+  IMP_WIRE(Policy, json);
+  IMP_WIRE(TrajectoryRequest, spec_json);
+  IMP_WIRE(Trajectory, error);
+  IMP_WIRE(LearnerProgress, experiment);
+  IMP_WIRE(LearnerProgress, run_dir);
+  IMP_WIRE(LogRecord, message);
 #undef IMP_WIRE
+  // Strings inside a sequence or a nested struct.
+  c["ServiceStatus.request_writers[]"] = wire_check<ServiceStatusPubSubType, ServiceStatus>(
+      [](ServiceStatus& s, const std::string& v) { s.request_writers().emplace_back(v); });
+  c["ArmStatus.faults[]"] = wire_check<ArmStatusPubSubType, ArmStatus>(
+      [](ArmStatus& s, const std::string& v) { s.faults().emplace_back(v); });
+  c["CandidateResult.message"] = wire_check<EpisodeResultPubSubType, EpisodeResult>(
+      [](EpisodeResult& r, const std::string& v) {
+        r.results().resize(1);
+        r.results()[0].message(v);
+      });
+  c["EpisodeSummary.reason"] = wire_check<EpisodeResultPubSubType, EpisodeResult>(
+      [](EpisodeResult& r, const std::string& v) {
+        r.results().resize(1);
+        r.results()[0].summary().reason(v);
+      });
   return c;
 }
 
 std::map<std::string, Check> checks() {
   using namespace msg;
   std::map<std::string, Check> c;
-  c["ServiceStatus.request_writers"] = check<ServiceStatus>(
-      [](auto& s, auto n) { s.request_writers(std::vector<std::string>(n, chars(32))); });
-  c["ServiceStatus.request_writers[]"] =
-      check<ServiceStatus>([](auto& s, auto n) { s.request_writers({chars(n)}); });
-  c["Scene.json"] = check<Scene>([](auto& s, auto n) { s.json(chars(n)); });
-  c["Policy.json"] = check<Policy>([](auto& s, auto n) { s.json(chars(n)); });
-  c["TrajectoryRequest.trajectory_id"] =
-      check<TrajectoryRequest>([](auto& s, auto n) { s.trajectory_id(chars(n)); });
-  c["TrajectoryRequest.spec_json"] = check<TrajectoryRequest>([](auto& s, auto n) { s.spec_json(chars(n)); });
-  c["Trajectory.error"] = check<Trajectory>([](auto& s, auto n) { s.error(chars(n)); });
+  c["ServiceStatus.request_writers"] =
+      check<ServiceStatus>([](auto& s, auto n) { s.request_writers().resize(n); });
   c["Trajectory.q_target"] = check<Trajectory>([](auto& s, auto n) { s.q_target(values(n)); });
   c["Trajectory.qd_target"] = check<Trajectory>([](auto& s, auto n) { s.qd_target(values(n)); });
   c["Trajectory.partner_position"] = check<Trajectory>([](auto& s, auto n) { s.partner_position(values(n)); });
@@ -188,25 +195,12 @@ std::map<std::string, Check> checks() {
     return within_contract(r);
   };
   c["EpisodeRequest.candidates"] = check<EpisodeRequest>([](auto& s, auto n) { s.candidates().resize(n); });
-  c["EpisodeSummary.reason"] = [](std::size_t n) {  // inside CandidateResult, inside EpisodeResult
-    auto r = one_result();
-    r.results()[0].summary().reason(chars(n));
-    return within_contract(r);
-  };
   c["EpisodeSummary.tracking_rmse"] = [](std::size_t n) {
     auto r = one_result();
     r.results()[0].summary().tracking_rmse(values(n));
     return within_contract(r);
   };
-  c["CandidateResult.message"] = [](std::size_t n) {
-    auto r = one_result();
-    r.results()[0].message(chars(n));
-    return within_contract(r);
-  };
   c["EpisodeResult.results"] = check<EpisodeResult>([](auto& s, auto n) { s.results().resize(n); });
-  c["LearnerProgress.experiment"] = check<LearnerProgress>([](auto& s, auto n) { s.experiment(chars(n)); });
-  c["LearnerProgress.run_dir"] = check<LearnerProgress>([](auto& s, auto n) { s.run_dir(chars(n)); });
-  c["LogRecord.message"] = check<LogRecord>([](auto& s, auto n) { s.message(chars(n)); });
   // idl/live.idl: its sequences (its strings are string<N>, checked on the wire).
   c["ArmState.q"] = check<ArmState>([](auto& s, auto n) { s.q(values(n)); });
   c["ArmState.qd"] = check<ArmState>([](auto& s, auto n) { s.qd(values(n)); });
@@ -221,8 +215,7 @@ std::map<std::string, Check> checks() {
   c["ImpedanceCommand.q_reference"] = check<ImpedanceCommand>([](auto& s, auto n) { s.q_reference(values(n)); });
   c["Setpoint.q"] = check<Setpoint>([](auto& s, auto n) { s.q(values(n)); });
   c["Setpoint.qd"] = check<Setpoint>([](auto& s, auto n) { s.qd(values(n)); });
-  c["ArmStatus.faults"] = check<ArmStatus>([](auto& s, auto n) { s.faults(std::vector<std::string>(n, chars(8))); });
-  c["ArmStatus.faults[]"] = check<ArmStatus>([](auto& s, auto n) { s.faults({chars(n)}); });
+  c["ArmStatus.faults"] = check<ArmStatus>([](auto& s, auto n) { s.faults().resize(n); });
   c["PartnerState.position"] = check<PartnerState>([](auto& s, auto n) { s.position(values(n)); });
   c["PartnerState.velocity"] = check<PartnerState>([](auto& s, auto n) { s.velocity(values(n)); });
   c["PartnerState.path"] = check<PartnerState>([](auto& s, auto n) { s.path(values(n)); });
@@ -243,9 +236,9 @@ TEST(IdlBounds, EveryStringAndSequenceStatesABoundThatTheReadersEnforce) {
   for (const IdlField& f : fields) {
     SCOPED_TRACE(f.name);
     seen.insert(f.name);
-    EXPECT_GT(f.bound, 0u) << f.name << ": no bound stated (write \"[<= N]\" in its comment)";
+    EXPECT_GT(f.bound, 0u) << f.name << ": no bound in its type (string<N>, sequence<T, N>)";
     if (f.bound == 0) continue;
-    if (f.fixed_string) {
+    if (f.text) {
       const auto w = wire.find(f.name);
       if (w == wire.end()) {
         ADD_FAILURE() << f.name << ": no wire check in this test (add one)";

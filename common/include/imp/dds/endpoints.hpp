@@ -65,6 +65,26 @@ class GuardedPubSub final : public PubSub {
   using Data = typename PubSub::type;
 
  public:
+  /// Above this many bytes a type's largest sample is not what Fast DDS should preallocate.
+  static constexpr std::uint32_t preallocation_limit = 64u * 1024u;
+  /// The first size of a payload of such a type (it grows to the sample it holds).
+  static constexpr std::uint32_t initial_payload = 4096u;
+
+  // Every type of the contract is bounded (idl/imp.idl), so fastddsgen calls it bounded and
+  // sizes it at its largest sample (a Trajectory: 640 MB, an EpisodeRequest: 20 MB); Fast DDS
+  // then preallocates every payload of every history at that size. Above the limit the type
+  // says it is unbounded, and payloads are sized by each sample; max_payload_bytes<Data>()
+  // still refuses one over the largest size before it is decoded.
+  GuardedPubSub() {
+    if (this->m_typeSize > preallocation_limit) {
+      this->m_typeSize = initial_payload;
+      sized_by_sample_ = true;
+    }
+  }
+  bool is_bounded() const override { return !sized_by_sample_ && PubSub::is_bounded(); }
+  /// Whether Fast DDS sizes this type's payloads by the sample (see the constructor).
+  bool sized_by_sample() const { return sized_by_sample_; }
+
   /// Samples of this type dropped in this process: over the contract's bounds, or undecodable.
   static std::uint64_t rejected() { return rejected_count().load(); }
 
@@ -126,6 +146,7 @@ class GuardedPubSub final : public PubSub {
     last_refused_object() = data;
     return false;
   }
+  bool sized_by_sample_ = false;
 };
 
 /// `PubSub` is a fastddsgen PubSubType; its data type is `Data`.

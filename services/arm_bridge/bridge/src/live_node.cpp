@@ -59,9 +59,10 @@ msg::ArmStatus to_message(const StatusReport& s, const BridgeConfig& cfg, const 
   m.service_id(id);
   m.state(to_string(s.lifecycle));
   m.mode(mode_name(cfg.mode));
-  std::vector<std::string> faults;
-  for (const auto& f : s.faults) faults.emplace_back(f.substr(0, 64));
-  m.faults(faults);
+  for (const auto& f : s.faults) {  // the contract holds 16 of 64 characters (live.idl)
+    if (m.faults().size() == 16) break;
+    m.faults().emplace_back(f.substr(0, 64));
+  }
   m.last_error(s.last_error.substr(0, 255));
   m.estop_operator(s.estop_operator.substr(0, 63));
   m.time_ns(wall_clock_ns());
