@@ -1,6 +1,8 @@
 #include "imp/dds/participant.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -292,7 +294,25 @@ std::string effective_profile(const DdsConfig& config) {
   return env ? env : "";
 }
 
+namespace {
+// Fast DDS 2.9 prints its own warnings and errors to stdout by default, in the middle of what
+// a tool prints there (`imp ps --json` became unparsable when a rogue's sample was too large
+// for a reader's history). They go to stderr instead, once per process.
+void middleware_log_to_stderr() {
+  static const bool done = [] {
+    using eprosima::fastdds::dds::Log;
+    Log::ClearConsumers();
+    auto consumer = std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>();
+    consumer->stderr_threshold(Log::Kind::Warning);
+    Log::RegisterConsumer(std::move(consumer));
+    return true;
+  }();
+  (void)done;
+}
+}  // namespace
+
 Node::Node(const DdsConfig& config) {
+  middleware_log_to_stderr();
   auto* factory = DomainParticipantFactory::get_instance();
   const std::string profile = effective_profile(config);
   std::string interface_origin, peers_origin, server_origin;

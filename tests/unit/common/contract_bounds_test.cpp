@@ -181,6 +181,28 @@ TEST(ContractBounds, ASequenceRefusesACountOverItsBoundBeforeSizingIt) {
   }
 }
 
+// Every type is bounded in the IDL, so fastddsgen sizes it at its largest sample; Fast DDS
+// would preallocate each payload at that size (640 MB for a Trajectory) and drop a larger
+// payload itself, uncounted. GuardedPubSub says unbounded, starts payloads small, and keeps
+// the largest size as the bound it checks.
+TEST(ContractBounds, NoTypeIsPreallocatedAtItsLargestSample) {
+  GuardedPubSub<msg::TrajectoryPubSubType> trajectory;
+  GuardedPubSub<msg::EpisodeRequestPubSubType> request;
+  GuardedPubSub<msg::ServiceStatusPubSubType> status_type;
+  GuardedPubSub<msg::ArmStatePubSubType> arm_state;
+  EXPECT_TRUE(msg::TrajectoryPubSubType().is_bounded());  // what fastddsgen says
+  using Type = eprosima::fastdds::dds::TopicDataType;
+  const std::vector<const Type*> types{&trajectory, &request, &status_type, &arm_state};
+  for (const Type* t : types) {
+    EXPECT_FALSE(t->is_bounded()) << t->getName();
+    EXPECT_LE(t->m_typeSize, 64u * 1024u) << t->getName();
+  }
+  EXPECT_TRUE(trajectory.sized_by_sample());
+  EXPECT_FALSE(arm_state.sized_by_sample());
+  EXPECT_GT(max_payload_bytes<msg::Trajectory>(), 5u * 16000016u * 8u);  // five full arrays
+  EXPECT_GT(max_payload_bytes<msg::EpisodeRequest>(), 256u * 10000u * 8u);
+}
+
 TEST(ContractBounds, EveryCheckedTypeHasItsBounds) {
   msg::EpisodeRequest r;
   r.worker_id("w1");

@@ -72,16 +72,18 @@ class GuardedPubSub final : public PubSub {
 
   // Every type of the contract is bounded (idl/imp.idl), so fastddsgen calls it bounded and
   // sizes it at its largest sample (a Trajectory: 640 MB, an EpisodeRequest: 20 MB); Fast DDS
-  // then preallocates every payload of every history at that size. Above the limit the type
-  // says it is unbounded, and payloads are sized by each sample; max_payload_bytes<Data>()
-  // still refuses one over the largest size before it is decoded.
+  // then preallocates every payload of every history at that size, and drops a larger one
+  // itself, uncounted. The type says it is unbounded instead: payloads start at the largest
+  // size up to 64 KiB (above it at 4 KiB) and grow to the sample they hold, and
+  // max_payload_bytes<Data>() refuses, and counts, one over the largest size before it is
+  // decoded.
   GuardedPubSub() {
     if (this->m_typeSize > preallocation_limit) {
       this->m_typeSize = initial_payload;
       sized_by_sample_ = true;
     }
   }
-  bool is_bounded() const override { return !sized_by_sample_ && PubSub::is_bounded(); }
+  bool is_bounded() const override { return false; }
   /// Whether Fast DDS sizes this type's payloads by the sample (see the constructor).
   bool sized_by_sample() const { return sized_by_sample_; }
 
