@@ -229,6 +229,14 @@ bool WorkQueue::pop(WorkItem& out, std::chrono::milliseconds wait) {
     s = pick(backlog_turn);  // the light source's item if it came; `s` may have been freed
     queued = queued_items(s->second.queues);
   }
+  // Beside a light source active within light_window, an over-asking source runs only on its
+  // own turns, not in the slots the light source leaves idle: a sequential learner holds
+  // fewer items than the worker has slots, and a flood episode in the idle slot takes the core
+  // the learner's next episode needs wherever the worker shares its cores (measured here, 2
+  // slots on 2 cores: 1.96x the learner's time alone with the idle slots given to the flood).
+  if (queued > limits_.over_asking && !over_askings_turn() && light_source_awaited(Clock::now())) {
+    return false;
+  }
   const bool light = queued < limits_.heavy_backlog;
   Source& src = s->second;
   auto q = src.queues.upper_bound(src.last);

@@ -86,7 +86,11 @@ TEST(WorkQueue, AnOldIncarnationsItemsAreDropped) {
 }
 
 TEST(WorkQueue, AFloodingSourceWithFiftyLearnerIdsGetsOneSourcesShare) {
-  WorkQueue q;
+  // Sharing by source, not what a slot does once the learner drained its queue (without a
+  // light window the flood gets the idle slots at once).
+  WorkQueueLimits limits;
+  limits.light_window = milliseconds(0);
+  WorkQueue q(limits);
   // One participant spoofing 50 learner ids, 40 items each, queued before the real learner's.
   for (int l = 0; l < 50; ++l) {
     for (std::uint64_t c = 0; c < 40; ++c) {
@@ -147,7 +151,10 @@ TEST(WorkQueue, ALearnerWaitingWithOneItemGoesBeforeAFloodsBacklogButTheFloodKee
 // its round-robin turns to the others but one in over_asking_turn_every, and still runs
 // whenever nobody else has work.
 TEST(WorkQueue, AnOverAskingSourceGetsOneRoundRobinTurnInSixteenAndTheIdleTime) {
-  WorkQueue q;  // over_asking 1024, a turn in 16 of its round-robin turns: 1 pop in 64
+  WorkQueueLimits limits;  // over_asking 1024, a turn in 16 of its round-robin turns: 1 pop in 64
+  limits.light_window = milliseconds(100);
+  limits.over_asking_hold = std::chrono::microseconds(100);
+  WorkQueue q(limits);
   for (std::uint64_t c = 0; c < 2000; ++c) ASSERT_TRUE(q.push(item("spoof", c, 1, "flooder"), true));
   ASSERT_TRUE(q.push(item("real", 0, 1, "learner"), true));
   WorkItem out;
@@ -161,9 +168,22 @@ TEST(WorkQueue, AnOverAskingSourceGetsOneRoundRobinTurnInSixteenAndTheIdleTime) 
     }
   }
   EXPECT_EQ(flood, 2u);  // pops 64 and 128 (1000 queued items got 16: an eighth)
-  // Nobody else has work: the over-asking source runs.
-  ASSERT_TRUE(q.pop(out, milliseconds(0)));  // the learner's last item
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));  // the learner's last item (pop 129)
   EXPECT_EQ(out.source, "learner");
+  // Nobody else has work, but the learner was served just now: the slot stays idle rather
+  // than run the flood beside it, but for the flood's own turn (pop 192).
+  std::size_t idle = 0;
+  for (std::uint64_t n = 130; n <= 192; ++n) {
+    if (q.pop(out, milliseconds(0))) {
+      EXPECT_EQ(out.source, "flooder");
+      EXPECT_EQ(n, 192u) << "the flood ran on a pop that was not its turn";
+    } else {
+      ++idle;
+    }
+  }
+  EXPECT_EQ(idle, 62u);
+  // The learner quiet past light_window: the idle slots go to the over-asking source.
+  std::this_thread::sleep_for(milliseconds(150));
   for (int n = 0; n < 10; ++n) {
     ASSERT_TRUE(q.pop(out, milliseconds(0)));
     EXPECT_EQ(out.source, "flooder");

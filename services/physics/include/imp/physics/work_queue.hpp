@@ -12,7 +12,8 @@
 // equal share (docs/security.md, "Floods"). A source holding more than `over_asking` queued
 // items — more than the protocol lets learners hold at a worker — gives its round-robin turns
 // to the others (but one in `over_asking_turn_every` of its own) and otherwise runs only when
-// no one else has work. A learner id is any string a sender chooses, so sharing by learner
+// no one else has work and no light source was served within `light_window` (a slot stays
+// idle rather than run it beside a sequential learner). A learner id is any string a sender chooses, so sharing by learner
 // alone let one participant spoofing 50 learner ids take 50 turns for each real learner's one;
 // a participant is a DDS participant, which costs the sender far more than an id (and under
 // DDS-Security needs a certificate). Items whose scene, policy or trajectory has not arrived
@@ -53,8 +54,9 @@ struct WorkQueueLimits {
   /// Queued items past what the protocol lets one learner hold at a worker (slots + ahead: at
   /// most 64 + 255) several times over: such a source asks more than any learner of this
   /// project can use (a flood, or many learners in one process). Its round-robin turns go to
-  /// the others but one in `over_asking_turn_every`; it still runs whenever nobody else has
-  /// an item queued (docs/security.md, "Over-asking sources").
+  /// the others but one in `over_asking_turn_every`; it runs in idle slots only when nobody
+  /// else has an item queued and no light source was served within light_window
+  /// (docs/security.md, "Over-asking sources").
   std::size_t over_asking = 1024;
   std::uint64_t over_asking_turn_every = 16;
   /// In front of an over-asking source the wait for a light source's next item is this long
