@@ -42,6 +42,11 @@ int main(int argc, char** argv) {
                  "Fewest candidates queued at each worker beyond its slots (pipelining; more "
                  "when the measured round trip needs it)")
       ->check(CLI::Range(0, 64));
+  app.add_option("--speculation-depth", eval_options.dispatch.speculation_depth_factor,
+                 "A speculation chain's candidates in flight at most this many times the "
+                 "measured chain length (never fewer than the workers' slots plus one each; "
+                 "0: as deep as the pipelines)")
+      ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--checkpoint-interval", checkpoint_interval, "Seconds between checkpoints")
       ->check(CLI::PositiveNumber);
   bool no_verify_best = false;

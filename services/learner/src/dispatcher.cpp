@@ -74,6 +74,14 @@ void Dispatcher::submit(std::uint64_t candidate, std::vector<double> weights,
                         const Speculation& speculation) {
   submit(candidate, std::move(weights), std::set<std::string>{});
   pending_[candidate].speculation = speculation;
+  if (speculation.chain != 0 && speculation.chain != chain_) {
+    if (chain_ != 0) {  // the chain asked before ended (a success, or the run moved on)
+      const double ran = static_cast<double>(std::max<std::size_t>(chain_ran_, 1));
+      chain_length_ = chain_length_ == 0.0 ? ran : 0.8 * chain_length_ + 0.2 * ran;
+    }
+    chain_ = speculation.chain;
+    chain_ran_ = 0;
+  }
 }
 
 void Dispatcher::submit(std::uint64_t candidate, std::vector<double> weights,
@@ -367,6 +375,10 @@ ResultAction Dispatcher::on_result(const std::string& worker, std::uint64_t cand
     rtt_s_ = rtt_s_ == 0.0 ? rtt : (1 - a) * rtt_s_ + a * rtt;
     episode_s_ = episode_s_ == 0.0 ? run_time_s : (1 - a) * episode_s_ + a * run_time_s;
   }
+  // A moot answer comes with no run time (NaN): only candidates that ran count.
+  if (!not_ready && chain_ != 0 && pending.speculation.chain == chain_ && std::isfinite(run_time_s)) {
+    ++chain_ran_;
+  }
   // Whoever answered first wins; the copies elsewhere become late duplicates.
   if (!pending.worker.empty() && pending.worker != worker) {
     auto other = workers_.find(pending.worker);
@@ -393,7 +405,23 @@ std::size_t Dispatcher::free_slots() const {
     auto p = pending_.find(id);
     if (p != pending_.end() && p->second.worker.empty()) ++waiting;
   }
-  return free > waiting ? free - waiting : 0;
+  free = free > waiting ? free - waiting : 0;
+  if (const std::size_t limit = speculation_limit(now); limit > 0) {
+    std::size_t in_chain = 0;
+    for (const auto& [id, p] : pending_) in_chain += p.speculation.chain == chain_ ? 1 : 0;
+    free = std::min(free, limit > in_chain ? limit - in_chain : 0);
+  }
+  return free;
+}
+
+std::size_t Dispatcher::speculation_limit(Clock::time_point now) const {
+  if (chain_ == 0 || chain_length_ <= 0.0 || options_.speculation_depth_factor <= 0.0) return 0;
+  std::size_t floor = 0;  // every slot busy and one more queued at each worker
+  for (const auto& [id, w] : workers_) {
+    if (w.confirmed && now >= w.demoted_until) floor += w.slots + 1;
+  }
+  const double measured = std::ceil(options_.speculation_depth_factor * chain_length_);
+  return std::max<std::size_t>({floor, static_cast<std::size_t>(std::min(measured, 1e6)), 1});
 }
 
 std::size_t Dispatcher::live_workers() const { return workers_.size(); }

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   imp::dds::ServiceOptions options;
   imp::dds::add_service_options(app, options);
   unsigned slots = 1;
-  app.add_option("--slots", slots, "Episodes run at once (threads)")->check(CLI::Range(1, 256));
+  app.add_option("--slots", slots, "Episodes run at once (threads; default 1)")->check(CLI::Range(1, 256));
   if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
 
   try {

@@ -18,6 +18,11 @@
 //   attempt until not_ready_limit; a late duplicate, a result for an id this learner does
 //   not have, and a result from a worker the candidate was never sent to are dropped and
 //   counted.
+// - Speculation depth: past a chain's success every later candidate of it is moot, asked and
+//   answered for nothing; the chain's candidates in flight are capped by the chain lengths
+//   measured so far (DispatcherOptions::speculation_depth_factor). With instant episodes
+//   (a stub worker: 33 places) 7.4 moot answers per committed episode became 2.7, and the
+//   committed rate 18.5k/s became 21.5-21.9k/s.
 // - Deterministic where it matters: the committed run does not depend on which worker
 //   answers (workers of one build give bit-identical values); ties go to the first id.
 
@@ -56,6 +61,11 @@ struct DispatcherOptions {
   double recorder_wait_s = 3.0;
   /// Discovery has settled once nothing new (participant, writer, service) was seen this long.
   double discovery_quiet_s = 0.5;
+  /// Speculation depth: a chain's candidates outstanding at once (DHC's asks that assume
+  /// failure) at most this many times the measured length of the chains that ended (the
+  /// candidates that ran before a success ended them), but never fewer than the workers'
+  /// slots plus one queued each. 0: no limit (as deep as the workers' pipelines).
+  double speculation_depth_factor = 2.0;
 };
 
 /// One service's status, as far as dispatching is concerned.
@@ -193,6 +203,14 @@ class Dispatcher {
   /// A usable worker's share of a generation (0 without one): computed once per dispatch.
   std::uint32_t generation_share() const;
   void requeue(std::uint64_t id, Pending& p, bool front);
+  /// The most candidates of the current chain that may be outstanding, or none (no limit).
+  std::size_t speculation_limit(Clock::time_point now) const;
+
+  // Speculation depth: the chain asked last, how many of its candidates ran (answered, not
+  // moot), and the mean length of the chains that ended (EWMA; 0 until one ended).
+  std::uint64_t chain_ = 0;
+  std::size_t chain_ran_ = 0;
+  double chain_length_ = 0.0;
 
   DispatcherOptions options_;
   Clock::time_point start_;
