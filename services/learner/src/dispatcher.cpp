@@ -416,9 +416,9 @@ std::size_t Dispatcher::free_slots() const {
 
 std::size_t Dispatcher::speculation_limit(Clock::time_point now) const {
   if (chain_ == 0 || chain_length_ <= 0.0 || options_.speculation_depth_factor <= 0.0) return 0;
-  std::size_t floor = 0;  // every slot busy and one more queued at each worker
+  std::size_t floor = 0;  // every slot busy and the fewest queued (min_ahead) at each worker
   for (const auto& [id, w] : workers_) {
-    if (w.confirmed && now >= w.demoted_until) floor += w.slots + 1;
+    if (w.confirmed && now >= w.demoted_until) floor += w.slots + std::max<std::uint32_t>(options_.min_ahead, 1);
   }
   const double measured = std::ceil(options_.speculation_depth_factor * chain_length_);
   return std::max<std::size_t>({floor, static_cast<std::size_t>(std::min(measured, 1e6)), 1});

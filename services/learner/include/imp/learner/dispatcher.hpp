@@ -64,7 +64,7 @@ struct DispatcherOptions {
   /// Speculation depth: a chain's candidates outstanding at once (DHC's asks that assume
   /// failure) at most this many times the measured length of the chains that ended (the
   /// candidates that ran before a success ended them), but never fewer than the workers'
-  /// slots plus one queued each. 0: no limit (as deep as the workers' pipelines).
+  /// slots plus min_ahead (at least one) queued each. 0: no limit (as deep as the pipelines).
   double speculation_depth_factor = 2.0;
 };
 
