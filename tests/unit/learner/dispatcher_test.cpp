@@ -429,38 +429,44 @@ TEST_F(DispatcherTest, SpeculativeCandidatesCarryTheirChainAndItsHoldersAreFound
 // ran), but never below every worker's slots plus one queued.
 TEST_F(DispatcherTest, AChainsCandidatesInFlightFollowTheMeasuredChainLength) {
   DispatcherOptions o = options();
-  o.min_ahead = 30;  // a deep pipeline, as for instant episodes
   o.speculation_depth_factor = 2.0;
+  // Instant episodes a millisecond's round trip away: the pipeline goes as deep as it can
+  // (1 slot + max_ahead 32), as against the stub worker.
+  auto instant_worker = [&](Dispatcher& d) {
+    d.on_status(worker("w1", 1), t0);
+    d.submit(100, {0.0});
+    d.dispatch(t0);
+    d.on_result("w1", 100, false, 0.0, t0 + milliseconds(1), nullptr, 0.0);
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   Dispatcher deep(o, t0);
-  deep.on_status(worker("w1", 1), t0);
-  EXPECT_EQ(deep.free_slots(), 31u);  // no chain has ended yet: no limit
+  instant_worker(deep);
+  EXPECT_EQ(deep.free_slots(), 33u);  // no chain has ended yet: no limit
   // Chain 1: 10 asked, 3 ran (the third did better), 7 answered moot (no run time).
   for (std::uint64_t i = 1; i <= 10; ++i) deep.submit(i, {double(i)}, Speculation{1, 0.0, true});
   ASSERT_EQ(total_sends(deep.dispatch(t0)), 10u);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   for (std::uint64_t i = 1; i <= 10; ++i) {
-    ASSERT_EQ(deep.on_result("w1", i, false, i <= 3 ? 0.001 : nan, t0, nullptr, 0.0),
+    ASSERT_EQ(deep.on_result("w1", i, false, i <= 3 ? 0.0 : nan, t0 + milliseconds(1), nullptr, 0.0),
               ResultAction::deliver);
   }
-  EXPECT_EQ(deep.free_slots(), 31u);  // chain 1 has not ended: still no limit
+  EXPECT_EQ(deep.free_slots(), 33u);  // chain 1 has not ended: still no limit
   deep.submit(11, {11.0}, Speculation{2, 1.0, true});  // chain 2 starts: chain 1 was 3 long
   EXPECT_EQ(deep.free_slots(), 5u);  // 2 x 3 in flight at most, one of them asked
   for (std::uint64_t i = 12; i <= 16; ++i) deep.submit(i, {double(i)}, Speculation{2, 1.0, true});
   EXPECT_EQ(deep.free_slots(), 0u);
-  deep.submit(17, {17.0});  // not speculative: ordinary candidates are not held back by it
   // A second worker raises the floor to 2 x (1 slot + 1 queued) = 4: below 6, no change.
   deep.on_status(worker("w2", 1), t0);
   EXPECT_EQ(deep.free_slots(), 0u);
   // Without the limit the pipelines decide.
   o.speculation_depth_factor = 0.0;
   Dispatcher unlimited(o, t0);
-  unlimited.on_status(worker("w1", 1), t0);
+  instant_worker(unlimited);
   for (std::uint64_t i = 1; i <= 2; ++i) unlimited.submit(i, {double(i)}, Speculation{1, 0.0, true});
   unlimited.dispatch(t0);
-  unlimited.on_result("w1", 1, false, 0.001, t0, nullptr, 0.0);
-  unlimited.on_result("w1", 2, false, 0.001, t0, nullptr, 0.0);
+  unlimited.on_result("w1", 1, false, 0.0, t0 + milliseconds(1), nullptr, 0.0);
+  unlimited.on_result("w1", 2, false, 0.0, t0 + milliseconds(1), nullptr, 0.0);
   unlimited.submit(3, {3.0}, Speculation{2, 0.0, true});
-  EXPECT_EQ(unlimited.free_slots(), 30u);
+  EXPECT_EQ(unlimited.free_slots(), 32u);
 }
 
 }  // namespace
