@@ -120,6 +120,17 @@ TEST(ContractBounds, ASampleDecodedForItsKeyAndThenTakenCountsOnce) {
   EXPECT_EQ(Guarded::rejected(), before + 3);
 }
 
+// How much the process's peak memory (kB) grew during `f`: what a decode allocated and used.
+template <class F>
+long peak_growth_kb(F&& f) {
+  rusage before{};
+  getrusage(RUSAGE_SELF, &before);
+  f();
+  rusage after{};
+  getrusage(RUSAGE_SELF, &after);
+  return after.ru_maxrss - before.ru_maxrss;
+}
+
 // fastddsgen's reader for a sequence<string<N>, M> sizes the vector from the count on the
 // wire before it reads an element: a 2^24 count in a small payload made it allocate and zero
 // 16.7 M fixed_string<32> (550 MB) before the first string failed to decode. The patched
@@ -134,12 +145,10 @@ TEST(ContractBounds, ASequenceOfBoundedStringsRefusesACountOverItsBoundBeforeSiz
   msg::ServiceStatus out;
   for (const std::uint32_t count : {1025u, 1u << 24}) {
     std::memcpy(lying.data + at - 4, &count, sizeof count);  // the sequence's count
-    rusage before{};
-    getrusage(RUSAGE_SELF, &before);
-    EXPECT_FALSE(guarded.deserialize(&lying, &out)) << count;
-    rusage after{};
-    getrusage(RUSAGE_SELF, &after);
-    EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 64 * 1024) << count << ": peak memory grew (kB)";
+    bool decoded = true;
+    EXPECT_LT(peak_growth_kb([&] { decoded = guarded.deserialize(&lying, &out); }), 64 * 1024)
+        << count << ": peak memory grew (kB)";
+    EXPECT_FALSE(decoded) << count;
   }
   const std::uint32_t one = 1;
   std::memcpy(lying.data + at - 4, &one, sizeof one);
@@ -172,12 +181,10 @@ TEST(ContractBounds, ASequenceRefusesACountOverItsBoundBeforeSizingIt) {
   EXPECT_EQ(out.candidates().size(), 52u);
   for (const std::uint32_t count : {257u, 4000000u}) {
     std::memcpy(lying.data + at, &count, sizeof count);
-    rusage before{};
-    getrusage(RUSAGE_SELF, &before);
-    EXPECT_FALSE(guarded.deserialize(&lying, &out)) << count;
-    rusage after{};
-    getrusage(RUSAGE_SELF, &after);
-    EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 64 * 1024) << count << ": peak memory grew (kB)";
+    bool decoded = true;
+    EXPECT_LT(peak_growth_kb([&] { decoded = guarded.deserialize(&lying, &out); }), 64 * 1024)
+        << count << ": peak memory grew (kB)";
+    EXPECT_FALSE(decoded) << count;
   }
 }
 
