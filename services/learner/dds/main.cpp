@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 64));
   app.add_option("--speculation-depth", eval_options.dispatch.speculation_depth_factor,
                  "A speculation chain's candidates in flight at most this many times the "
-                 "measured chain length (never fewer than the workers' slots plus one each; "
+                 "measured chain length (default 2; never fewer than the workers' slots plus "
+                 "--queue-ahead each; "
                  "0: as deep as the pipelines)")
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--checkpoint-interval", checkpoint_interval, "Seconds between checkpoints")
