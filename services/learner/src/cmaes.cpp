@@ -1,5 +1,6 @@
 // CMA-ES behind ask/tell (see cmaes.hpp).
 #include "imp/learner/cmaes.hpp"
+#include "imp/learner/saved_state.hpp"
 
 #include "imp/common/random.hpp"
 
@@ -239,7 +240,7 @@ class Cmaes final : public Optimizer {
   }
 
   void restore(const nlohmann::json& j) override {
-    if (j.value("algorithm", "") != "cmaes" || j.value("dimension", std::size_t{0}) != n_) {
+    if (j.value("algorithm", "") != "cmaes" || saved::integer_or<std::size_t>(j, "dimension", 0) != n_) {
       throw std::invalid_argument("cmaes: the saved state is not a CMA-ES state of this dimension");
     }
     // A saved state is outside input (a checkpoint file): sizes checked before use.
@@ -252,7 +253,7 @@ class Cmaes final : public Optimizer {
       }
       return v;
     };
-    lambda_ = j.at("lambda").get<std::size_t>();
+    lambda_ = saved::integer<std::size_t>(j, "lambda");
     if (lambda_ < 2 || lambda_ > 100000) {
       throw std::invalid_argument("cmaes: saved state: lambda " + std::to_string(lambda_) +
                                   " is not in [2, 100000]");
@@ -269,7 +270,7 @@ class Cmaes final : public Optimizer {
     decompose();  // the decomposition is a function of C: the same B and D as when saved
     pc_ = from_std(sized("pc", n_));
     ps_ = from_std(sized("ps", n_));
-    generation_ = j.at("generation").get<std::size_t>();
+    generation_ = saved::integer<std::size_t>(j, "generation");
     history_.clear();
     for (const auto& h : j.at("history")) history_.push_back(cost_from_json(h));
     const auto samples = j.at("samples").get<std::vector<std::vector<double>>>();
@@ -290,14 +291,14 @@ class Cmaes final : public Optimizer {
       population_[k].told = told.at(k).get<bool>();
       population_[k].asked = population_[k].told;  // in flight at save: asked again
     }
-    first_id_ = j.at("first_id").get<std::uint64_t>();
-    rng_ = j.at("rng").get<Xoshiro256::State>();
-    evaluations_ = j.at("evaluations").get<std::size_t>();
-    asked_ = j.at("asked").get<std::size_t>();
-    restarts_ = j.at("restarts").get<std::size_t>();
+    first_id_ = saved::integer<std::uint64_t>(j, "first_id");
+    rng_ = saved::rng(j);
+    evaluations_ = saved::integer<std::size_t>(j, "evaluations");
+    asked_ = saved::integer<std::size_t>(j, "asked");
+    restarts_ = saved::integer<std::size_t>(j, "restarts");
     best_u_ = from_std(j.at("best_u").get<std::vector<double>>());
     best_cost_ = cost_from_json(j.at("best_cost"));
-    best_id_ = j.at("best_id").get<std::uint64_t>();
+    best_id_ = saved::integer<std::uint64_t>(j, "best_id");
     have_best_ = j.at("have_best").get<bool>();
     last_generation_best_ = cost_from_json(j.at("last_generation_best"));
     if (have_best_ && static_cast<std::size_t>(best_u_.size()) != n_) {

@@ -1,4 +1,5 @@
 #include "imp/learner/dhc.hpp"
+#include "imp/learner/saved_state.hpp"
 
 #include "imp/common/random.hpp"
 
@@ -245,11 +246,11 @@ class Dhc final : public Optimizer {
 
   void restore(const nlohmann::json& j) override {
     if (j.value("algorithm", "") != "dhc" ||
-        j.value("dimension", std::size_t{0}) != settings_.lower.size()) {
+        saved::integer_or<std::size_t>(j, "dimension", 0) != settings_.lower.size()) {
       throw std::invalid_argument("dhc: the saved state is not a DHC state of this dimension");
     }
     State s;
-    const int phase = j.at("phase").get<int>();
+    const int phase = saved::integer<int>(j, "phase");
     if (phase < State::need_start || phase > State::searching) {
       throw std::invalid_argument("dhc: saved state: phase " + std::to_string(phase) +
                                   " is not one of 0, 1, 2");
@@ -258,20 +259,20 @@ class Dhc final : public Optimizer {
     s.x = j.at("x").get<Vec>();
     s.fx = cost_from_json(j.at("fx"));
     s.vectors = j.at("vectors").get<std::vector<Vec>>();
-    s.last_success = j.at("last_success").get<int>();
+    s.last_success = saved::integer<int>(j, "last_success");
     s.start_u = j.at("start_u").get<Vec>();
     s.optima = j.at("optima").get<std::vector<Vec>>();
     for (const auto& c : j.at("optima_cost")) s.optima_cost.push_back(cost_from_json(c));
     s.best_u = j.at("best_u").get<Vec>();
     s.best_cost = cost_from_json(j.at("best_cost"));
     s.have_best = j.at("have_best").get<bool>();
-    s.rng = j.at("rng").get<Xoshiro256::State>();
-    s.evaluations = j.at("evaluations").get<std::size_t>();
-    s.restarts = j.at("restarts").get<std::size_t>();
+    s.rng = saved::rng(j);
+    s.evaluations = saved::integer<std::size_t>(j, "evaluations");
+    s.restarts = saved::integer<std::size_t>(j, "restarts");
     check_restored(s);
     committed_ = s;
-    next_id_ = j.at("next_id").get<std::uint64_t>();
-    asked_ = j.at("asked").get<std::size_t>();
+    next_id_ = saved::integer<std::uint64_t>(j, "next_id");
+    asked_ = saved::integer<std::size_t>(j, "asked");
     if (asked_ < s.evaluations) {
       throw std::invalid_argument("dhc: saved state: asked " + std::to_string(asked_) +
                                   " is below evaluations " + std::to_string(s.evaluations));

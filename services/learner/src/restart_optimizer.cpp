@@ -1,5 +1,6 @@
 // Restarts of a local optimizer (see restart_optimizer.hpp).
 #include "imp/learner/restart_optimizer.hpp"
+#include "imp/learner/saved_state.hpp"
 
 #include "imp/common/random.hpp"
 
@@ -87,24 +88,24 @@ class Restarting final : public Optimizer {
 
   void restore(const nlohmann::json& j) override {
     if (j.value("wrapper", "") != "restart" || j.value("algorithm", "") != name_ ||
-        j.value("dimension", std::size_t{0}) != settings_.lower.size()) {
+        saved::integer_or<std::size_t>(j, "dimension", 0) != settings_.lower.size()) {
       throw std::invalid_argument(name_ + ": the saved state is not a restarting " + name_ +
                                   " state of this dimension");
     }
-    restarts_ = j.at("restarts").get<std::size_t>();
-    finished_evaluations_ = j.at("finished_evaluations").get<std::size_t>();
-    rng_ = j.at("rng").get<Xoshiro256::State>();
+    restarts_ = saved::integer<std::size_t>(j, "restarts");
+    finished_evaluations_ = saved::integer<std::size_t>(j, "finished_evaluations");
+    rng_ = saved::rng(j);
     have_best_ = j.at("have_best").get<bool>();
     best_x_ = j.at("best_x").get<std::vector<double>>();
     best_value_ = have_best_ ? j.at("best_value").get<double>() : 0.0;
     run_settings_ = settings_;
     run_settings_.start = j.at("run_start").get<std::vector<double>>();
-    run_settings_.seed = j.at("run_seed").get<std::uint64_t>();
-    run_settings_.budget = j.at("run_budget").get<std::size_t>();
+    run_settings_.seed = saved::integer<std::uint64_t>(j, "run_seed");
+    run_settings_.budget = saved::integer<std::size_t>(j, "run_budget");
     inner_ = make_(run_settings_);
     inner_->restore(j.at("run"));
-    next_id_ = j.at("next_id").get<std::uint64_t>();
-    asked_ = j.at("asked").get<std::size_t>();
+    next_id_ = saved::integer<std::uint64_t>(j, "next_id");
+    asked_ = saved::integer<std::size_t>(j, "asked");
     run_in_flight_.clear();
   }
 

@@ -181,6 +181,39 @@ TEST(Dhc, SaveAndRestoreMidRunContinueIdentically) {
   EXPECT_EQ(a, b);
 }
 
+// A saved state is outside input (checkpoint.json): a count or index must be an integer in its
+// type's range. nlohmann's get<std::size_t>() of 2.5 gave 2 and of 4.1e102 was undefined
+// behaviour (found by fuzz_json_readers); now each is refused, naming its key.
+TEST(Dhc, ASavedStateWithNonIntegerCountsIsRefusedNamingTheKey) {
+  const OptimizerSettings s = box(3, -5.12, 5.12, 300, 3);
+  auto f = [](const std::vector<double>& x) { return sphere(x); };
+  auto first = make_dhc(s);
+  for (int k = 0; k < 50; ++k) {
+    auto c = first->ask();
+    ASSERT_TRUE(c);
+    first->tell(c->id, f(c->x));
+  }
+  const nlohmann::json good = first->save();
+  make_dhc(s)->restore(good);  // as saved: fine
+  const std::vector<std::pair<std::string, nlohmann::json>> bad = {
+      {"evaluations", 2.5}, {"phase", 1.9}, {"dimension", 4.1e102}, {"asked", -1},
+      {"next_id", 1e30}, {"last_success", 3.0e9}, {"restarts", "2"}};
+  for (const auto& [key, value] : bad) {
+    nlohmann::json j = good;
+    j[key] = value;
+    try {
+      make_dhc(s)->restore(j);
+      ADD_FAILURE() << key << " = " << value.dump() << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key == "dimension" ? "dimension" : key), std::string::npos)
+          << key << ": " << e.what();
+    }
+  }
+  nlohmann::json j = good;
+  j["rng"][2] = 1.5;
+  EXPECT_THROW(make_dhc(s)->restore(j), std::invalid_argument);
+}
+
 TEST(Dhc, SameSeedSameRunOtherSeedOtherRun) {
   auto run = [](std::uint64_t seed) {
     auto dhc = make_dhc(box(3, -5.12, 5.12, 500, seed));
