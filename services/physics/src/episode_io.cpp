@@ -50,24 +50,6 @@ nlohmann::json summary_to_json(const EpisodeSummary& s) {
   return j;
 }
 
-EpisodeSummary summary_from_json(const nlohmann::json& j) {
-  EpisodeSummary s;
-  const std::string status = j.at("status").get<std::string>();
-  s.status = status == "ok"              ? EpisodeStatus::ok
-             : status == "invalid_input" ? EpisodeStatus::invalid_input
-                                         : EpisodeStatus::diverged;
-  s.reason = j.value("reason", "");
-  s.steps_completed = j.at("steps_completed").get<std::size_t>();
-  s.mean_elastic_energy = j.at("mean_elastic_energy").get<double>();
-  s.mean_spring_energy = j.at("mean_spring_energy").get<double>();
-  s.mean_joint_spring_energy = j.at("mean_joint_spring_energy").get<double>();
-  s.tracking_rmse = j.at("tracking_rmse").get<std::vector<double>>();
-  s.energy_transferred = j.at("energy_transferred").get<double>();
-  s.peak_torque = j.at("peak_torque").get<double>();
-  s.limit_hits = j.at("limit_hits").get<std::size_t>();
-  return s;
-}
-
 void write_record_csv(std::ostream& out, const EpisodeRecord& record) {
   // Each column's unit ends its name (docs/conventions.md): "q.arm.J0_rad", "power_W".
   out << "time_s";

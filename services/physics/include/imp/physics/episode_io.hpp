@@ -20,9 +20,6 @@ gen::SamplingContext sampling_context(const Scene& scene,
                                       std::optional<std::uint64_t> seed = std::nullopt);
 
 nlohmann::json summary_to_json(const EpisodeSummary& summary);
-/// The inverse of summary_to_json (summaries that travel in results). Throws
-/// nlohmann::json::exception on a malformed summary.
-EpisodeSummary summary_from_json(const nlohmann::json& j);
 
 /// Header row then one row per control step; columns named after the record's fields and
 /// joints, each ending in its SI unit ("time_s", "q.arm.J0_rad", "qd.arm.J0_rad_per_s",
