@@ -1,5 +1,9 @@
 #include "imp/ros2/joint_state.hpp"
 
+#include <imp/msg/bounded_text.hpp>
+
+#include <type_traits>
+
 namespace imp::ros2 {
 
 sensor_msgs::msg::JointState joint_state(const std::vector<std::string>& names,
@@ -15,7 +19,7 @@ sensor_msgs::msg::JointState joint_state(const std::vector<std::string>& names,
   }
   m.header().stamp().sec(static_cast<std::int32_t>(sec));
   m.header().stamp().nanosec(static_cast<std::uint32_t>(nsec));
-  m.name(names);
+  m.name(imp::msg::to_sequence<std::remove_reference_t<decltype(m.name())>>(names));
   auto same_length = [&](const std::vector<double>& v) {
     return v.size() == names.size() ? v : std::vector<double>{};
   };

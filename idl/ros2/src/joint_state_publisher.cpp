@@ -4,11 +4,24 @@
 #include "imp/ros2/joint_state.hpp"
 
 #include <stdexcept>
+#include <string>
 
 namespace imp::ros2 {
 
 JointStatePublisher::JointStatePublisher(dds::Node& node, std::vector<std::string> joint_names)
     : names_(std::move(joint_names)) {
+  // JointState holds 16 joints of names of at most 255 characters (idl/ros2/sensor_msgs.idl):
+  // a longer name would be cut on the wire, so it is refused here.
+  if (names_.size() > 16) {
+    throw std::invalid_argument("JointState: " + std::to_string(names_.size()) +
+                                " joints, at most 16 fit the message");
+  }
+  for (const auto& n : names_) {
+    if (n.size() > 255) {
+      throw std::invalid_argument("JointState: joint name '" + n.substr(0, 32) +
+                                  "...' is longer than 255 characters");
+    }
+  }
   auto* topic = node.topic(joint_states_topic,
                            eprosima::fastdds::dds::TypeSupport(
                                new dds::GuardedPubSub<sensor_msgs::msg::JointStatePubSubType>()));

@@ -205,7 +205,9 @@ int main(int argc, char** argv) {
       sensor_msgs::msg::JointState js;
       while (typed->take_next_sample(&js, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
-        if (js.name() != expected_names) fail("typed: names " + join(js.name()) + ", expected " + names_arg);
+        std::vector<std::string> names;
+        for (const auto& n : js.name()) names.push_back(n.to_string());
+        if (names != expected_names) fail("typed: names " + join(names) + ", expected " + names_arg);
         if (js.velocity().size() != js.name().size() || js.effort().size() != js.name().size()) {
           fail("typed: velocity/effort not one per joint");
         }

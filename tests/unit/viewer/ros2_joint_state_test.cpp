@@ -2,6 +2,8 @@
 // (little endian, alignment from after the 4-byte encapsulation header), bytes checked by hand.
 #include "imp/ros2/joint_state.hpp"
 
+#include "imp/dds/endpoints.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -36,7 +38,7 @@ TEST(Ros2JointState, StampSplitsIntoSecondsAndNanoseconds) {
   m = imp::ros2::joint_state({"a"}, {1}, {2}, {3}, -1);
   EXPECT_EQ(m.header().stamp().sec(), -1);
   EXPECT_EQ(m.header().stamp().nanosec(), 999999999u);
-  EXPECT_TRUE(m.header().frame_id().empty());
+  EXPECT_TRUE(m.header().frame_id().size() == 0);
 }
 
 TEST(Ros2JointState, ArraysOfAnotherLengthThanTheNamesAreSentEmpty) {
@@ -85,6 +87,33 @@ TEST(Ros2JointState, QosIsRos2sDefaultProfile) {
   const auto r = imp::ros2::reader_qos();
   EXPECT_EQ(r.reliability().kind, RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(r.history().depth, 10);
+}
+
+}  // namespace
+
+namespace {
+
+// ROS 2 leaves JointState unbounded; ours bounds it (16 joints, names of 255 characters) and a
+// reader refuses a rogue's sample past the bounds instead of sizing its vectors from the wire.
+TEST(Ros2JointState, AReaderRefusesASamplePastTheBounds) {
+  imp::dds::GuardedPubSub<sensor_msgs::msg::JointStatePubSubType> reader;
+  sensor_msgs::msg::JointStatePubSubType plain;
+  auto decodes = [&](const sensor_msgs::msg::JointState& m) {
+    sensor_msgs::msg::JointState copy = m;
+    eprosima::fastrtps::rtps::SerializedPayload_t p(plain.getSerializedSizeProvider(&copy)());
+    EXPECT_TRUE(plain.serialize(&copy, &p));
+    sensor_msgs::msg::JointState out;
+    return reader.deserialize(&p, &out);
+  };
+  const std::vector<std::string> names(16, "joint");
+  sensor_msgs::msg::JointState m =
+      imp::ros2::joint_state(names, std::vector<double>(16, 0.1), {}, {}, 1);
+  EXPECT_TRUE(decodes(m));
+  m.position(std::vector<double>(17, 0.1));  // the setter does not check; the reader does
+  EXPECT_FALSE(decodes(m));
+  m.position({});
+  m.name().emplace_back("seventeenth");
+  EXPECT_FALSE(decodes(m));
 }
 
 }  // namespace
