@@ -11,11 +11,11 @@
 # trajectory excluded) and evaluations_per_s_last_process (the whole learner process).
 # Root only (skips with a message otherwise); every process is bounded by `timeout`.
 #   tests/bench/netns_link_throughput.sh [--budget N] [--experiment FILE]... [--bin BUILD_DIR]
-#                                        [--domain D] [--delay MS] [--loss PCT]
+#                                        [--domain D] [--delay MS] [--loss PCT] [--learner-flag F]...
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 budget=600 bin="$here/build" domain=47 delay=20 loss=2
-experiments=()
+experiments=() learner_flags=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --budget) budget=${2:?}; shift ;;
@@ -24,7 +24,8 @@ while [ $# -gt 0 ]; do
     --domain) domain=${2:?}; shift ;;
     --delay) delay=${2:?}; shift ;;
     --loss) loss=${2:?}; shift ;;
-    -h|--help) sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --learner-flag) learner_flags+=("${2:?}"); shift ;;
+    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "netns_link_throughput.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
@@ -75,7 +76,7 @@ run_one() {
   sleep 1
   t0=$(date +%s.%N)
   timeout -k 5 600 ip netns exec "$(h 1)" "$learner" "$experiment" --budget "$budget" \
-    --domain "$domain" --out "$tmp/$tag" --log-level warn >"$tmp/$tag.json" 2>"$tmp/$tag.log" || rc=$?
+    --domain "$domain" --out "$tmp/$tag" --log-level warn ${learner_flags[@]+"${learner_flags[@]}"} >"$tmp/$tag.json" 2>"$tmp/$tag.log" || rc=$?
   local wall
   wall=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
   stop_services

@@ -42,6 +42,11 @@ int main(int argc, char** argv) {
                  "Fewest candidates queued at each worker beyond its slots (pipelining; more "
                  "when the measured round trip needs it)")
       ->check(CLI::Range(0, 64));
+  app.add_option("--refill-batch", eval_options.dispatch.refill_batch,
+                 "A simulation worker with work queued beyond its slots is sent more only once "
+                 "this many candidates fit: fewer, larger requests and result samples (default "
+                 "4; only while episodes take under 10 ms; 1: refill every free place)")
+      ->check(CLI::Range(1, 64));
   app.add_option("--speculation-depth", eval_options.dispatch.speculation_depth_factor,
                  "A speculation chain's candidates in flight at most this many times the "
                  "measured chain length (default 2; never fewer than the workers' slots plus "

@@ -254,7 +254,26 @@ std::uint32_t Dispatcher::capacity(const Worker& w, std::uint32_t share) const {
     ahead = std::max(ahead, share - w.slots);
     limit = std::max(limit, options_.max_generation_ahead);
   }
-  return w.slots + std::min(ahead, limit);
+  return w.slots + std::min(ahead, limit) + (refill_batch(w) - 1);
+}
+
+std::uint32_t Dispatcher::refill_batch(const Worker& w) const {
+  // A request and its result sample cost the learner ~50-100 us of CPU here (thread
+  // wake-ups): against a 2 ms episode that is worth batching, against episodes over
+  // refill_below_episode_s it is not, and a deeper queue only holds more work that a lost
+  // worker takes with it (or that waits past the deadline behind long episodes).
+  const bool short_episodes = !w.hardware && episode_s_ > 0.0 && episode_s_ < options_.refill_below_episode_s;
+  return short_episodes ? std::max<std::uint32_t>(options_.refill_batch, 1) : 1;
+}
+
+bool Dispatcher::has_room(const Worker& w, std::uint32_t share, bool filling) const {
+  const std::size_t cap = capacity(w, share);
+  const std::size_t held = w.outstanding.size();
+  if (held >= cap) return false;
+  // A request already opened in this dispatch fills up; a worker about to run out of queued
+  // work takes whatever there is.
+  if (filling || held <= w.slots) return true;
+  return cap - held >= refill_batch(w);
 }
 
 std::uint32_t Dispatcher::capacity(const std::string& worker) const {
@@ -285,7 +304,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     double best_load = 0.0;
     bool any_room = false;
     for (const auto& [wid, w] : workers_) {
-      if (!usable(w, now) || w.outstanding.size() >= capacity(w, share)) continue;
+      if (!usable(w, now) || !has_room(w, share, batch_of.count(wid) > 0)) continue;
       any_room = true;
       // A check must be reproducible bit for bit: never on a real-time (hardware) worker.
       if (!p->second.avoid.empty() && (w.hardware || p->second.avoid.count(wid))) continue;

@@ -121,9 +121,10 @@ TEST_F(DispatcherTest, PipelineDepthFollowsTheMeasuredRoundTrip) {
   d.on_status(worker("w1", 1), t0);
   submit(1);
   d.dispatch(t0);
-  // Episode 1 ms, answered after 6 ms: 5 ms of round trip to hide -> 5 ahead.
+  // Episode 1 ms, answered after 6 ms: 5 ms of round trip to hide -> 5 ahead (and the
+  // room a refill batch waits for, since episodes are short).
   EXPECT_EQ(d.on_result("w1", 1, false, 0.001, t0 + milliseconds(6)), ResultAction::deliver);
-  EXPECT_EQ(d.capacity("w1"), 1u + 5u);
+  EXPECT_EQ(d.capacity("w1"), 1u + 5u + (options().refill_batch - 1));
 }
 
 TEST_F(DispatcherTest, InstantEpisodesGetTheDeepestPipeline) {
@@ -143,7 +144,71 @@ TEST_F(DispatcherTest, TimeQueuedAtTheWorkerIsNotRoundTrip) {
   std::vector<double> w;
   // 6 ms in all: 1 ms episode, 4 ms queued behind others, 1 ms of network.
   d.on_result("w1", 1, false, 0.001, t0 + milliseconds(6), &w, 0.004);
-  EXPECT_EQ(d.capacity("w1"), 1u + 1u);
+  EXPECT_EQ(d.capacity("w1"), 1u + 1u + (options().refill_batch - 1));
+}
+
+// Every request and every result sample wakes a thread at both ends (~50-100 us of learner CPU
+// here): with short episodes a worker that still has work queued is refilled only once a
+// batch fits, into a queue deepened by the batch so that it never holds less than before.
+TEST_F(DispatcherTest, ShortEpisodesRefillAWorkerInBatches) {
+  ASSERT_EQ(options().refill_batch, 4u);
+  d.on_status(worker("w1", 1), t0);
+  submit(1);
+  ASSERT_EQ(total_sends(d.dispatch(t0)), 1u);  // episode time not known yet: no batching
+  EXPECT_EQ(d.capacity("w1"), 2u);
+  // 1 ms episode, 0.2 ms of round trip: 1 ahead, plus 3 for the refill batch.
+  d.on_result("w1", 1, false, 0.001, t0 + microseconds(1200));
+  EXPECT_EQ(d.capacity("w1"), 1u + 1u + 3u);
+  for (std::uint64_t id = 2; id <= 10; ++id) d.submit(id, {double(id)});
+  auto t = t0 + milliseconds(2);
+  auto first = d.dispatch(t);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0].sends.size(), 5u);
+  // Three answers: 2 still held (one running, one queued), room for 3: no request of 1 or 2.
+  for (std::uint64_t id = 2; id <= 4; ++id) {
+    t += milliseconds(1);
+    d.on_result("w1", id, false, 0.001, t);
+    EXPECT_TRUE(d.dispatch(t).empty()) << "after the answer to " << id;
+  }
+  // The fourth: room for 4, so 4 leave in one request.
+  t += milliseconds(1);
+  d.on_result("w1", 5, false, 0.001, t);
+  auto refill = d.dispatch(t);
+  ASSERT_EQ(refill.size(), 1u);
+  EXPECT_EQ(refill[0].sends.size(), 4u);
+  EXPECT_EQ(refill[0].sends.front().candidate, 7u);
+  // A worker down to its running episode takes whatever there is, at once.
+  for (std::uint64_t id = 6; id <= 9; ++id) d.on_result("w1", id, false, 0.001, t += milliseconds(1));
+  d.submit(11, {11.0});
+  auto lone = d.dispatch(t);
+  ASSERT_EQ(total_sends(lone), 1u);  // 10 is all it holds
+  EXPECT_EQ(lone[0].sends.front().candidate, 11u);
+}
+
+// Long episodes (here 50 ms) and hardware workers are refilled at every free place: batching
+// would save nothing worth the deeper queue a lost worker takes with it.
+TEST_F(DispatcherTest, LongEpisodesAndHardwareWorkersAreNotRefilledInBatches) {
+  d.on_status(worker("sim", 1), t0);
+  d.on_status(WorkerAnnouncement{"arm", "hardware", "idle", 1, true}, t0);
+  d.submit(1, {1.0});
+  d.submit(2, {2.0});
+  ASSERT_EQ(total_sends(d.dispatch(t0)), 2u);
+  // Ties go to the first id: 1 to "arm", 2 to "sim".
+  ASSERT_EQ(d.on_result("arm", 1, false, 0.050, t0 + milliseconds(51)), ResultAction::deliver);
+  ASSERT_EQ(d.on_result("sim", 2, false, 0.050, t0 + milliseconds(51)), ResultAction::deliver);
+  EXPECT_EQ(d.capacity("sim"), 2u);
+  EXPECT_EQ(d.capacity("arm"), 2u);
+  // The same with short episodes: only the simulation worker batches.
+  Dispatcher fast(options(), t0);
+  fast.on_status(worker("sim", 1), t0);
+  fast.on_status(WorkerAnnouncement{"arm", "hardware", "idle", 1, true}, t0);
+  fast.submit(1, {1.0});
+  fast.submit(2, {2.0});
+  ASSERT_EQ(total_sends(fast.dispatch(t0)), 2u);
+  ASSERT_EQ(fast.on_result("arm", 1, false, 0.001, t0 + microseconds(1100)), ResultAction::deliver);
+  ASSERT_EQ(fast.on_result("sim", 2, false, 0.001, t0 + microseconds(1100)), ResultAction::deliver);
+  EXPECT_EQ(fast.capacity("sim"), 5u);
+  EXPECT_EQ(fast.capacity("arm"), 2u);
 }
 
 TEST_F(DispatcherTest, AStoppingWorkerHandsItsWorkOverAtOnceEvenWithZeroSlots) {
@@ -432,11 +497,11 @@ TEST_F(DispatcherTest, AChainsCandidatesInFlightFollowTheMeasuredChainLength) {
   o.speculation_depth_factor = 2.0;
   // Instant episodes a millisecond's round trip away: the pipeline goes as deep as it can
   // (1 slot + max_ahead 32), as against the stub worker.
-  auto instant_worker = [&](Dispatcher& d) {
-    d.on_status(worker("w1", 1), t0);
-    d.submit(100, {0.0});
-    d.dispatch(t0);
-    d.on_result("w1", 100, false, 0.0, t0 + milliseconds(1), nullptr, 0.0);
+  auto instant_worker = [&](Dispatcher& fresh) {
+    fresh.on_status(worker("w1", 1), t0);
+    fresh.submit(100, {0.0});
+    fresh.dispatch(t0);
+    fresh.on_result("w1", 100, false, 0.0, t0 + milliseconds(1), nullptr, 0.0);
   };
   const double nan = std::numeric_limits<double>::quiet_NaN();
   Dispatcher deep(o, t0);

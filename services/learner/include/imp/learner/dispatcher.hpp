@@ -9,7 +9,8 @@
 //   measured round trip and episode time (the bandwidth-delay product), at least
 //   `min_ahead`; with a population optimizer (set_generation), deep enough that a whole
 //   generation leaves at once, shared among the workers. Candidates for one worker leave in
-//   one batch.
+//   one batch. With short episodes a worker that still has queued work is refilled only once
+//   `refill_batch` candidates fit (fewer, larger requests and result samples).
 // - Nothing is lost: a candidate whose worker is lost (no status for lost_after) or passes
 //   its deadline is sent again to another worker; a worker announcing "stopping" hands its
 //   candidates back at once (a hand-over, not a loss); a worker that lets requests pass their
@@ -66,6 +67,14 @@ struct DispatcherOptions {
   /// candidates that ran before a success ended them), but never fewer than the workers'
   /// slots plus min_ahead (at least one) queued each. 0: no limit (as deep as the pipelines).
   double speculation_depth_factor = 2.0;
+  /// Refill in batches: a worker that still has work queued beyond its slots gets a new
+  /// request only once this many candidates fit (its queue is deepened by refill_batch - 1
+  /// for that, so it never holds less than slots + ahead). Every request and every result
+  /// sample wakes a thread at each end; refilling one candidate at a time sent a request and
+  /// got a result per episode. 1: refill at every free place. Only for simulation workers
+  /// whose measured episodes are shorter than refill_below_episode_s.
+  std::uint32_t refill_batch = 4;
+  double refill_below_episode_s = 0.01;
 };
 
 /// One service's status, as far as dispatching is concerned.
@@ -200,6 +209,11 @@ class Dispatcher {
   };
   bool usable(const Worker& w, Clock::time_point now) const;
   std::uint32_t capacity(const Worker& w, std::uint32_t share) const;
+  /// Whether `w` may get a candidate now (DispatcherOptions::refill_batch); `filling`: a
+  /// request to it was opened in this dispatch.
+  bool has_room(const Worker& w, std::uint32_t share, bool filling) const;
+  /// Candidates a refill of `w` waits for (1 unless its episodes are short).
+  std::uint32_t refill_batch(const Worker& w) const;
   /// A usable worker's share of a generation (0 without one): computed once per dispatch.
   std::uint32_t generation_share() const;
   void requeue(std::uint64_t id, Pending& p, bool front);
