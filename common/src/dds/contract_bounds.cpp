@@ -3,9 +3,9 @@
 namespace imp::dds {
 namespace {
 
-// Sequence bounds, as in the IDL's types (no generated decoder checks them). Strings know
-// their own bound (fixed_string<N>, bounded_text<N>): the patched decoder refuses a longer one
-// on the wire; these checks also hold a sample built in this process to it.
+// Sequence bounds, as in the IDL's types (the patched decoders refuse a count over them on the
+// wire; generated vectors carry no bound to read them from, so idl_bounds_test holds these
+// to the IDL). Strings know their own bound (fixed_string<N>, bounded_text<N>).
 constexpr std::size_t max_request_writers = 1024;
 constexpr std::size_t max_candidates = 256, max_weights = 10000;
 constexpr std::size_t max_joint_values = 16, max_trajectory_values = 1000001 * 16;

@@ -1,11 +1,12 @@
 #pragma once
 // The contract's size bounds (idl/imp.idl and idl/live.idl state each in its type, and why),
 // enforced where every sample enters a service: imp::dds::GuardedPubSub drops a payload larger
-// than its type's largest sample before decoding it, and a decoded sample whose sequences
-// exceed their bounds (no generated decoder checks those; a false return makes Fast DDS drop
-// the sample; the drop is counted). Strings are refused by the patched decoders
-// (idl/bounded_strings.cmake) when longer than their string<N> or holding a NUL; the checks
-// below hold them too, for a sample built in this process.
+// than its type's largest sample before decoding it; the decoders, patched at build time
+// (idl/bounded_strings.cmake), refuse a string longer than its string<N> or holding a NUL and
+// a sequence count over its bound before sizing anything; and within_contract checks the
+// decoded sample once more (a false return makes Fast DDS drop it; the drop is counted): a
+// second line that also holds a sample built in this process, should a patch stop matching
+// what a newer fastddsgen generates.
 // tests/unit/common/idl_bounds_test.cpp reads the IDL and holds the decoders and these
 // functions to it.
 
@@ -39,9 +40,8 @@ bool within_contract(const msg::EpisodeRequest& s);
 bool within_contract(const msg::EpisodeResult& s);
 bool within_contract(const msg::LearnerProgress& s);
 bool within_contract(const msg::LogRecord& s);
-// idl/live.idl bounds its sequences in the type, but fastddsgen's decoder does not check them
-// (a 17-element sequence<double, 16> decodes as 17): these do. Its string<N> fields are
-// refused by the patched decoder when longer than N or holding a NUL.
+// idl/live.idl: fastddsgen's own decoder would take a 17-element sequence<double, 16> (the
+// patched one refuses it); these check the decoded sample again.
 bool within_contract(const msg::ArmState& s);
 bool within_contract(const msg::ImpedanceCommand& s);
 bool within_contract(const msg::Setpoint& s);
