@@ -262,7 +262,8 @@ std::uint32_t Dispatcher::refill_batch(const Worker& w) const {
   // wake-ups): against a 2 ms episode that is worth batching, against episodes over
   // refill_below_episode_s it is not, and a deeper queue only holds more work that a lost
   // worker takes with it (or that waits past the deadline behind long episodes).
-  const bool short_episodes = !w.hardware && episode_s_ > 0.0 && episode_s_ < options_.refill_below_episode_s;
+  const bool short_episodes =
+      !w.hardware && episode_s_ > 0.0 && episode_s_ < options_.refill_below_episode_s;
   return short_episodes ? std::max<std::uint32_t>(options_.refill_batch, 1) : 1;
 }
 

@@ -178,7 +178,9 @@ TEST_F(DispatcherTest, ShortEpisodesRefillAWorkerInBatches) {
   EXPECT_EQ(refill[0].sends.size(), 4u);
   EXPECT_EQ(refill[0].sends.front().candidate, 7u);
   // A worker down to its running episode takes whatever there is, at once.
-  for (std::uint64_t id = 6; id <= 9; ++id) d.on_result("w1", id, false, 0.001, t += milliseconds(1));
+  for (std::uint64_t id = 6; id <= 9; ++id) {
+    d.on_result("w1", id, false, 0.001, t += milliseconds(1));
+  }
   d.submit(11, {11.0});
   auto lone = d.dispatch(t);
   ASSERT_EQ(total_sends(lone), 1u);  // 10 is all it holds
