@@ -190,27 +190,25 @@ TEST_F(DispatcherTest, ShortEpisodesRefillAWorkerInBatches) {
 // Long episodes (here 50 ms) and hardware workers are refilled at every free place: batching
 // would save nothing worth the deeper queue a lost worker takes with it.
 TEST_F(DispatcherTest, LongEpisodesAndHardwareWorkersAreNotRefilledInBatches) {
-  d.on_status(worker("sim", 1), t0);
-  d.on_status(WorkerAnnouncement{"arm", "hardware", "idle", 1, true}, t0);
-  d.submit(1, {1.0});
-  d.submit(2, {2.0});
-  ASSERT_EQ(total_sends(d.dispatch(t0)), 2u);
-  // Ties go to the first id: 1 to "arm", 2 to "sim".
-  ASSERT_EQ(d.on_result("arm", 1, false, 0.050, t0 + milliseconds(51)), ResultAction::deliver);
-  ASSERT_EQ(d.on_result("sim", 2, false, 0.050, t0 + milliseconds(51)), ResultAction::deliver);
-  EXPECT_EQ(d.capacity("sim"), 2u);
-  EXPECT_EQ(d.capacity("arm"), 2u);
-  // The same with short episodes: only the simulation worker batches.
-  Dispatcher fast(options(), t0);
-  fast.on_status(worker("sim", 1), t0);
-  fast.on_status(WorkerAnnouncement{"arm", "hardware", "idle", 1, true}, t0);
-  fast.submit(1, {1.0});
-  fast.submit(2, {2.0});
-  ASSERT_EQ(total_sends(fast.dispatch(t0)), 2u);
-  ASSERT_EQ(fast.on_result("arm", 1, false, 0.001, t0 + microseconds(1100)), ResultAction::deliver);
-  ASSERT_EQ(fast.on_result("sim", 2, false, 0.001, t0 + microseconds(1100)), ResultAction::deliver);
-  EXPECT_EQ(fast.capacity("sim"), 5u);
-  EXPECT_EQ(fast.capacity("arm"), 2u);
+  // A simulation worker and a hardware one, each answering one episode of `episode_s` with
+  // 0.1 ms of round trip; returns their capacities afterwards.
+  auto capacities_after = [&](double episode_s) {
+    Dispatcher x(options(), t0);
+    x.on_status(worker("sim", 1), t0);
+    x.on_status(WorkerAnnouncement{"arm", "hardware", "idle", 1, true}, t0);
+    x.submit(1, {1.0});
+    x.submit(2, {2.0});
+    EXPECT_EQ(total_sends(x.dispatch(t0)), 2u);
+    const auto answered = t0 + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(episode_s + 0.0001));
+    // Ties go to the first id: 1 to "arm", 2 to "sim".
+    EXPECT_EQ(x.on_result("arm", 1, false, episode_s, answered), ResultAction::deliver);
+    EXPECT_EQ(x.on_result("sim", 2, false, episode_s, answered), ResultAction::deliver);
+    return std::make_pair(x.capacity("sim"), x.capacity("arm"));
+  };
+  EXPECT_EQ(capacities_after(0.050), std::make_pair(2u, 2u));
+  // Short episodes: only the simulation worker batches.
+  EXPECT_EQ(capacities_after(0.001), std::make_pair(5u, 2u));
 }
 
 TEST_F(DispatcherTest, AStoppingWorkerHandsItsWorkOverAtOnceEvenWithZeroSlots) {
