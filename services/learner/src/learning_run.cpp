@@ -304,6 +304,80 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   std::size_t valid_results = 0;
   std::string first_failure;
   bool gave_up = false;
+  // Results are told in the order their candidates were asked, as the in-process evaluator
+  // returns them, whatever order workers answer in (a re-sent candidate, two workers): the
+  // optimizer's state, every row's evaluation number and best-so-far, and the best's
+  // evaluation are then those of the embedded run. An answer that comes before an earlier
+  // candidate's waits here; the optimizer could not use it before that one anyway (a
+  // speculation commits in order, a population once the generation is complete).
+  std::deque<std::uint64_t> tell_order;                // asked, not told yet, in ask order
+  std::map<std::uint64_t, EvaluationResult> waiting;   // answered before an earlier ask
+  std::set<std::uint64_t> answered_moot;               // nothing to tell for these
+  auto tell = [&](EvaluationResult&& told) {
+    ++results_seen;
+    if (told.summary.status == physics::EpisodeStatus::ok && std::isfinite(told.value)) {
+      ++valid_results;
+    } else if (first_failure.empty()) {
+      first_failure = to_string(told.summary.status) +
+                      (told.summary.reason.empty() ? "" : ": " + told.summary.reason);
+    }
+    optimizer->tell(told.id, told.value);
+    const OptimizerProgress p = optimizer->progress();
+    // A row is written once the optimizer says whether it used the value (a speculative
+    // optimizer may decide only when an earlier candidate's value arrives).
+    unresolved.emplace(told.id, Row{p.evaluations, told, p.best_value});
+    if (auto settled = optimizer->take_resolved()) {
+      for (const Resolution& r : *settled) {
+        auto row = unresolved.find(r.id);
+        if (row == unresolved.end()) {
+          if (!r.committed && !moot.erase(r.id)) discarded_untold.insert(r.id);
+          continue;
+        }
+        write_row(row->second, r.committed);
+        unresolved.erase(row);
+      }
+      if (discarded_untold.erase(told.id) && unresolved.count(told.id)) {
+        write_row(unresolved.at(told.id), false);
+        unresolved.erase(told.id);
+      }
+    } else {
+      write_row(unresolved.at(told.id), true);
+      unresolved.erase(told.id);
+    }
+    recent.push_back(std::move(told));
+    if (recent.size() > recent_limit) recent.pop_front();
+    // Only a finite best is a best: an optimizer whose every value was NaN still names a
+    // point (-inf), which is no result to report.
+    if (p.evaluations > 0 && std::isfinite(optimizer->best_value()) &&
+        (!best.known || optimizer->best_value() != best.value)) {
+      const std::vector<double> best_x = optimizer->best_x();
+      for (auto r = recent.rbegin(); r != recent.rend(); ++r) {
+        if (r->weights != best_x) continue;
+        best.known = true;
+        best.value = optimizer->best_value();
+        best.evaluation = p.evaluations;
+        best.weights = r->weights;
+        best.summary = physics::summary_to_json(r->summary);
+        break;
+      }
+    }
+  };
+  auto tell_in_order = [&] {
+    while (!tell_order.empty()) {
+      const std::uint64_t id = tell_order.front();
+      if (answered_moot.erase(id)) {
+        tell_order.pop_front();
+        continue;
+      }
+      auto it = waiting.find(id);
+      if (it == waiting.end()) return;
+      tell_order.pop_front();
+      EvaluationResult r = std::move(it->second);
+      waiting.erase(it);
+      tell(std::move(r));
+    }
+  };
+
   while (!optimizer->done()) {
     if (options.stop && options.stop->load()) {
       interrupted = true;
@@ -324,6 +398,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       } else {
         evaluator.submit(candidate->id, candidate->x);
       }
+      tell_order.push_back(candidate->id);
       ++in_flight;
     }
     if (in_flight == 0 && nothing_to_ask && !moot.empty()) {
@@ -332,6 +407,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       // that outvoted it). Evaluated after all, unchained.
       for (auto& [id, weights] : moot) {
         evaluator.submit(id, weights);
+        tell_order.push_back(id);
         ++in_flight;
       }
       if (options.progress) {
@@ -349,57 +425,14 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       // Skipped by its worker; the optimizer discards it once the better candidate before it
       // is committed (it may have been already).
       --in_flight;
+      answered_moot.insert(result->id);
       if (!discarded_untold.erase(result->id)) moot.emplace(result->id, std::move(result->weights));
     } else if (result) {
       --in_flight;
-      ++results_seen;
-      if (result->summary.status == physics::EpisodeStatus::ok && std::isfinite(result->value)) {
-        ++valid_results;
-      } else if (first_failure.empty()) {
-        first_failure = to_string(result->summary.status) +
-                        (result->summary.reason.empty() ? "" : ": " + result->summary.reason);
-      }
-      optimizer->tell(result->id, result->value);
-      const OptimizerProgress p = optimizer->progress();
-      // A row is written once the optimizer says whether it used the value (a speculative
-      // optimizer may decide only when an earlier candidate's value arrives).
-      unresolved.emplace(result->id, Row{p.evaluations, *result, p.best_value});
-      if (auto settled = optimizer->take_resolved()) {
-        for (const Resolution& r : *settled) {
-          auto row = unresolved.find(r.id);
-          if (row == unresolved.end()) {
-            if (!r.committed && !moot.erase(r.id)) discarded_untold.insert(r.id);
-            continue;
-          }
-          write_row(row->second, r.committed);
-          unresolved.erase(row);
-        }
-        if (discarded_untold.erase(result->id) && unresolved.count(result->id)) {
-          write_row(unresolved.at(result->id), false);
-          unresolved.erase(result->id);
-        }
-      } else {
-        write_row(unresolved.at(result->id), true);
-        unresolved.erase(result->id);
-      }
-      recent.push_back(std::move(*result));
-      if (recent.size() > recent_limit) recent.pop_front();
-      // Only a finite best is a best: an optimizer whose every value was NaN still names a
-      // point (-inf), which is no result to report.
-      if (p.evaluations > 0 && std::isfinite(optimizer->best_value()) &&
-          (!best.known || optimizer->best_value() != best.value)) {
-        const std::vector<double> best_x = optimizer->best_x();
-        for (auto r = recent.rbegin(); r != recent.rend(); ++r) {
-          if (r->weights != best_x) continue;
-          best.known = true;
-          best.value = optimizer->best_value();
-          best.evaluation = p.evaluations;
-          best.weights = r->weights;
-          best.summary = physics::summary_to_json(r->summary);
-          break;
-        }
-      }
+      const std::uint64_t id = result->id;
+      waiting.emplace(id, std::move(*result));
     }
+    tell_in_order();
     if (!valid_before && valid_results == 0 && results_seen >= kStopAfterInvalidResults) {
       gave_up = true;
       break;
@@ -407,9 +440,15 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
     if (seconds_since(last_checkpoint) >= options.checkpoint_interval_s) checkpoint();
     if (seconds_since(last_progress) >= options.progress_interval_s) report();
   }
-  // Told values the run ended without using: speculations past the end of the budget.
+  // Told values the run ended without using: speculations past the end of the budget (and
+  // answers still waiting for an earlier candidate's).
   for (const auto& [id, row] : unresolved) write_row(row, false);
   unresolved.clear();
+  if (!waiting.empty()) {
+    const OptimizerProgress p = optimizer->progress();
+    for (const auto& [id, r] : waiting) write_row(Row{p.evaluations, r, p.best_value}, false);
+    waiting.clear();
+  }
   checkpoint();
   report();
 

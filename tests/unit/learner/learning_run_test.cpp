@@ -216,6 +216,45 @@ TEST(LearningRun, MootSpeculationsAreSkippedAndTheRunIsTheSequentialOne) {
   EXPECT_EQ(read_csv(options.run_dir + "/evaluations.csv").size() - 1, chaining.evaluated());
 }
 
+// Every committed row as the embedded run writes it: evaluation number, value and best so far.
+std::vector<std::vector<std::string>> committed_rows_with_best(const std::string& dir) {
+  std::vector<std::vector<std::string>> out;
+  const auto rows = read_csv(dir + "/evaluations.csv");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].size() > 12 && rows[i][12] == "1") out.push_back({rows[i][0], rows[i][2], rows[i][11]});
+  }
+  return out;
+}
+
+// Answers in any order (newest first here; a re-sent candidate or a second worker does the
+// same) are told in the order their candidates were asked: the committed rows, their
+// evaluation numbers and best-so-far column, and the best's evaluation are the embedded run's,
+// for a speculative optimizer (DHC) and a population (CMA-ES) alike.
+TEST(LearningRun, AnswersInAnyOrderGiveTheSequentialRunsRows) {
+  for (const std::string algorithm : {"dhc", "cmaes"}) {
+    SCOPED_TRACE(algorithm);
+    ExperimentSpec spec = tiny_experiment(70);
+    spec.algorithm = algorithm;
+    if (algorithm == "cmaes") spec.optimizer_parameters = nlohmann::json::object();
+    ExperimentSetup setup(spec);
+    const std::string ref_dir = fresh_dir("imp_learning_run_in_order_ref_" + algorithm);
+    LearnOptions ref_options;
+    ref_options.run_dir = ref_dir;
+    InProcessEvaluator sequential(setup);
+    const LearnResult reference = learn(setup, sequential, ref_options);
+
+    ReversingEvaluator reversing(setup, 4);
+    LearnOptions options;
+    options.run_dir = fresh_dir("imp_learning_run_in_order_" + algorithm);
+    const LearnResult result = learn(setup, reversing, options);
+    EXPECT_EQ(result.best_value, reference.best_value);
+    EXPECT_EQ(result.best_weights, reference.best_weights);
+    EXPECT_EQ(committed_rows_with_best(options.run_dir), committed_rows_with_best(ref_dir));
+    std::ifstream a(options.run_dir + "/best.json"), b(ref_dir + "/best.json");
+    EXPECT_EQ(nlohmann::json::parse(a).at("evaluation"), nlohmann::json::parse(b).at("evaluation"));
+  }
+}
+
 TEST(LearningRun, AMootAnswerTheOptimizerStillNeedsIsSentAgain) {
   ExperimentSetup setup(tiny_experiment(40));
   const LearnResult reference = sequential_run(setup, "imp_learning_run_sequential_40").result;
