@@ -204,6 +204,26 @@ expect_same_best() {
   fi
   say "  ok (best evaluation: distributed $(grep -m1 '"evaluation":' "$a" | tr -dc 0-9), embedded $(grep -m1 '"evaluation":' "$b" | tr -dc 0-9))"
 }
+# expect_same_rows RUN_DIR EMBEDDED_DIR LABEL: the committed rows of evaluations.csv are the
+# embedded run's, in order: evaluation number, value, status, every summary field and the best
+# so far (not the candidate id, which speculation numbers differently), and best.json names the
+# same evaluation. Results are told in ask order whatever order workers answer in.
+expect_same_rows() {
+  local a=$1/evaluations.csv b=$2/evaluations.csv label=$3
+  check "$label: committed rows of evaluations.csv identical to embedded ($(($(wc -l <"$b") - 1)) rows there)"
+  [ -f "$a" ] || fail "$label: no evaluations.csv in $1"
+  committed_rows() { awk -F, 'NR > 1 && $13 == "1"' "$1" | sort -t, -k1,1n -s | cut -d, -f1,3-12; }
+  if ! diff <(committed_rows "$b") <(committed_rows "$a") >"$TMP/rows-diff"; then
+    echo "--- embedded $b / +++ distributed $a (first differences)" >&2
+    head -n 8 "$TMP/rows-diff" >&2
+    fail "$label: committed rows differ from the embedded run's"
+  fi
+  local ea eb
+  ea=$(grep -m1 '"evaluation":' "$1/best.json" | tr -dc 0-9)
+  eb=$(grep -m1 '"evaluation":' "$2/best.json" | tr -dc 0-9)
+  [ "$ea" = "$eb" ] || fail "$label: best.json names evaluation $ea, the embedded run's $eb"
+  say "  ok"
+}
 # expect_completed RUN_DIR BUDGET LABEL: summary.json says completed with BUDGET evaluations.
 expect_completed() {
   local s=$1/summary.json budget=$2 label=$3

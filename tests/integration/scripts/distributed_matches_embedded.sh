@@ -25,6 +25,7 @@ DIST=$(run_dir "$TMP/dist")
 [ -n "$DIST" ] || fail "learner created no run directory under $TMP/dist"
 expect_completed "$DIST" "$BUDGET" "distributed"
 expect_same_best "$DIST" "$EMB" "distributed"
+expect_same_rows "$DIST" "$EMB" "distributed"
 check "speculation behind a success was skipped, not run (moot_skipped in the summary)"
 moot=$(grep -o '"moot_skipped": *[0-9]*' "$TMP/learner.out" | grep -o '[0-9]*$')
 [ "${moot:-0}" -ge 1 ] || fail "summary: moot_skipped is '${moot:-missing}' (DHC on a worker holding more than its slots)"

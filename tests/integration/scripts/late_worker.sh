@@ -32,4 +32,5 @@ T_DIST=$(elapsed "$t0")
 DIST=$(run_dir "$TMP/dist")
 expect_completed "$DIST" "$BUDGET" "late worker"
 expect_same_best "$DIST" "$EMB" "late worker"
+expect_same_rows "$DIST" "$EMB" "late worker"
 say "PASS (learner wall time ${T_DIST} s incl. 3 s without worker, $(resent_count learner) sent again)"

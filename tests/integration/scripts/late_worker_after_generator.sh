@@ -36,4 +36,5 @@ check "no evaluation failed (every status ok)"
 failed=$(awk -F, 'NR > 1 && $4 != "ok"' "$DIST/evaluations.csv" | wc -l)
 [ "$failed" = 0 ] || fail "$failed evaluations failed: $(awk -F, 'NR > 1 && $4 != "ok"' "$DIST/evaluations.csv" | head -3)"
 expect_same_best "$DIST" "$EMB" "worker after generator"
+expect_same_rows "$DIST" "$EMB" "worker after generator"
 say "PASS"

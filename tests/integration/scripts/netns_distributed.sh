@@ -30,6 +30,7 @@ DIST=$(run_dir "$TMP/dist")
 [ -n "$DIST" ] || fail "learner created no run directory"
 expect_completed "$DIST" "$BUDGET" "across hosts"
 expect_same_best "$DIST" "$EMB" "across hosts"
+expect_same_rows "$DIST" "$EMB" "across hosts"
 check "each service ran on its host's interface only (UDP, no shared memory)"
 expect_network learner 10.77.0.1
 expect_network physics-h2 10.77.0.2

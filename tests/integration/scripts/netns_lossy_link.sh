@@ -54,6 +54,7 @@ DIST=$(run_dir "$TMP/dist")
 [ -n "$DIST" ] || fail "learner created no run directory"
 expect_completed "$DIST" "$BUDGET" "lossy links"
 expect_same_best "$DIST" "$EMB" "lossy links"
+expect_same_rows "$DIST" "$EMB" "lossy links"
 check "packets were dropped on the links (the filter or the emulator acted)"
 for k in 2 3; do
   c=$(netns_link_counters "$NETNS_PREFIX" "$k")

@@ -27,5 +27,6 @@ for round in 1 2 3; do
   DIST=$(run_dir "$TMP/dist$round")
   expect_completed "$DIST" "$BUDGET" "paused worker, round $round"
   expect_same_best "$DIST" "$EMB" "paused worker, round $round"
+  expect_same_rows "$DIST" "$EMB" "paused worker, round $round"
 done
 say "PASS"

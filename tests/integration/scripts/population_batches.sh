@@ -29,6 +29,7 @@ DIST=$(run_dir "$TMP/dist")
 [ -n "$DIST" ] || fail "learner created no run directory under $TMP/dist"
 expect_completed "$DIST" "$BUDGET" "distributed"
 expect_same_best "$DIST" "$EMB" "distributed"
+expect_same_rows "$DIST" "$EMB" "distributed"
 
 requests=$(sed -n 's/.*"requests_sent": *\([0-9][0-9]*\).*/\1/p' "$TMP/learner.out")
 samples=$(sed -n 's/.*"result_samples": *\([0-9][0-9]*\).*/\1/p' "$TMP/learner.out")

@@ -35,6 +35,7 @@ for seed in 1 2; do
   [ -n "$DIST" ] || fail "learner L$seed created no run directory"
   expect_completed "$DIST" "$BUDGET" "L$seed (seed $seed)"
   expect_same_best "$DIST" "${EMB[$seed]}" "L$seed (seed $seed)"
+  expect_same_rows "$DIST" "${EMB[$seed]}" "L$seed (seed $seed)"
 done
 check "a speculation's success on one worker was told to the other (moot_notices in the summaries)"
 notices=0

@@ -33,4 +33,5 @@ if grep -q 'worker w1 lost' "$TMP/learner.log"; then fail "w1 was treated as los
 check "nothing was sent again for a deadline or a loss"
 [ "$(resent_count learner)" = 0 ] || fail "$(resent_count learner) candidates sent again"
 expect_same_best "$DIST" "$EMB" "after SIGTERM"
+expect_same_rows "$DIST" "$EMB" "after SIGTERM"
 say "PASS ($(handover_count learner) handed over)"
