@@ -10,6 +10,7 @@ set(IMP_INTEGRATION_SCRIPTS
   late_worker_after_generator
   worker_sigterm_handover
   paused_worker
+  chaos_workers
   logger_first_request
   two_learners
   forged_results
