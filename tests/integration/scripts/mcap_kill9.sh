@@ -21,10 +21,16 @@ start_generator gen
 start_worker w1 2
 sleep 1
 start_learner learner "$TMP/dist" --budget "$BUDGET"
-check "kill -9 of the logger once the run has results"
+check "kill -9 of the logger once the run has results and a closed chunk holds one"
+# A chunk is closed once it is --chunk-ms old, by the logger's own thread: on a loaded machine
+# that can come after the whole (short) run, so the kill waits for a result that a reader can
+# already see in the file, not only for rows in evaluations.csv.
 deadline=$((SECONDS + 60))
-until [ "$(data_rows "$(run_dir "$TMP/dist")/evaluations.csv")" -ge 20 ]; do
-  [ $SECONDS -lt $deadline ] || fail "the run wrote no 20 evaluations in 60 s"
+until [ "$(data_rows "$(run_dir "$TMP/dist")/evaluations.csv")" -ge 20 ] &&
+      live=$(ls "$TMP"/rec/*.mcap 2>/dev/null | head -n1) && [ -n "$live" ] &&
+      { "$CLI_BIN" log-read "$live" >"$TMP/live.out" 2>/dev/null || true; } &&
+      grep -q ' imp/episode/result {' "$TMP/live.out"; do
+  [ $SECONDS -lt $deadline ] || fail "no 20 evaluations, or no result in a closed chunk of the recording, in 60 s"
   sleep 0.2
 done
 kill -KILL "$(service_pid logger)"
