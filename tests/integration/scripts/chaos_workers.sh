@@ -16,10 +16,6 @@ source "$(dirname "$0")/common.sh"
 ASSETS="$REPO_ROOT/tests/assets/experiments"
 RANDOM=${IMP_CHAOS_SEED:-7}
 
-restart_worker() {  # NAME: a fresh worker under the same id
-  start_worker "$1" 1
-}
-
 faults_while_learning() {  # LEARNER: until it exits; prints what it did
   local learner=$1 n=0 w pid
   while is_running "$learner"; do
@@ -35,11 +31,11 @@ faults_while_learning() {  # LEARNER: until it exits; prints what it did
          kill -CONT "$pid" 2>/dev/null || true ;;
       1) say "  fault $n: $w killed (SIGKILL) and started again"
          kill -KILL "$pid" 2>/dev/null || true
-         restart_worker "$w" ;;
+         start_worker "$w" 1 ;;
       2) say "  fault $n: $w stopped (SIGTERM) and started again"
          kill -TERM "$pid" 2>/dev/null || true
          sleep 0.3
-         restart_worker "$w" ;;
+         start_worker "$w" 1 ;;
     esac
   done
   FAULTS=$n

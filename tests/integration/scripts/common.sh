@@ -204,6 +204,9 @@ expect_same_best() {
   fi
   say "  ok (best evaluation: distributed $(grep -m1 '"evaluation":' "$a" | tr -dc 0-9), embedded $(grep -m1 '"evaluation":' "$b" | tr -dc 0-9))"
 }
+# committed_rows CSV: the rows the optimizer committed, by evaluation number, all columns but the
+# candidate id (speculation numbers candidates differently) and what follows `committed`.
+committed_rows() { awk -F, 'NR > 1 && $13 == "1"' "$1" | sort -t, -k1,1n -s | cut -d, -f1,3-12; }
 # expect_same_rows RUN_DIR EMBEDDED_DIR LABEL: the committed rows of evaluations.csv are the
 # embedded run's, in order: evaluation number, value, status, every summary field and the best
 # so far (not the candidate id, which speculation numbers differently), and best.json names the
@@ -212,7 +215,6 @@ expect_same_rows() {
   local a=$1/evaluations.csv b=$2/evaluations.csv label=$3
   check "$label: committed rows of evaluations.csv identical to embedded ($(($(wc -l <"$b") - 1)) rows there)"
   [ -f "$a" ] || fail "$label: no evaluations.csv in $1"
-  committed_rows() { awk -F, 'NR > 1 && $13 == "1"' "$1" | sort -t, -k1,1n -s | cut -d, -f1,3-12; }
   if ! diff <(committed_rows "$b") <(committed_rows "$a") >"$TMP/rows-diff"; then
     echo "--- embedded $b / +++ distributed $a (first differences)" >&2
     head -n 8 "$TMP/rows-diff" >&2

@@ -160,12 +160,17 @@ TEST(LearningRun, SpeculativeRowsAreMarkedAndTheBestIsTheOptimizers) {
   EXPECT_EQ(summary.at("best").at("weights").get<std::vector<double>>(), result.best_weights);
 }
 
-// The committed rows (evaluation, value) of a run's evaluations.csv, in order.
-std::vector<std::pair<std::string, std::string>> committed_rows(const std::string& dir) {
-  std::vector<std::pair<std::string, std::string>> out;
+// The committed rows of a run's evaluations.csv, in order, as the given columns (0:
+// evaluation, 2: value, 11: best so far; 12 is "committed").
+using Rows = std::vector<std::vector<std::string>>;
+Rows committed_rows(const std::string& dir, const std::vector<std::size_t>& columns = {0, 2}) {
+  Rows out;
   const auto rows = read_csv(dir + "/evaluations.csv");
   for (std::size_t i = 1; i < rows.size(); ++i) {
-    if (rows[i].size() > 12 && rows[i][12] == "1") out.emplace_back(rows[i][0], rows[i][2]);
+    if (rows[i].size() <= 12 || rows[i][12] != "1") continue;
+    std::vector<std::string> picked;
+    for (std::size_t c : columns) picked.push_back(rows[i].at(c));
+    out.push_back(std::move(picked));
   }
   return out;
 }
@@ -180,13 +185,14 @@ std::string fresh_dir(const std::string& name) {
 // The embedded (sequential) run that every other evaluator must reproduce, and its committed rows.
 struct Reference {
   LearnResult result;
-  std::vector<std::pair<std::string, std::string>> rows;
+  Rows rows;
+  std::string dir;
 };
 Reference sequential_run(ExperimentSetup& setup, const std::string& name) {
   LearnOptions options;
   options.run_dir = fresh_dir(name);
   InProcessEvaluator sequential(setup);
-  Reference r{learn(setup, sequential, options), {}};
+  Reference r{learn(setup, sequential, options), {}, options.run_dir};
   r.rows = committed_rows(options.run_dir);
   return r;
 }
@@ -216,16 +222,6 @@ TEST(LearningRun, MootSpeculationsAreSkippedAndTheRunIsTheSequentialOne) {
   EXPECT_EQ(read_csv(options.run_dir + "/evaluations.csv").size() - 1, chaining.evaluated());
 }
 
-// Every committed row as the embedded run writes it: evaluation number, value and best so far.
-std::vector<std::vector<std::string>> committed_rows_with_best(const std::string& dir) {
-  std::vector<std::vector<std::string>> out;
-  const auto rows = read_csv(dir + "/evaluations.csv");
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    if (rows[i].size() > 12 && rows[i][12] == "1") out.push_back({rows[i][0], rows[i][2], rows[i][11]});
-  }
-  return out;
-}
-
 // Answers in any order (newest first here; a re-sent candidate or a second worker does the
 // same) are told in the order their candidates were asked: the committed rows, their
 // evaluation numbers and best-so-far column, and the best's evaluation are the embedded run's,
@@ -237,11 +233,9 @@ TEST(LearningRun, AnswersInAnyOrderGiveTheSequentialRunsRows) {
     spec.algorithm = algorithm;
     if (algorithm == "cmaes") spec.optimizer_parameters = nlohmann::json::object();
     ExperimentSetup setup(spec);
-    const std::string ref_dir = fresh_dir("imp_learning_run_in_order_ref_" + algorithm);
-    LearnOptions ref_options;
-    ref_options.run_dir = ref_dir;
-    InProcessEvaluator sequential(setup);
-    const LearnResult reference = learn(setup, sequential, ref_options);
+    const Reference ref = sequential_run(setup, "imp_learning_run_in_order_ref_" + algorithm);
+    const LearnResult& reference = ref.result;
+    const std::string& ref_dir = ref.dir;
 
     ReversingEvaluator reversing(setup, 4);
     LearnOptions options;
@@ -249,7 +243,7 @@ TEST(LearningRun, AnswersInAnyOrderGiveTheSequentialRunsRows) {
     const LearnResult result = learn(setup, reversing, options);
     EXPECT_EQ(result.best_value, reference.best_value);
     EXPECT_EQ(result.best_weights, reference.best_weights);
-    EXPECT_EQ(committed_rows_with_best(options.run_dir), committed_rows_with_best(ref_dir));
+    EXPECT_EQ(committed_rows(options.run_dir, {0, 2, 11}), committed_rows(ref_dir, {0, 2, 11}));
     std::ifstream a(options.run_dir + "/best.json"), b(ref_dir + "/best.json");
     EXPECT_EQ(nlohmann::json::parse(a).at("evaluation"), nlohmann::json::parse(b).at("evaluation"));
   }
