@@ -234,17 +234,15 @@ TEST(LearningRun, AnswersInAnyOrderGiveTheSequentialRunsRows) {
     if (algorithm == "cmaes") spec.optimizer_parameters = nlohmann::json::object();
     ExperimentSetup setup(spec);
     const Reference ref = sequential_run(setup, "imp_learning_run_in_order_ref_" + algorithm);
-    const LearnResult& reference = ref.result;
-    const std::string& ref_dir = ref.dir;
 
     ReversingEvaluator reversing(setup, 4);
     LearnOptions options;
     options.run_dir = fresh_dir("imp_learning_run_in_order_" + algorithm);
     const LearnResult result = learn(setup, reversing, options);
-    EXPECT_EQ(result.best_value, reference.best_value);
-    EXPECT_EQ(result.best_weights, reference.best_weights);
-    EXPECT_EQ(committed_rows(options.run_dir, {0, 2, 11}), committed_rows(ref_dir, {0, 2, 11}));
-    std::ifstream a(options.run_dir + "/best.json"), b(ref_dir + "/best.json");
+    EXPECT_EQ(result.best_value, ref.result.best_value);
+    EXPECT_EQ(result.best_weights, ref.result.best_weights);
+    EXPECT_EQ(committed_rows(options.run_dir, {0, 2, 11}), committed_rows(ref.dir, {0, 2, 11}));
+    std::ifstream a(options.run_dir + "/best.json"), b(ref.dir + "/best.json");
     EXPECT_EQ(nlohmann::json::parse(a).at("evaluation"), nlohmann::json::parse(b).at("evaluation"));
   }
 }
