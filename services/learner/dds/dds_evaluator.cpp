@@ -181,7 +181,13 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     imp::dds::Node& node = rt_.node();
     const auto verdict = senders_.on_status(
         s.service_id().to_string(), prefix, node.participant_identity(prefix),
-        [&node](const std::string& p) { return node.participant_present(p); });
+        // The participant bound to the id keeps it while it is discovered and the learner still
+        // hears its status: a SIGKILLed worker stays discovered until its participant lease
+        // runs out (Fast DDS: 20 s), and its restart under the same id would be refused that
+        // long; once the dispatcher has lost it (no status for --lost-after) the id is free.
+        [&](const std::string& p) {
+          return node.participant_present(p) && dispatcher_.has_worker(s.service_id().to_string());
+        });
     if (verdict != WorkerSenders::Status::accepted) {
       if (senders_.refused_statuses() <= 10) {
         rt_.log().warn("status for '{}' refused: {}", text::printable(s.service_id().to_string(), 256),

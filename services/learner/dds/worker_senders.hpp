@@ -8,7 +8,8 @@
 //   proved it holds, so neither can be claimed. Re-binding to a new participant (a restarted
 //   worker) is then allowed: its certificate says who it is.
 //   Without security nothing is authenticated: the first participant to announce an id keeps
-//   it while it is discovered (a rogue that announces first wins; docs/security.md).
+//   it while it is discovered and heard (the caller's `bound_present`; a rogue that announces
+//   first wins; docs/security.md).
 // No DDS here: the caller says who sent what (Node::participant_identity, participant_present).
 
 #include <cstdint>

@@ -146,6 +146,8 @@ class Dispatcher {
   /// in real time and is never bit-identical to another.
   bool has_worker_outside(const std::set<std::string>& avoid) const;
   bool is_hardware(const std::string& worker) const;
+  /// Whether `worker` is known now (announced, and not lost or stopping since).
+  bool has_worker(const std::string& worker) const { return workers_.count(worker) > 0; }
   /// Candidates that have waited `after_s` with no usable worker outside their `avoid`
   /// (e.g. a check's only other worker left): removed and returned, for the caller to settle.
   std::vector<std::uint64_t> take_unplaceable(Clock::time_point now, double after_s);
