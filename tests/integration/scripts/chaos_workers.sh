@@ -11,7 +11,7 @@ set -euo pipefail
 # shellcheck disable=SC2034,SC2046,SC1091  # TEST_NAME/DOMAIN/EXPERIMENT* are read by common.sh
 TEST_NAME=chaos_workers
 DOMAIN=${IMP_TEST_DOMAIN:-72}
-BUDGET=900
+BUDGET=1800  # a run of ~3-4 s: long enough for several faults, also once restarts are quick
 source "$(dirname "$0")/common.sh"
 ASSETS="$REPO_ROOT/tests/assets/experiments"
 RANDOM=${IMP_CHAOS_SEED:-7}
