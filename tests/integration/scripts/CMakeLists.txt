@@ -11,6 +11,7 @@ set(IMP_INTEGRATION_SCRIPTS
   worker_sigterm_handover
   paused_worker
   chaos_workers
+  restart_same_id
   logger_first_request
   two_learners
   forged_results
