@@ -111,7 +111,15 @@ DataWriterQos writer_qos(TopicKind kind) {
   times.heartbeatPeriod = kind == TopicKind::stream ? eprosima::fastrtps::Duration_t(0, 25000000)
                                                     : eprosima::fastrtps::Duration_t(0, 100000000);
   times.nackResponseDelay = eprosima::fastrtps::Duration_t(0, 1000000);
-  times.nackSupressionDuration = eprosima::fastrtps::Duration_t(0, 0);
+  // After each sample sent, the writer arms a NACK-suppression timer per reader; at Fast DDS's
+  // default of 0 it fires at once, a wake-up of the event thread (and a lock on the writer)
+  // for every request and result. 5 ms, shorter than the heartbeat period, lets one firing
+  // cover the samples of a burst. Measured (docs/services.md): DHC on 2 real workers, learner
+  // context switches 15.3k -> 11.6-12.7k per 3000 episodes, its CPU per committed episode
+  // 129 -> 108-110 us, the rate +1-2 %; DHC against the stub 19.5k -> 24.0k episodes/s; on
+  // lossy links (2.2 ms and 40 ms round trip, 2 % loss) no change in rate. The price: a NACK
+  // for a sample sent less than 5 ms before is answered after the next heartbeat instead.
+  times.nackSupressionDuration = eprosima::fastrtps::Duration_t(0, 5000000);
   if (kind == TopicKind::state) {
     // Liveliness lease 2 s: readers see a writer's instances lose their writer when its
     // process dies (the learner's own check is the status heartbeat's age).
