@@ -9,7 +9,9 @@
 
 #include <charconv>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <deque>
 #include <map>
@@ -99,13 +101,13 @@ class EvaluationLog {
     row << '\n';
     const std::string text = row.str();
     if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
-      throw std::runtime_error("cannot write " + path_);
+      throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
     }
     if (Clock::now() - last_flush_ >= flush_interval) flush();
   }
 
   void flush() {
-    if (std::fflush(file_) != 0) throw std::runtime_error("cannot write " + path_);
+    if (std::fflush(file_) != 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
     last_flush_ = Clock::now();
   }
   /// The file's size, every row written so far on disk.
@@ -129,7 +131,7 @@ class EvaluationLog {
     for (std::size_t i = 0; i < setup.policy().weight_count(); ++i) h += ",w" + std::to_string(i);
     h += '\n';
     if (std::fwrite(h.data(), 1, h.size(), file_) != h.size() || std::fflush(file_) != 0) {
-      throw std::runtime_error("cannot write " + path_);
+      throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
     }
   }
 

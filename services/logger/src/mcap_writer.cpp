@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 
 namespace imp::logger {
@@ -39,7 +41,7 @@ McapWriter::McapWriter(const std::string& path, const std::string& profile,
     throw std::invalid_argument("zstd level: expected 0.." + std::to_string(ZSTD_maxCLevel()) +
                                 ", got " + std::to_string(options_.zstd_level));
   file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) throw std::runtime_error("recording file " + path + ": cannot open it for writing");
+  if (!file_) throw std::runtime_error("recording file " + path + ": cannot open it for writing: " + std::strerror(errno));
   std::string h;
   mcap::put_string(h, profile);
   mcap::put_string(h, library);
@@ -56,7 +58,7 @@ McapWriter::~McapWriter() {
 
 void McapWriter::emit(const std::string& bytes) {
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size())
-    throw std::runtime_error("recording file " + path_ + ": write failed");
+    throw std::runtime_error("recording file " + path_ + ": write failed: " + std::strerror(errno));
   data_crc_ = crc32_update(data_crc_, bytes.data(), bytes.size());
   offset_ += bytes.size();
 }
@@ -126,7 +128,7 @@ void McapWriter::close_chunk() {
   if (finished_) return;
   if (chunk_.empty()) {  // nothing to write, but what was written goes to the kernel
     if (std::fflush(file_) != 0)
-      throw std::runtime_error("recording file " + path_ + ": flush failed");
+      throw std::runtime_error("recording file " + path_ + ": flush failed: " + std::strerror(errno));
     return;
   }
   std::string compressed;
@@ -171,7 +173,7 @@ void McapWriter::close_chunk() {
     out += r;
   }
   emit(out);
-  if (std::fflush(file_) != 0) throw std::runtime_error("recording file " + path_ + ": flush failed");
+  if (std::fflush(file_) != 0) throw std::runtime_error("recording file " + path_ + ": flush failed: " + std::strerror(errno));
   chunk_indexes_.push_back(std::move(index));
   chunk_.clear();
   chunk_index_.clear();
@@ -251,7 +253,7 @@ void McapWriter::finish() {
   std::string crc_input = tail + footer_head;
   mcap::put_u32(footer_head, crc32_update(0, crc_input.data(), crc_input.size()));
   emit(tail + footer_head + std::string(mcap::magic, 8));
-  if (std::fflush(file_) != 0) throw std::runtime_error("recording file " + path_ + ": flush failed");
+  if (std::fflush(file_) != 0) throw std::runtime_error("recording file " + path_ + ": flush failed: " + std::strerror(errno));
 }
 
 }  // namespace imp::logger

@@ -220,3 +220,22 @@ TEST(McapRecording, RotatesByAge) {
   rec.finish();
   fs::remove_all(dir);
 }
+
+// A full disk (/dev/full answers every write with ENOSPC) is an error that names the file and
+// the reason, the first time the data reaches the kernel: never a recording that silently stops.
+TEST(Mcap, FullDiskIsAnErrorNamingTheFileAndTheReason) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  try {
+    lg::McapWriter w("/dev/full", "", "test", lg::McapChunkOptions{1024, 0});
+    const auto s = w.add_schema("test::Blob", "omgidl", "struct Blob { long x; };");
+    const auto a = w.add_channel("a", s, "cdr");
+    const std::vector<std::uint8_t> data(512, 7);
+    for (std::uint32_t i = 0; i < 10000; ++i) w.write(a, i + 1, i, i, data.data(), data.size());
+    w.finish();
+    FAIL() << "5 MB written to /dev/full without an error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/dev/full"), std::string::npos) << what;
+    EXPECT_NE(what.find("No space left on device"), std::string::npos) << what;
+  }
+}
