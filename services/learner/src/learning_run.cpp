@@ -7,12 +7,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
 #include <chrono>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <map>
 #include <set>
@@ -31,6 +31,11 @@ std::string exact(double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
+}
+
+// errno after a failed fwrite/fflush names the cause (e.g. "No space left on device").
+std::runtime_error cannot_write(const std::string& path) {
+  return std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
 }
 
 double seconds_since(Clock::time_point t) {
@@ -101,13 +106,13 @@ class EvaluationLog {
     row << '\n';
     const std::string text = row.str();
     if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
-      throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+      throw cannot_write(path_);
     }
     if (Clock::now() - last_flush_ >= flush_interval) flush();
   }
 
   void flush() {
-    if (std::fflush(file_) != 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+    if (std::fflush(file_) != 0) throw cannot_write(path_);
     last_flush_ = Clock::now();
   }
   /// The file's size, every row written so far on disk.
@@ -131,7 +136,7 @@ class EvaluationLog {
     for (std::size_t i = 0; i < setup.policy().weight_count(); ++i) h += ",w" + std::to_string(i);
     h += '\n';
     if (std::fwrite(h.data(), 1, h.size(), file_) != h.size() || std::fflush(file_) != 0) {
-      throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+      throw cannot_write(path_);
     }
   }
 

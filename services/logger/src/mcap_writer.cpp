@@ -14,6 +14,12 @@ namespace imp::logger {
 
 namespace {
 
+// What a failed fopen/fwrite/fflush leaves in errno names the cause (a full disk, a removed
+// directory): the message says it beside the file.
+std::runtime_error file_error(const std::string& path, const char* what) {
+  return std::runtime_error("recording file " + path + ": " + what + ": " + std::strerror(errno));
+}
+
 std::array<std::uint32_t, 256> make_crc_table() {
   std::array<std::uint32_t, 256> t{};
   for (std::uint32_t i = 0; i < 256; ++i) {
@@ -41,7 +47,7 @@ McapWriter::McapWriter(const std::string& path, const std::string& profile,
     throw std::invalid_argument("zstd level: expected 0.." + std::to_string(ZSTD_maxCLevel()) +
                                 ", got " + std::to_string(options_.zstd_level));
   file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) throw std::runtime_error("recording file " + path + ": cannot open it for writing: " + std::strerror(errno));
+  if (!file_) throw file_error(path, "cannot open it for writing");
   std::string h;
   mcap::put_string(h, profile);
   mcap::put_string(h, library);
@@ -58,7 +64,7 @@ McapWriter::~McapWriter() {
 
 void McapWriter::emit(const std::string& bytes) {
   if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size())
-    throw std::runtime_error("recording file " + path_ + ": write failed: " + std::strerror(errno));
+    throw file_error(path_, "write failed");
   data_crc_ = crc32_update(data_crc_, bytes.data(), bytes.size());
   offset_ += bytes.size();
 }
@@ -128,7 +134,7 @@ void McapWriter::close_chunk() {
   if (finished_) return;
   if (chunk_.empty()) {  // nothing to write, but what was written goes to the kernel
     if (std::fflush(file_) != 0)
-      throw std::runtime_error("recording file " + path_ + ": flush failed: " + std::strerror(errno));
+      throw file_error(path_, "flush failed");
     return;
   }
   std::string compressed;
@@ -173,7 +179,7 @@ void McapWriter::close_chunk() {
     out += r;
   }
   emit(out);
-  if (std::fflush(file_) != 0) throw std::runtime_error("recording file " + path_ + ": flush failed: " + std::strerror(errno));
+  if (std::fflush(file_) != 0) throw file_error(path_, "flush failed");
   chunk_indexes_.push_back(std::move(index));
   chunk_.clear();
   chunk_index_.clear();
@@ -253,7 +259,7 @@ void McapWriter::finish() {
   std::string crc_input = tail + footer_head;
   mcap::put_u32(footer_head, crc32_update(0, crc_input.data(), crc_input.size()));
   emit(tail + footer_head + std::string(mcap::magic, 8));
-  if (std::fflush(file_) != 0) throw std::runtime_error("recording file " + path_ + ": flush failed: " + std::strerror(errno));
+  if (std::fflush(file_) != 0) throw file_error(path_, "flush failed");
 }
 
 }  // namespace imp::logger
