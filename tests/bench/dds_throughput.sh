@@ -12,6 +12,8 @@
 # CMA-ES of population 8 (tests/bench/experiments/config1-kp-cmaes-8.json: on 2 workers a
 # generation of 7 splits 4/3, so one worker idles an episode in every four, a ceiling of 1.75x
 # that no transport removes; 8 splits evenly).
+# The embedded run goes first and last; ratios are against the mean of the two, and the drift
+# between them is printed (this machine's speed moves by up to 25 % within an hour).
 # Each services row shows the whole run and the rate and CPU from the learner's first request
 # on (its summary's *_after_first_request), with the start-up before it apart (participant,
 # discovery and its 0.5 s settling wait, the trajectory: a fixed cost per learner start, which
@@ -30,7 +32,7 @@ while [ $# -gt 0 ]; do
     --experiment) experiments=("${2:?}"); shift ;;
     --bin) bin=${2:?}; shift ;;
     --domain) domain=${2:?}; shift ;;
-    -h|--help) sed -n '2,21p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "dds_throughput.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
@@ -45,8 +47,14 @@ bench_one() {  # bench_one EXPERIMENT: the table for one experiment
 local experiment=$1 out
 out="$tmp/$(basename "$experiment" .json)"
 mkdir -p "$out"
-"$bin/services/cli/imp" learn "$experiment" --budget "$budget" --out "$out/embedded" --quiet > "$out/embedded.json" 2>/dev/null
-embedded=$(field evaluations_per_s_last_process "$out/embedded.json")
+embedded_rate() {  # embedded_rate TAG: one embedded run's committed episodes/s
+  "$bin/services/cli/imp" learn "$experiment" --budget "$budget" --out "$out/$1" --quiet > "$out/$1.json" 2>/dev/null
+  field evaluations_per_s_last_process "$out/$1.json"
+}
+# The embedded run before and after the services runs: this machine's speed moves by up to
+# 25 % within an hour, so the ratios are taken against the mean of the two and the drift
+# between them is printed (a ratio is no more exact than that drift).
+embedded_before=$(embedded_rate embedded-before)
 
 run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET [LEARNER_FLAG]]] -> "rate cpu_us resent rows rate_after cpu_after start_s"
   local n=$1 worker=${2:-$bin/services/physics/imp-physics} b=${3:-$budget} flag=${4:-}
@@ -76,10 +84,13 @@ read -r twon cpu2n resent2n rows2n twon_a cpu2n_a start2n <<<"$(run_stack 2 "$bi
 stub_budget=$((budget * 10))
 read -r stub cpus resents rowss stub_a cpus_a starts <<<"$(run_stack 1 "$bin/tests/bench/stub_worker" "$stub_budget")"
 
+embedded_after=$(embedded_rate embedded-after)
+embedded=$(awk -v a="$embedded_before" -v b="$embedded_after" 'BEGIN { printf "%.3f", (a + b) / 2 }')
 episode_us=$(awk -v r="$embedded" 'BEGIN { printf "%.0f", 1e6 / r }')
 printf '%s, budget %s, %s\n\n' "$(basename "$experiment")" "$budget" "$(nproc) cores"
 printf '| run | from the first request: committed episodes/s, ratio to embedded | learner CPU per committed episode from the first request (us) | whole run: committed episodes/s, ratio, CPU (us) | episodes run / committed | start-up (s) |\n|---|---|---|---|---|---|\n'
-printf '| embedded (imp learn) | %.1f, 1.00 | - | - | 1.00 | - |\n' "$embedded"
+awk -v m="$embedded" -v a="$embedded_before" -v b="$embedded_after" \
+  'BEGIN { printf "| embedded (imp learn), mean of a run before (%.1f) and after (%.1f) the others | %.1f, 1.00 | - | - | 1.00 | - |\n", a, b, m }'
 row() {  # row LABEL RATE CPU ROWS BUDGET RATE_AFTER CPU_AFTER START [stub]
   awk -v e="$embedded" -v l="$1" -v r="$2" -v c="$3" -v n="$4" -v b="$5" -v ra="$6" -v ca="$7" -v s="$8" -v stub="${9:-}" \
     'BEGIN { if (stub == "") printf "| %s | %.1f, %.2f | %.0f | %.1f, %.2f, %.0f | %.2f | %.2f |\n", l, ra, ra / e, ca, r, r / e, c, n / b, s;
@@ -92,6 +103,8 @@ row "services, 2 workers, best checks off (--no-verify-best)" "$twon" "$cpu2n" "
 row "learner + stub worker, budget $stub_budget (target >= 20000/s, 10 us)" "$stub" "$cpus" "$rowss" "$stub_budget" "$stub_a" "$cpus_a" "$starts" stub
 awk -v ep="$episode_us" -v c="$cpu2_a" 'BEGIN { printf "\nan episode takes about %d us here; one learner could keep about %.0f workers busy (episode time / learner CPU per episode)\n", ep, ep / c }'
 echo "requests sent again: $resent1 (1 worker), $resent2 (2 workers)"
+awk -v a="$embedded_before" -v b="$embedded_after" \
+  'BEGIN { d = (b - a) / a * 100; printf "the machine drifted %+.1f %% between the embedded runs (before -> after)%s\n", d, (d > 5 || d < -5) ? ": ratios uncertain by that much, run again" : "" }'
 }
 
 for e in "${experiments[@]}"; do
