@@ -2,8 +2,9 @@
 # Benchmark (not a test): committed episodes per second of a learning run through the
 # services with 1 and 2 imp-physics workers, against the embedded run (imp learn, one
 # process), same experiment and budget, side by side; the learner's dispatch cost (its CPU
-# time per committed episode); and the learner alone against a stub worker that answers at
-# once (tests/bench/stub_worker.cpp). Every rate counts committed evaluations only.
+# time and its threads' context switches per committed episode); and the learner alone against
+# a stub worker that answers at once (tests/bench/stub_worker.cpp). Every rate counts
+# committed evaluations only.
 # Targets (issue 7): 1 worker >= 0.95x embedded, 2 workers >= 1.7x, learner CPU <= 10 us per
 # committed episode, stub >= 20k episodes/s. By default it runs three experiments: configuration
 # 1 with DHC (a sequential method: its speculative asks are partly discarded), with CMA-ES
@@ -32,7 +33,7 @@ while [ $# -gt 0 ]; do
     --experiment) experiments=("${2:?}"); shift ;;
     --bin) bin=${2:?}; shift ;;
     --domain) domain=${2:?}; shift ;;
-    -h|--help) sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "dds_throughput.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
@@ -74,33 +75,34 @@ run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET [LEARNER_FLAG]]] -> "r
   rows=$(($(wc -l < "$(ls -d "$out/$tag"/*/ | head -1)evaluations.csv") - 1))
   local j="$out/$tag.json"
   echo "$(field evaluations_per_s_last_process "$j") $(field learner_cpu_us_per_evaluation "$j") $(field sent_again "$j") $rows" \
-       "$(field evaluations_per_s_after_first_request "$j") $(field learner_cpu_us_per_evaluation_after_first_request "$j") $(field start_up_s "$j")"
+       "$(field evaluations_per_s_after_first_request "$j") $(field learner_cpu_us_per_evaluation_after_first_request "$j") $(field start_up_s "$j")" \
+       "$(field learner_context_switches_per_evaluation_after_first_request "$j")"
 }
-read -r one cpu1 resent1 rows1 one_a cpu1_a start1 <<<"$(run_stack 1)"
-read -r two cpu2 resent2 rows2 two_a cpu2_a start2 <<<"$(run_stack 2)"
+read -r one cpu1 resent1 rows1 one_a cpu1_a start1 sw1 <<<"$(run_stack 1)"
+read -r two cpu2 resent2 rows2 two_a cpu2_a start2 sw2 <<<"$(run_stack 2)"
 # The same without the learner's best checks (docs/services.md rule 8: every new best is run
 # again on the other worker before the optimizer may use it): what they cost.
-read -r twon cpu2n resent2n rows2n twon_a cpu2n_a start2n <<<"$(run_stack 2 "$bin/services/physics/imp-physics" "$budget" --no-verify-best)"
+read -r twon cpu2n resent2n rows2n twon_a cpu2n_a start2n sw2n <<<"$(run_stack 2 "$bin/services/physics/imp-physics" "$budget" --no-verify-best)"
 stub_budget=$((budget * 10))
-read -r stub cpus resents rowss stub_a cpus_a starts <<<"$(run_stack 1 "$bin/tests/bench/stub_worker" "$stub_budget")"
+read -r stub cpus resents rowss stub_a cpus_a starts sws <<<"$(run_stack 1 "$bin/tests/bench/stub_worker" "$stub_budget")"
 
 embedded_after=$(embedded_rate embedded-after)
 embedded=$(awk -v a="$embedded_before" -v b="$embedded_after" 'BEGIN { printf "%.3f", (a + b) / 2 }')
 episode_us=$(awk -v r="$embedded" 'BEGIN { printf "%.0f", 1e6 / r }')
 printf '%s, budget %s, %s\n\n' "$(basename "$experiment")" "$budget" "$(nproc) cores"
-printf '| run | from the first request: committed episodes/s, ratio to embedded | learner CPU per committed episode from the first request (us) | whole run: committed episodes/s, ratio, CPU (us) | episodes run / committed | start-up (s) |\n|---|---|---|---|---|---|\n'
+printf '| run | from the first request: committed episodes/s, ratio to embedded | learner CPU (us) and context switches per committed episode, from the first request | whole run: committed episodes/s, ratio, CPU (us) | episodes run / committed | start-up (s) |\n|---|---|---|---|---|---|\n'
 awk -v m="$embedded" -v a="$embedded_before" -v b="$embedded_after" \
   'BEGIN { printf "| embedded (imp learn), mean of a run before (%.1f) and after (%.1f) the others | %.1f, 1.00 | - | - | 1.00 | - |\n", a, b, m }'
-row() {  # row LABEL RATE CPU ROWS BUDGET RATE_AFTER CPU_AFTER START [stub]
-  awk -v e="$embedded" -v l="$1" -v r="$2" -v c="$3" -v n="$4" -v b="$5" -v ra="$6" -v ca="$7" -v s="$8" -v stub="${9:-}" \
-    'BEGIN { if (stub == "") printf "| %s | %.1f, %.2f | %.0f | %.1f, %.2f, %.0f | %.2f | %.2f |\n", l, ra, ra / e, ca, r, r / e, c, n / b, s;
-             else printf "| %s | %.1f | %.0f | %.1f, -, %.0f | %.2f | %.2f |\n", l, ra, ca, r, c, n / b, s }'
+row() {  # row LABEL RATE CPU ROWS BUDGET RATE_AFTER CPU_AFTER START SWITCHES_AFTER [stub]
+  awk -v e="$embedded" -v l="$1" -v r="$2" -v c="$3" -v n="$4" -v b="$5" -v ra="$6" -v ca="$7" -v s="$8" -v sw="$9" -v stub="${10:-}" \
+    'BEGIN { if (stub == "") printf "| %s | %.1f, %.2f | %.0f us, %.1f | %.1f, %.2f, %.0f | %.2f | %.2f |\n", l, ra, ra / e, ca, sw, r, r / e, c, n / b, s;
+             else printf "| %s | %.1f | %.0f us, %.1f | %.1f, -, %.0f | %.2f | %.2f |\n", l, ra, ca, sw, r, c, n / b, s }'
 }
-row "services, 1 worker (target >= 0.95)" "$one" "$cpu1" "$rows1" "$budget" "$one_a" "$cpu1_a" "$start1"
-row "services, 2 workers (target >= 1.7)" "$two" "$cpu2" "$rows2" "$budget" "$two_a" "$cpu2_a" "$start2"
-row "services, 2 workers, best checks off (--no-verify-best)" "$twon" "$cpu2n" "$rows2n" "$budget" "$twon_a" "$cpu2n_a" "$start2n"
+row "services, 1 worker (target >= 0.95)" "$one" "$cpu1" "$rows1" "$budget" "$one_a" "$cpu1_a" "$start1" "$sw1"
+row "services, 2 workers (target >= 1.7)" "$two" "$cpu2" "$rows2" "$budget" "$two_a" "$cpu2_a" "$start2" "$sw2"
+row "services, 2 workers, best checks off (--no-verify-best)" "$twon" "$cpu2n" "$rows2n" "$budget" "$twon_a" "$cpu2n_a" "$start2n" "$sw2n"
 # No ratio to the embedded run for instant episodes.
-row "learner + stub worker, budget $stub_budget (target >= 20000/s, 10 us)" "$stub" "$cpus" "$rowss" "$stub_budget" "$stub_a" "$cpus_a" "$starts" stub
+row "learner + stub worker, budget $stub_budget (target >= 20000/s, 10 us)" "$stub" "$cpus" "$rowss" "$stub_budget" "$stub_a" "$cpus_a" "$starts" "$sws" stub
 awk -v ep="$episode_us" -v c="$cpu2_a" 'BEGIN { printf "\nan episode takes about %d us here; one learner could keep about %.0f workers busy (episode time / learner CPU per episode)\n", ep, ep / c }'
 echo "requests sent again: $resent1 (1 worker), $resent2 (2 workers)"
 awk -v a="$embedded_before" -v b="$embedded_after" \

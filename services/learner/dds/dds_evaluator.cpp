@@ -122,6 +122,12 @@ double process_cpu_seconds() {
          1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
+std::uint64_t process_context_switches() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);  // Linux sums every thread's counts for RUSAGE_SELF
+  return static_cast<std::uint64_t>(usage.ru_nvcsw) + static_cast<std::uint64_t>(usage.ru_nivcsw);
+}
+
 msg::EpisodeRequest DdsEvaluator::next_request_to(const std::string& worker) {
   msg::EpisodeRequest m;
   m.worker_id(worker);
@@ -137,7 +143,9 @@ msg::EpisodeRequest DdsEvaluator::next_request_to(const std::string& worker) {
 
 void DdsEvaluator::send_batches() {
   for (const Batch& b : dispatcher_.dispatch(Clock::now())) {
-    if (!first_request_.sent) first_request_ = {true, Clock::now(), process_cpu_seconds()};
+    if (!first_request_.sent) {
+      first_request_ = {true, Clock::now(), process_cpu_seconds(), process_context_switches()};
+    }
     msg::EpisodeRequest m = next_request_to(b.worker);
     // A population needs every value of its generation before it asks again: when this is
     // the worker's whole share, an early part of the answers would only cost a message.

@@ -15,6 +15,7 @@
 #include <imp/msg/impPubSubTypes.h>
 
 #include <chrono>
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <string>
@@ -31,6 +32,10 @@ struct DdsEvaluatorOptions {
 
 /// CPU time (user + system) this process has used so far, in seconds.
 double process_cpu_seconds();
+/// Context switches of all this process's threads so far, voluntary and involuntary: each is
+/// a thread put to sleep or preempted, which on a virtualised host costs more CPU than the
+/// learner's own work per message.
+std::uint64_t process_context_switches();
 
 class DdsEvaluator final : public Evaluator {
  public:
@@ -40,6 +45,7 @@ class DdsEvaluator final : public Evaluator {
     bool sent = false;
     std::chrono::steady_clock::time_point at{};
     double cpu_s = 0.0;
+    std::uint64_t context_switches = 0;
   };
 
   DdsEvaluator(dds::ServiceRuntime& runtime, const ExperimentSetup& setup,
