@@ -1,24 +1,19 @@
 #include "imp/logger/mcap_writer.hpp"
 
+#include "file_error.hpp"
 #include "mcap_format.hpp"
 
 #include <zstd.h>
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
-#include <cstring>
 #include <stdexcept>
 
 namespace imp::logger {
 
 namespace {
 
-// What a failed fopen/fwrite/fflush leaves in errno names the cause (a full disk, a removed
-// directory): the message says it beside the file.
-std::runtime_error file_error(const std::string& path, const char* what) {
-  return std::runtime_error("recording file " + path + ": " + what + ": " + std::strerror(errno));
-}
+using detail::file_error;
 
 std::array<std::uint32_t, 256> make_crc_table() {
   std::array<std::uint32_t, 256> t{};

@@ -1,5 +1,6 @@
 #include "imp/logger/recording.hpp"
 
+#include "file_error.hpp"
 #include "recording_names.hpp"
 
 #include <chrono>
@@ -56,8 +57,9 @@ std::string RecordingWriter::part(unsigned i) const {
 }
 
 void RecordingWriter::open() {
+  errno = 0;  // an ofstream sets no error of its own: what the failed system call left
   out_.open(path_, std::ios::out | std::ios::app | std::ios::binary);
-  if (!out_) throw std::runtime_error("recording file " + path_ + ": cannot open it for writing");
+  if (!out_) throw detail::file_error(path_, "cannot open it for writing");
   std::error_code ec;
   const auto existing = fs::file_size(path_, ec);
   size_ = ec ? 0 : existing;
@@ -74,15 +76,17 @@ void RecordingWriter::rotate() {
 void RecordingWriter::write(const Record& r) {
   const std::string line = encode_record(r) + "\n";
   if (size_ > 0 && size_ + line.size() > options_.max_bytes) rotate();
+  errno = 0;
   out_.write(line.data(), static_cast<std::streamsize>(line.size()));
-  if (!out_) throw std::runtime_error("recording file " + path_ + ": write failed");
+  if (!out_) throw detail::file_error(path_, "write failed");
   size_ += line.size();
   ++records_;
 }
 
 void RecordingWriter::flush() {
+  errno = 0;
   out_.flush();
-  if (!out_) throw std::runtime_error("recording file " + path_ + ": flush failed");
+  if (!out_) throw detail::file_error(path_, "flush failed");
 }
 
 }  // namespace imp::logger

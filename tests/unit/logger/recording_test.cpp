@@ -345,3 +345,22 @@ TEST(LogFormat, OneHumanLine) {
   EXPECT_EQ(format_clock(-1, TimeZone::utc), "23:59:59.999");
   EXPECT_EQ(format_clock(0, TimeZone::utc), "00:00:00.000");
 }
+
+// The JSON-lines writer on a full disk (its file a link to /dev/full, which answers every
+// write with ENOSPC): an error naming the file and the reason, at the first write or flush
+// that reaches the kernel.
+TEST(Recording, FullDiskIsAnErrorNamingTheFileAndTheReason) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this system";
+  TempDir dir;
+  fs::create_symlink("/dev/full", dir.file("full.jsonl"));
+  try {
+    RecordingWriter w(RecordingOptions{dir.str(), 64ull << 20, 10}, "full");
+    for (int i = 0; i < 100000; ++i) w.write(record(i));
+    w.flush();
+    FAIL() << "100000 records written to /dev/full without an error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("full.jsonl"), std::string::npos) << what;
+    EXPECT_NE(what.find("No space left on device"), std::string::npos) << what;
+  }
+}
