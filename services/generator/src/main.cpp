@@ -3,6 +3,7 @@
 // runs the very same samples. DDS glue only; the sampling is the generator library's.
 #include "imp/common/hash.hpp"
 #include "imp/common/json_config.hpp"
+#include "imp/common/teardown_watchdog.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
@@ -94,6 +95,7 @@ int main(int argc, char** argv) {
         last_status = std::chrono::steady_clock::now();
       }
     }
+    imp::set_teardown_exit_status(0);  // stopped cleanly: a hung DDS teardown is no failure
     return 0;
   } catch (const imp::config::ConfigError& e) {
     std::cerr << "imp-generator: " << e.what() << "\n";

@@ -2,6 +2,7 @@
 // `imp learn`, with the episodes run by imp-physics workers found over DDS. Publishes
 // LearnerProgress; SIGINT/SIGTERM write a checkpoint and stop cleanly.
 #include "dds_evaluator.hpp"
+#include "imp/common/teardown_watchdog.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
@@ -191,7 +192,10 @@ int main(int argc, char** argv) {
                               {"unverified", v.unverified},
                               {"workers_distrusted", v.distrusted},
                               {"results_of_distrusted_workers", c.distrusted_results}};
-    std::cout << summary.dump(2) << "\n";
+    std::cout << summary.dump(2) << "\n" << std::flush;
+    // The run is complete and written: a middleware teardown that hangs after this (Fast DDS
+    // 2.9.1, teardown_watchdog.hpp) must not report the run as failed.
+    imp::set_teardown_exit_status(0);
     return 0;
   } catch (const config::ConfigError& e) {
     std::cerr << "imp-learner: " << e.what() << "\n";

@@ -8,6 +8,7 @@
 // imp/service/status every 0.5 s, with the request writers matched (the handshake).
 #include "imp/common/json_config.hpp"
 #include "imp/common/printable.hpp"
+#include "imp/common/teardown_watchdog.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/physics/episode_worker.hpp"
 #include "imp/physics/live_role.hpp"
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
     queue.wake_all();
     for (auto& t : threads) t.join();
     node.wait_results_acknowledged(std::chrono::milliseconds(500));
+    imp::set_teardown_exit_status(0);  // stopped cleanly: a hung DDS teardown is no failure
     return 0;
   } catch (const imp::config::ConfigError& e) {
     std::cerr << "imp-physics: " << e.what() << "\n";
