@@ -115,17 +115,12 @@ void DdsEvaluator::submit_speculative(std::uint64_t id, const std::vector<double
   dispatcher_.submit(id, weights, speculation);
 }
 
-double process_cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
-std::uint64_t process_context_switches() {
+ProcessUsage process_usage() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);  // Linux sums every thread's counts for RUSAGE_SELF
-  return static_cast<std::uint64_t>(usage.ru_nvcsw) + static_cast<std::uint64_t>(usage.ru_nivcsw);
+  return {static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+              1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec),
+          static_cast<std::uint64_t>(usage.ru_nvcsw) + static_cast<std::uint64_t>(usage.ru_nivcsw)};
 }
 
 msg::EpisodeRequest DdsEvaluator::next_request_to(const std::string& worker) {
@@ -143,9 +138,7 @@ msg::EpisodeRequest DdsEvaluator::next_request_to(const std::string& worker) {
 
 void DdsEvaluator::send_batches() {
   for (const Batch& b : dispatcher_.dispatch(Clock::now())) {
-    if (!first_request_.sent) {
-      first_request_ = {true, Clock::now(), process_cpu_seconds(), process_context_switches()};
-    }
+    if (!first_request_.sent) first_request_ = {true, Clock::now(), process_usage()};
     msg::EpisodeRequest m = next_request_to(b.worker);
     // A population needs every value of its generation before it asks again: when this is
     // the worker's whole share, an early part of the answers would only cost a message.

@@ -30,22 +30,24 @@ struct DdsEvaluatorOptions {
   bool verify_best = true;
 };
 
-/// CPU time (user + system) this process has used so far, in seconds.
-double process_cpu_seconds();
-/// Context switches of all this process's threads so far, voluntary and involuntary: each is
-/// a thread put to sleep or preempted, which on a virtualised host costs more CPU than the
-/// learner's own work per message.
-std::uint64_t process_context_switches();
+/// What this process has used so far, from one getrusage call.
+struct ProcessUsage {
+  double cpu_s = 0.0;  ///< CPU time, user + system, in seconds
+  /// Context switches of all its threads, voluntary and involuntary: each is a thread put to
+  /// sleep or preempted, which on a virtualised host costs more CPU than the learner's own
+  /// work per message.
+  std::uint64_t context_switches = 0;
+};
+ProcessUsage process_usage();
 
 class DdsEvaluator final : public Evaluator {
  public:
-  /// When the first request left, and the process's CPU time then: what the run cost before
+  /// When the first request left, and the process's usage then: what the run cost before
   /// it (participant, discovery, the start-up wait, the trajectory) is fixed, not per episode.
   struct FirstRequest {
     bool sent = false;
     std::chrono::steady_clock::time_point at{};
-    double cpu_s = 0.0;
-    std::uint64_t context_switches = 0;
+    ProcessUsage usage;
   };
 
   DdsEvaluator(dds::ServiceRuntime& runtime, const ExperimentSetup& setup,

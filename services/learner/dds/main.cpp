@@ -146,13 +146,13 @@ int main(int argc, char** argv) {
                   c.dropped_duplicate, c.dropped_unknown, c.dropped_unaddressed, run_dir);
     // The learner's own CPU time per evaluation: its dispatch cost, i.e. how many workers one
     // learner could keep busy (episode time / this).
-    const double cpu_s = learn::process_cpu_seconds();
-    const std::uint64_t switches = learn::process_context_switches();
+    const learn::ProcessUsage used = learn::process_usage();  // CPU and wake-ups
+    const double cpu_s = used.cpu_s;
     const auto ended = std::chrono::steady_clock::now();
     std::ifstream in(run_dir + "/summary.json");
     nlohmann::json summary = nlohmann::json::parse(in);
     summary["learner_cpu_s"] = cpu_s;
-    summary["learner_context_switches"] = switches;
+    summary["learner_context_switches"] = used.context_switches;
     summary["learner_cpu_us_per_evaluation"] =
         result.evaluations ? 1e6 * cpu_s / static_cast<double>(result.evaluations) : 0.0;
     // The same from the first request on: without the fixed start-up (participant, discovery
@@ -164,11 +164,13 @@ int main(int argc, char** argv) {
       summary["start_up_s"] = std::max(result.elapsed_s - after_s, 0.0);
       summary["evaluations_per_s_after_first_request"] = after_s > 0 ? committed / after_s : 0.0;
       summary["learner_cpu_us_per_evaluation_after_first_request"] =
-          committed > 0 ? 1e6 * (cpu_s - first.cpu_s) / committed : 0.0;
+          committed > 0 ? 1e6 * (cpu_s - first.usage.cpu_s) / committed : 0.0;
       // Wake-ups are what a learner's CPU per episode is mostly made of (docs/services.md):
       // counted, they compare across machines where microseconds do not.
+      const auto switches =
+          static_cast<double>(used.context_switches - first.usage.context_switches);
       summary["learner_context_switches_per_evaluation_after_first_request"] =
-          committed > 0 ? static_cast<double>(switches - first.context_switches) / committed : 0.0;
+          committed > 0 ? switches / committed : 0.0;
     }
     // What batching saved: a population leaves in one request per worker and comes back in
     // few result samples (every message costs both sides thread wake-ups).
