@@ -2,6 +2,7 @@
 // JSON lines (docs/logger.md), and announces itself on imp/service/status. Thin glue: options,
 // one DDS reader per topic of imp::logger::for_each_topic, and the recorders of imp::logger.
 #include "imp/common/json_config.hpp"
+#include "imp/common/teardown_watchdog.hpp"
 #include "imp/common/version.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
@@ -246,6 +247,9 @@ int main(int argc, char** argv) {
   }
   sink.mcap.reset();
   sink.jsonl.reset();
+  // The recording is closed: a hung DDS teardown (teardown_watchdog.hpp) must not change the
+  // verdict on it.
+  imp::set_teardown_exit_status(rc);
   runtime.reset();
   return rc;
 }

@@ -3,6 +3,7 @@
 // them to the WebSocket server (ws_server), which also serves the page (web/) and three.js
 // over HTTP.
 #include "imp/common/json_config.hpp"
+#include "imp/common/teardown_watchdog.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
@@ -190,6 +191,7 @@ int run(int argc, char** argv) {
     const auto st = ws.stats();
     rt.log().info("stopping: {} states received, {} frames sent, {} dropped for slow clients",
                   received, st.sent, st.dropped);
+    imp::set_teardown_exit_status(0);  // stopped cleanly: a hung DDS teardown is no failure
     return 0;
   } catch (const config::ConfigError& e) {
     std::cerr << "imp-viewer: " << e.what() << "\n";

@@ -5,6 +5,7 @@
 #include "imp/cli/observe_commands.hpp"
 
 #include "imp/common/json_config.hpp"
+#include "imp/common/teardown_watchdog.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/participant.hpp"
 #include "imp/dds/topics.hpp"
@@ -162,6 +163,33 @@ CLI::App* add_ps_command(CLI::App& app, PsArgs& a) {
   return cmd;
 }
 
+/// Prints what discovery found (tables or --json) and returns the exit status.
+static int report(const logger::StatusBoard& board, logger::DiscoveryWait::State state,
+                  const std::string& pending, const PsArgs& a) {
+  const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                               std::chrono::system_clock::now().time_since_epoch())
+                               .count();
+  const auto services = board.services(now, a.all);
+  const auto learners = board.learners();
+  const bool complete = state == logger::DiscoveryWait::State::complete;
+  if (!pending.empty()) {
+    std::cerr << "imp ps: discovery incomplete after --wait " << a.wait_s << " s (" << pending
+              << "): the list may miss services\n";
+  }
+  if (a.json) {
+    std::cout << logger::format_ps_json(services, learners, now, complete);
+  } else if (!services.empty()) {
+    std::cout << logger::format_services_table(services, now) << '\n'
+              << logger::format_learners_table(learners);
+  }
+  std::cout.flush();
+  if (services.empty()) {
+    std::cerr << "imp ps: no services on domain " << a.dds.domain << '\n';
+    return 1;
+  }
+  return 0;
+}
+
 int run_ps_command(const PsArgs& a) {
   logger::StatusBoard board;
   const auto start = Clock::now();
@@ -197,6 +225,11 @@ int run_ps_command(const PsArgs& a) {
       state = wait.state(feed.now());
       if (state == logger::DiscoveryWait::State::timed_out) pending = wait.pending();
     }
+    // Reported while the participant still exists: its teardown may hang
+    // (teardown_watchdog.hpp), and the answer must be out before it.
+    const int code = report(board, state, pending, a);
+    imp::set_teardown_exit_status(code);
+    return code;
   } catch (const config::ConfigError& e) {  // a bad profile or network setting
     std::cerr << "imp ps: " << e.what() << '\n';
     return 2;
@@ -204,28 +237,6 @@ int run_ps_command(const PsArgs& a) {
     std::cerr << "imp ps: " << e.what() << '\n';
     return 1;
   }
-  const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                               std::chrono::system_clock::now().time_since_epoch())
-                               .count();
-  const auto services = board.services(now, a.all);
-  const auto learners = board.learners();
-  const bool complete = state == logger::DiscoveryWait::State::complete;
-  if (!pending.empty()) {
-    std::cerr << "imp ps: discovery incomplete after --wait " << a.wait_s << " s (" << pending
-              << "): the list may miss services\n";
-  }
-  if (a.json) {
-    std::cout << logger::format_ps_json(services, learners, now, complete);
-  } else if (!services.empty()) {
-    std::cout << logger::format_services_table(services, now) << '\n'
-              << logger::format_learners_table(learners);
-  }
-  std::cout.flush();
-  if (services.empty()) {
-    std::cerr << "imp ps: no services on domain " << a.dds.domain << '\n';
-    return 1;
-  }
-  return 0;
 }
 
 }  // namespace imp::cli

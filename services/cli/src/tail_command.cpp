@@ -11,6 +11,7 @@
 #include "imp/logger/mcap_recording.hpp"
 #include "imp/logger/recording.hpp"
 #include "imp/common/printable.hpp"
+#include "imp/common/teardown_watchdog.hpp"
 
 #include <imp/msg/impPubSubTypes.h>
 #include <unistd.h>
@@ -149,6 +150,7 @@ int run_tail_command(const TailArgs& a) {
     }
     for (const auto& e : pending) std::cout << text::printable(logger::format_log_line(e, tz)) << '\n';
     std::cout.flush();
+    imp::set_teardown_exit_status(0);  // every line is out: a hung DDS teardown is no failure
   } catch (const std::exception& e) {
     std::cerr << "imp tail: " << e.what() << '\n';
     return 1;

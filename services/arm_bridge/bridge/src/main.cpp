@@ -6,6 +6,7 @@
 #include "imp/arm_bridge/bridge_config.hpp"
 #include "imp/arm_bridge/live_node.hpp"
 #include "imp/arm_bridge/ros2_joint_states.hpp"
+#include "imp/common/teardown_watchdog.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dynamixel/dynamixel_arm.hpp"
 #include "imp/physics/scene_file.hpp"
@@ -123,7 +124,11 @@ int main(int argc, char** argv) {
     if (worker) {
       rt.log().info("episode worker (kind hardware, 1 slot) for scene {}, commander '{}'",
                     arm_scene.name, episodes.commander_id);
-      return imp::arm_bridge::run_worker(rt, bridge, arm_scene, episodes);
+      const int code = imp::arm_bridge::run_worker(rt, bridge, arm_scene, episodes);
+      // The servos are left torque-off by ~ArmBridge before the DDS teardown, which may hang
+      // (teardown_watchdog.hpp): that must not change the exit status.
+      imp::set_teardown_exit_status(code);
+      return code;
     }
     imp::arm_bridge::LiveRunOptions run;
     run.max_cycles = max_cycles;
@@ -133,6 +138,7 @@ int main(int argc, char** argv) {
     }
     const auto result = imp::arm_bridge::run_live(rt, bridge, *rt.stop_flag(), run);
     rt.log().info("arm {}: {} cycles, {} overruns", cfg.arm_id, result.cycles, result.overruns);
+    imp::set_teardown_exit_status(0);
     return 0;
   } catch (const imp::config::ConfigError& e) {
     std::cerr << "imp-arm-bridge: " << e.what() << "\n";
