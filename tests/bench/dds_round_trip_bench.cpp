@@ -1,7 +1,9 @@
 // Benchmark (not a test): request-to-result round trip of a zero-step episode through
 // imp-physics, side by side with a bare Fast DDS ping-pong of the same payload (same types,
 // same loopback participants, an echo process that answers at once). Target: ours <= 1.1x.
-//   dds_round_trip_bench [--pings N] [--rounds R] [--domain D] [--physics PATH]
+// The answering process's CPU time and context switches per ping are printed beside: they
+// are its own cost, where the round trip also holds the kernel's and the pinger's.
+//   dds_round_trip_bench [--pings N] [--warm-up W] [--rounds R] [--domain D] [--physics PATH]
 #include "imp/common/hash.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/participant.hpp"
@@ -11,6 +13,7 @@
 
 #include <imp/msg/impPubSubTypes.h>
 
+#include <dirent.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,6 +23,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -91,16 +95,54 @@ pid_t fork_echo(int domain) {
 struct Stats {
   double median_us, p90_us;
   double worker_run_us, worker_queue_us;  // medians of what the worker reports in its results
+  double peer_cpu_us, peer_switches;      // the answering process's, per ping
 };
+
+// What a process has used so far, all its threads: time on a CPU and context switches
+// (voluntary and involuntary), from /proc: the peer's own cost per ping, whose wall-clock
+// round trip also holds the kernel's and the other process's share.
+struct PeerUsage {
+  double cpu_s = 0.0;
+  double switches = 0.0;
+};
+
+PeerUsage peer_usage(pid_t pid) {
+  PeerUsage u;
+  const std::string base = "/proc/" + std::to_string(pid) + "/task";
+  DIR* dir = opendir(base.c_str());
+  if (!dir) return u;
+  while (const dirent* e = readdir(dir)) {
+    if (e->d_name[0] == '.') continue;
+    const std::string task = base + "/" + e->d_name;
+    // Nanoseconds on a CPU (the first field of schedstat): fine enough for a few hundred
+    // pings, where utime and stime count in 10 ms ticks.
+    std::ifstream schedstat(task + "/schedstat");
+    double on_cpu_ns = 0;
+    if (schedstat >> on_cpu_ns) u.cpu_s += 1e-9 * on_cpu_ns;
+    std::string line;
+    std::ifstream status(task + "/status");
+    while (std::getline(status, line)) {
+      if (line.rfind("voluntary_ctxt_switches:", 0) == 0 ||
+          line.rfind("nonvoluntary_ctxt_switches:", 0) == 0) {
+        u.switches += std::atof(line.substr(line.find(':') + 1).c_str());
+      }
+    }
+  }
+  closedir(dir);
+  return u;
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
-Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest request, int n) {
+Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest request, int n,
+           int warm_up, pid_t peer) {
   std::vector<double> rtt, run, queue;
-  for (int i = 0; i < n + 20; ++i) {  // 20 warm-up pings
+  PeerUsage before;
+  for (int i = 0; i < n + warm_up; ++i) {
+    if (i == warm_up) before = peer_usage(peer);
     request.batch(static_cast<std::uint64_t>(i));
     request.candidates()[0].candidate(static_cast<std::uint64_t>(i));
     const auto t0 = Clock::now();
@@ -110,7 +152,7 @@ Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest requ
       for (const auto& r : reader.wait_take(std::chrono::milliseconds(1000))) {
         if (r.batch() != request.batch()) continue;
         got = true;
-        if (i >= 20 && !r.results().empty()) {
+        if (i >= warm_up && !r.results().empty()) {
           run.push_back(r.results()[0].run_time_s() * 1e6);
           queue.push_back(r.results()[0].queue_s() * 1e6);
         }
@@ -120,10 +162,13 @@ Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest requ
         std::exit(1);
       }
     }
-    if (i >= 20) rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    if (i >= warm_up) rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
+  const PeerUsage after = peer_usage(peer);
   std::sort(rtt.begin(), rtt.end());
-  return {rtt[rtt.size() / 2], rtt[rtt.size() * 9 / 10], median(run), median(queue)};
+  const double pings = std::max(1, n);
+  return {rtt[rtt.size() / 2], rtt[rtt.size() * 9 / 10], median(run), median(queue),
+          1e6 * (after.cpu_s - before.cpu_s) / pings, (after.switches - before.switches) / pings};
 }
 
 void wait_matched(RequestWriter& w, ResultReader& r) {
@@ -149,19 +194,25 @@ void wait_unmatched(RequestWriter& w, ResultReader& r) {
 
 int main(int argc, char** argv) {
   int pings = 500;
+  int warm_up = 20;
   int rounds = 3;
   int domain = 41;
   std::string physics = std::string(IMP_BINARY_DIR) + "/services/physics/imp-physics";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::printf("dds_round_trip_bench [--pings N] [--rounds R] [--domain D] [--physics PATH]\n"
+      std::printf("dds_round_trip_bench [--pings N] [--warm-up W] [--rounds R] [--domain D] "
+                  "[--physics PATH]\n"
                   "Round trip of a zero-step episode through imp-physics vs a bare Fast DDS\n"
-                  "ping-pong of the same messages, loopback, sequential pings; R rounds of\n"
-                  "bare then ours (default 3), each with a fresh peer.\n");
+                  "ping-pong of the same messages, loopback, sequential pings (N measured, default\n"
+                  "500, after W unmeasured, default 20); R rounds of bare then ours (default 3),\n"
+                  "each with a fresh peer. Also the answering process's CPU time and context\n"
+                  "switches per ping (all its threads, from /proc).\n");
       return 0;
     } else if (a == "--pings" && i + 1 < argc) {
       pings = std::atoi(argv[++i]);
+    } else if (a == "--warm-up" && i + 1 < argc) {
+      warm_up = std::max(0, std::atoi(argv[++i]));
     } else if (a == "--rounds" && i + 1 < argc) {
       rounds = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--echo-peer" && i + 1 < argc) {
@@ -230,7 +281,7 @@ int main(int argc, char** argv) {
 
   // Rounds of bare, then ours, each with a fresh peer: the machine's speed drifts by 10-20 %
   // between minutes on this virtual machine, and one block of each would compare two moments.
-  std::vector<double> bare_rtt, ours_rtt, ratios;
+  std::vector<double> bare_rtt, ours_rtt, ratios, bare_cpu, ours_cpu, bare_sw, ours_sw;
   Stats ours{};
   pid_t echo = echo_first;
   for (int round = 0; round < rounds; ++round) {
@@ -239,7 +290,7 @@ int main(int argc, char** argv) {
     }
     request.worker_id("echo");
     wait_matched(writer, reader);
-    const Stats bare = ping(writer, reader, request, pings);
+    const Stats bare = ping(writer, reader, request, pings, warm_up, echo);
     kill(echo, SIGTERM);
     waitpid(echo, nullptr, 0);
     wait_unmatched(writer, reader);
@@ -253,23 +304,32 @@ int main(int argc, char** argv) {
     request.worker_id("bench-worker");
     wait_matched(writer, reader);
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // scene and trajectory arrive
-    ours = ping(writer, reader, request, pings);
+    ours = ping(writer, reader, request, pings, warm_up, worker);
     kill(worker, SIGTERM);
     waitpid(worker, nullptr, 0);
     wait_unmatched(writer, reader);
-    std::printf("round %d: bare %.1f us, imp-physics %.1f us (median), ratio %.2f\n", round + 1,
-                bare.median_us, ours.median_us, ours.median_us / bare.median_us);
+    std::printf("round %d: bare %.1f us, imp-physics %.1f us (median), ratio %.2f; the peer's CPU "
+                "per ping: bare %.1f us (%.2f switches), imp-physics %.1f us (%.2f switches)\n",
+                round + 1, bare.median_us, ours.median_us, ours.median_us / bare.median_us,
+                bare.peer_cpu_us, bare.peer_switches, ours.peer_cpu_us, ours.peer_switches);
     std::fflush(stdout);
     bare_rtt.push_back(bare.median_us);
     ours_rtt.push_back(ours.median_us);
     ratios.push_back(ours.median_us / bare.median_us);
+    bare_cpu.push_back(bare.peer_cpu_us);
+    ours_cpu.push_back(ours.peer_cpu_us);
+    bare_sw.push_back(bare.peer_switches);
+    ours_sw.push_back(ours.peer_switches);
   }
 
   std::printf("\nround trip of a zero-step episode, %d rounds of %d sequential pings, loopback (user data over UDP on 127.0.0.1)\n\n",
               rounds, pings);
-  std::printf("| path | median of the rounds' medians (us) |\n|---|---|\n");
-  std::printf("| bare Fast DDS ping-pong | %.1f |\n", median(bare_rtt));
-  std::printf("| imp-physics | %.1f |\n", median(ours_rtt));
+  std::printf("| path | median of the rounds' medians (us) | the answering process per ping: CPU "
+              "(us), context switches (medians of the rounds) |\n|---|---|---|\n");
+  std::printf("| bare Fast DDS ping-pong | %.1f | %.1f, %.2f |\n", median(bare_rtt),
+              median(bare_cpu), median(bare_sw));
+  std::printf("| imp-physics | %.1f | %.1f, %.2f |\n", median(ours_rtt), median(ours_cpu),
+              median(ours_sw));
   std::printf("\nimp-physics's own time per ping (median, last round): episode %.1f us, queued %.1f us\n",
               ours.worker_run_us, ours.worker_queue_us);
   std::printf("\nratio ours/bare (median of the rounds' ratios) = %.2f (target <= 1.1)\n", median(ratios));
