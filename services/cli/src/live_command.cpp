@@ -3,6 +3,7 @@
 // and a "status" line whenever the arm's state, faults or last error change.
 #include "imp/cli/live_command.hpp"
 #include "imp/common/printable.hpp"
+#include "imp/common/teardown_watchdog.hpp"
 
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/participant.hpp"
@@ -193,7 +194,11 @@ int run_live_command(const LiveArgs& a) {
     cfg.profile_file = a.dds.profile_file;
     cfg.name = "imp-live";
     dds::Node node(cfg);
-    if (a.estop || a.release) return send_estop(node, a);
+    if (a.estop || a.release) {
+      const int sent = send_estop(node, a);
+      imp::set_teardown_exit_status(sent);  // its verdict is in: a hung teardown keeps it
+      return sent;
+    }
     std::unique_ptr<Operator> op;
     if (a.activate) {
       if (a.arm.empty()) {
@@ -253,6 +258,7 @@ int run_live_command(const LiveArgs& a) {
       op->writer.wait_acknowledged(std::chrono::milliseconds(500));
       std::cout << "deactivated " << last_arm << std::endl;
     }
+    imp::set_teardown_exit_status(0);  // the arm is left as found: a hung teardown is no failure
   } catch (const std::exception& e) {
     std::cerr << "imp live: " << e.what() << "\n";
     code = 1;

@@ -5,6 +5,7 @@
 #include "imp/cli/replay_command.hpp"
 
 #include "imp/common/printable.hpp"
+#include "imp/common/teardown_watchdog.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/participant.hpp"
 #include "imp/logger/mcap_reader.hpp"
@@ -147,6 +148,12 @@ int run_replay_command(const ReplayArgs& a) {
   auto old_term = std::signal(SIGTERM, on_replay_signal);
   std::uint64_t sent = 0, skipped = 0;
   int rc = 0;
+  bool summarised = false;
+  auto summarise = [&] {
+    std::cerr << "imp replay: sent " << sent << " messages" << (skipped ? ", skipped " : "")
+              << (skipped ? std::to_string(skipped) : std::string()) << '\n';
+    summarised = true;
+  };
   try {
     dds::DdsConfig config{a.dds.domain, a.dds.profile_file,
                           "imp-replay-" + std::to_string(::getpid())};
@@ -198,14 +205,17 @@ int run_replay_command(const ReplayArgs& a) {
         std::cerr << "imp replay: warning: " << text::printable(reader->warnings()[warned]) << '\n';
     }
     writers.wait_acknowledged(2000ms);
+    // Said before the participant is torn down, which may hang (teardown_watchdog.hpp): the
+    // replay is complete, and a hung teardown must not change its verdict.
+    summarise();
+    imp::set_teardown_exit_status(0);
   } catch (const std::exception& e) {
     std::cerr << "imp replay: " << text::printable(e.what()) << '\n';
     rc = 1;
   }
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
-  std::cerr << "imp replay: sent " << sent << " messages" << (skipped ? ", skipped " : "")
-            << (skipped ? std::to_string(skipped) : std::string()) << '\n';
+  if (!summarised) summarise();
   return rc;
 }
 
