@@ -2,7 +2,9 @@
 // imp-physics, side by side with a bare Fast DDS ping-pong of the same payload (same types,
 // same loopback participants, an echo process that answers at once). Target: ours <= 1.1x.
 // The answering process's CPU time and context switches per ping are printed beside: they
-// are its own cost, where the round trip also holds the kernel's and the pinger's.
+// are its own cost, where the round trip also holds the kernel's and the pinger's. So is the
+// asking process's (this one): a bare request-reply client, the floor of a learner's CPU per
+// episode over Fast DDS.
 //   dds_round_trip_bench [--pings N] [--warm-up W] [--rounds R] [--domain D] [--physics PATH]
 #include "imp/common/hash.hpp"
 #include "imp/dds/endpoints.hpp"
@@ -96,6 +98,7 @@ struct Stats {
   double median_us, p90_us;
   double worker_run_us, worker_queue_us;  // medians of what the worker reports in its results
   double peer_cpu_us, peer_switches;      // the answering process's, per ping
+  double own_cpu_us, own_switches;        // this process's (the asking side), per ping
 };
 
 // What a process has used so far, all its threads: time on a CPU and context switches
@@ -140,9 +143,12 @@ double median(std::vector<double> v) {
 Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest request, int n,
            int warm_up, pid_t peer) {
   std::vector<double> rtt, run, queue;
-  PeerUsage before;
+  PeerUsage before, own_before;
   for (int i = 0; i < n + warm_up; ++i) {
-    if (i == warm_up) before = peer_usage(peer);
+    if (i == warm_up) {
+      before = peer_usage(peer);
+      own_before = peer_usage(getpid());
+    }
     request.batch(static_cast<std::uint64_t>(i));
     request.candidates()[0].candidate(static_cast<std::uint64_t>(i));
     const auto t0 = Clock::now();
@@ -165,10 +171,13 @@ Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest requ
     if (i >= warm_up) rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
   const PeerUsage after = peer_usage(peer);
+  const PeerUsage own_after = peer_usage(getpid());
   std::sort(rtt.begin(), rtt.end());
   const double pings = std::max(1, n);
   return {rtt[rtt.size() / 2], rtt[rtt.size() * 9 / 10], median(run), median(queue),
-          1e6 * (after.cpu_s - before.cpu_s) / pings, (after.switches - before.switches) / pings};
+          1e6 * (after.cpu_s - before.cpu_s) / pings, (after.switches - before.switches) / pings,
+          1e6 * (own_after.cpu_s - own_before.cpu_s) / pings,
+          (own_after.switches - own_before.switches) / pings};
 }
 
 void wait_matched(RequestWriter& w, ResultReader& r) {
@@ -206,8 +215,8 @@ int main(int argc, char** argv) {
                   "Round trip of a zero-step episode through imp-physics vs a bare Fast DDS\n"
                   "ping-pong of the same messages, loopback, sequential pings (N measured, default\n"
                   "500, after W unmeasured, default 20); R rounds of bare then ours (default 3),\n"
-                  "each with a fresh peer. Also the answering process's CPU time and context\n"
-                  "switches per ping (all its threads, from /proc).\n");
+                  "each with a fresh peer. Also the CPU time and context switches per ping of\n"
+                  "the answering process and of this one (all threads, from /proc).\n");
       return 0;
     } else if (a == "--pings" && i + 1 < argc) {
       pings = std::atoi(argv[++i]);
@@ -282,6 +291,7 @@ int main(int argc, char** argv) {
   // Rounds of bare, then ours, each with a fresh peer: the machine's speed drifts by 10-20 %
   // between minutes on this virtual machine, and one block of each would compare two moments.
   std::vector<double> bare_rtt, ours_rtt, ratios, bare_cpu, ours_cpu, bare_sw, ours_sw;
+  std::vector<double> asker_cpu, asker_sw;  // this process, both paths: a request-reply client
   Stats ours{};
   pid_t echo = echo_first;
   for (int round = 0; round < rounds; ++round) {
@@ -320,6 +330,8 @@ int main(int argc, char** argv) {
     ours_cpu.push_back(ours.peer_cpu_us);
     bare_sw.push_back(bare.peer_switches);
     ours_sw.push_back(ours.peer_switches);
+    asker_cpu.insert(asker_cpu.end(), {bare.own_cpu_us, ours.own_cpu_us});
+    asker_sw.insert(asker_sw.end(), {bare.own_switches, ours.own_switches});
   }
 
   std::printf("\nround trip of a zero-step episode, %d rounds of %d sequential pings, loopback (user data over UDP on 127.0.0.1)\n\n",
@@ -330,6 +342,11 @@ int main(int argc, char** argv) {
               median(bare_cpu), median(bare_sw));
   std::printf("| imp-physics | %.1f | %.1f, %.2f |\n", median(ours_rtt), median(ours_cpu),
               median(ours_sw));
+  // The asking side is what a learner is to Fast DDS: one request written, one result taken
+  // per episode. Its cost here is the floor of the learner's CPU per episode with one worker.
+  std::printf("\nthe asking process (this one, a bare request-reply client) per ping: CPU %.1f us, "
+              "%.2f context switches (medians of both paths' rounds)\n",
+              median(asker_cpu), median(asker_sw));
   std::printf("\nimp-physics's own time per ping (median, last round): episode %.1f us, queued %.1f us\n",
               ours.worker_run_us, ours.worker_queue_us);
   std::printf("\nratio ours/bare (median of the rounds' ratios) = %.2f (target <= 1.1)\n", median(ratios));
