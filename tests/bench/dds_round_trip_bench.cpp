@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <csignal>
 #include <chrono>
 #include <cstdio>
@@ -199,6 +200,19 @@ void wait_unmatched(RequestWriter& w, ResultReader& r) {
   }
 }
 
+// The integer value of option `name`, within [low, high]; exits 2 with a message otherwise.
+int int_option(const char* name, const char* text, long low, long high) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text, &end, 10);
+  if (errno != 0 || end == text || *end != '\0' || v < low || v > high) {
+    std::fprintf(stderr, "dds_round_trip_bench: %s expects an integer from %ld to %ld, got '%s'\n",
+                 name, low, high, text);
+    std::exit(2);
+  }
+  return static_cast<int>(v);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -219,19 +233,23 @@ int main(int argc, char** argv) {
                   "the answering process and of this one (all threads, from /proc).\n");
       return 0;
     } else if (a == "--pings" && i + 1 < argc) {
-      pings = std::atoi(argv[++i]);
+      pings = int_option("--pings", argv[++i], 1, 10000000);
     } else if (a == "--warm-up" && i + 1 < argc) {
-      warm_up = std::max(0, std::atoi(argv[++i]));
+      warm_up = int_option("--warm-up", argv[++i], 0, 10000000);
     } else if (a == "--rounds" && i + 1 < argc) {
-      rounds = std::max(1, std::atoi(argv[++i]));
+      rounds = int_option("--rounds", argv[++i], 1, 1000);
     } else if (a == "--echo-peer" && i + 1 < argc) {
-      echo_main(std::atoi(argv[++i]), "echo");  // an exec'ed bare peer (fork_echo)
+      echo_main(int_option("--echo-peer", argv[++i], 0, 232), "echo");  // an exec'ed bare peer (fork_echo)
     } else if (a == "--domain" && i + 1 < argc) {
-      domain = std::atoi(argv[++i]);
+      domain = int_option("--domain", argv[++i], 0, 232);
     } else if (a == "--physics" && i + 1 < argc) {
       physics = argv[++i];
+    } else if (a == "--pings" || a == "--warm-up" || a == "--rounds" || a == "--domain" ||
+               a == "--physics" || a == "--echo-peer") {
+      std::fprintf(stderr, "dds_round_trip_bench: %s needs a value\n", argv[i]);
+      return 2;
     } else {
-      std::fprintf(stderr, "dds_round_trip_bench: unknown argument '%s'\n", argv[i]);
+      std::fprintf(stderr, "dds_round_trip_bench: unknown argument '%s' (see --help)\n", argv[i]);
       return 2;
     }
   }
