@@ -6,6 +6,7 @@
 // asking process's (this one): a bare request-reply client, the floor of a learner's CPU per
 // episode over Fast DDS.
 //   dds_round_trip_bench [--pings N] [--warm-up W] [--rounds R] [--domain D] [--physics PATH]
+#include "bench_options.hpp"
 #include "imp/common/hash.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/participant.hpp"
@@ -21,7 +22,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <csignal>
 #include <chrono>
 #include <cstdio>
@@ -200,17 +200,8 @@ void wait_unmatched(RequestWriter& w, ResultReader& r) {
   }
 }
 
-// The integer value of option `name`, within [low, high]; exits 2 with a message otherwise.
 int int_option(const char* name, const char* text, long low, long high) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(text, &end, 10);
-  if (errno != 0 || end == text || *end != '\0' || v < low || v > high) {
-    std::fprintf(stderr, "dds_round_trip_bench: %s expects an integer from %ld to %ld, got '%s'\n",
-                 name, low, high, text);
-    std::exit(2);
-  }
-  return static_cast<int>(v);
+  return static_cast<int>(bench::integer_option("dds_round_trip_bench", name, text, low, high));
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // bare episodes per second of the episode runner with the same scene, trajectory and policy,
 // measured side by side in one run. Target: ratio >= 0.95.
 //   learner_overhead_bench [--experiment FILE] [--episodes N] [--reps R]
+#include "bench_options.hpp"
 #include "imp/learner/evaluator.hpp"
 #include "imp/learner/experiment.hpp"
 #include "imp/learner/learning_run.hpp"
@@ -42,9 +43,14 @@ int main(int argc, char** argv) {
     } else if (a == "--experiment" && i + 1 < argc) {
       experiment = argv[++i];
     } else if (a == "--episodes" && i + 1 < argc) {
-      episodes = std::strtoul(argv[++i], nullptr, 10);
+      episodes = static_cast<std::size_t>(
+          bench::integer_option("learner_overhead_bench", "--episodes", argv[++i], 1, 100000000));
     } else if (a == "--reps" && i + 1 < argc) {
-      reps = std::atoi(argv[++i]);
+      reps = static_cast<int>(
+          bench::integer_option("learner_overhead_bench", "--reps", argv[++i], 1, 1000));
+    } else if (a == "--experiment" || a == "--episodes" || a == "--reps") {
+      std::fprintf(stderr, "learner_overhead_bench: %s needs a value\n", argv[i]);
+      return 2;
     } else {
       std::fprintf(stderr, "learner_overhead_bench: unknown argument '%s' (see --help)\n", argv[i]);
       return 2;
