@@ -29,6 +29,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -103,15 +104,15 @@ struct Stats {
 };
 
 // What a process has used so far, all its threads: time on a CPU and context switches
-// (voluntary and involuntary), from /proc: the peer's own cost per ping, whose wall-clock
+// (voluntary and involuntary), from /proc: a process's own cost per ping, where the wall-clock
 // round trip also holds the kernel's and the other process's share.
-struct PeerUsage {
+struct ProcessUsage {
   double cpu_s = 0.0;
   double switches = 0.0;
 };
 
-PeerUsage peer_usage(pid_t pid) {
-  PeerUsage u;
+ProcessUsage usage_of(pid_t pid) {
+  ProcessUsage u;
   const std::string base = "/proc/" + std::to_string(pid) + "/task";
   DIR* dir = opendir(base.c_str());
   if (!dir) return u;
@@ -141,14 +142,22 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
+/// The median over rounds of one field of their Stats.
+double median_of(const std::vector<Stats>& rounds, double Stats::*field) {
+  std::vector<double> v;
+  v.reserve(rounds.size());
+  for (const Stats& r : rounds) v.push_back(r.*field);
+  return median(std::move(v));
+}
+
 Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest request, int n,
            int warm_up, pid_t peer) {
   std::vector<double> rtt, run, queue;
-  PeerUsage before, own_before;
+  ProcessUsage before, own_before;
   for (int i = 0; i < n + warm_up; ++i) {
     if (i == warm_up) {
-      before = peer_usage(peer);
-      own_before = peer_usage(getpid());
+      before = usage_of(peer);
+      own_before = usage_of(getpid());
     }
     request.batch(static_cast<std::uint64_t>(i));
     request.candidates()[0].candidate(static_cast<std::uint64_t>(i));
@@ -171,8 +180,8 @@ Stats ping(RequestWriter& writer, ResultReader& reader, msg::EpisodeRequest requ
     }
     if (i >= warm_up) rtt.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
-  const PeerUsage after = peer_usage(peer);
-  const PeerUsage own_after = peer_usage(getpid());
+  const ProcessUsage after = usage_of(peer);
+  const ProcessUsage own_after = usage_of(getpid());
   std::sort(rtt.begin(), rtt.end());
   const double pings = std::max(1, n);
   return {rtt[rtt.size() / 2], rtt[rtt.size() * 9 / 10], median(run), median(queue),
@@ -299,8 +308,8 @@ int main(int argc, char** argv) {
 
   // Rounds of bare, then ours, each with a fresh peer: the machine's speed drifts by 10-20 %
   // between minutes on this virtual machine, and one block of each would compare two moments.
-  std::vector<double> bare_rtt, ours_rtt, ratios, bare_cpu, ours_cpu, bare_sw, ours_sw;
-  std::vector<double> asker_cpu, asker_sw;  // this process, both paths: a request-reply client
+  std::vector<Stats> bare_rounds, ours_rounds;
+  std::vector<double> ratios;
   Stats ours{};
   pid_t echo = echo_first;
   for (int round = 0; round < rounds; ++round) {
@@ -332,30 +341,27 @@ int main(int argc, char** argv) {
                 round + 1, bare.median_us, ours.median_us, ours.median_us / bare.median_us,
                 bare.peer_cpu_us, bare.peer_switches, ours.peer_cpu_us, ours.peer_switches);
     std::fflush(stdout);
-    bare_rtt.push_back(bare.median_us);
-    ours_rtt.push_back(ours.median_us);
+    bare_rounds.push_back(bare);
+    ours_rounds.push_back(ours);
     ratios.push_back(ours.median_us / bare.median_us);
-    bare_cpu.push_back(bare.peer_cpu_us);
-    ours_cpu.push_back(ours.peer_cpu_us);
-    bare_sw.push_back(bare.peer_switches);
-    ours_sw.push_back(ours.peer_switches);
-    asker_cpu.insert(asker_cpu.end(), {bare.own_cpu_us, ours.own_cpu_us});
-    asker_sw.insert(asker_sw.end(), {bare.own_switches, ours.own_switches});
   }
+  std::vector<Stats> both = bare_rounds;  // the asking side of either path
+  both.insert(both.end(), ours_rounds.begin(), ours_rounds.end());
 
   std::printf("\nround trip of a zero-step episode, %d rounds of %d sequential pings, loopback (user data over UDP on 127.0.0.1)\n\n",
               rounds, pings);
   std::printf("| path | median of the rounds' medians (us) | the answering process per ping: CPU "
               "(us), context switches (medians of the rounds) |\n|---|---|---|\n");
-  std::printf("| bare Fast DDS ping-pong | %.1f | %.1f, %.2f |\n", median(bare_rtt),
-              median(bare_cpu), median(bare_sw));
-  std::printf("| imp-physics | %.1f | %.1f, %.2f |\n", median(ours_rtt), median(ours_cpu),
-              median(ours_sw));
+  for (const auto& [label, path] : {std::pair{"bare Fast DDS ping-pong", &bare_rounds},
+                                    std::pair{"imp-physics", &ours_rounds}}) {
+    std::printf("| %s | %.1f | %.1f, %.2f |\n", label, median_of(*path, &Stats::median_us),
+                median_of(*path, &Stats::peer_cpu_us), median_of(*path, &Stats::peer_switches));
+  }
   // The asking side is what a learner is to Fast DDS: one request written, one result taken
   // per episode. Its cost here is the floor of the learner's CPU per episode with one worker.
   std::printf("\nthe asking process (this one, a bare request-reply client) per ping: CPU %.1f us, "
               "%.2f context switches (medians of both paths' rounds)\n",
-              median(asker_cpu), median(asker_sw));
+              median_of(both, &Stats::own_cpu_us), median_of(both, &Stats::own_switches));
   std::printf("\nimp-physics's own time per ping (median, last round): episode %.1f us, queued %.1f us\n",
               ours.worker_run_us, ours.worker_queue_us);
   std::printf("\nratio ours/bare (median of the rounds' ratios) = %.2f (target <= 1.1)\n", median(ratios));
