@@ -9,12 +9,17 @@
 # and one learner run of --budget evaluations; the rates are the learner's summary's
 # evaluations_per_s_after_first_request (the steady state: start-up, discovery and the
 # trajectory excluded) and evaluations_per_s_last_process (the whole learner process).
+# --learners K runs K learners at once on h1 (seeds 1..K, each its own run), sharing the worker:
+# the rate is then the stack's, all their committed episodes over the union of their windows
+# from the first request (first_request_unix_s .. ended_unix_s of their summaries), and over
+# their whole processes (a learner's start to the last one's end).
 # Root only (skips with a message otherwise); every process is bounded by `timeout`.
 #   tests/bench/netns_link_throughput.sh [--budget N] [--experiment FILE]... [--bin BUILD_DIR]
 #                                        [--domain D] [--delay MS] [--loss PCT] [--learner-flag F]...
+#                                        [--learners K]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-budget=600 bin="$here/build" domain=47 delay=20 loss=2
+budget=600 bin="$here/build" domain=47 delay=20 loss=2 nlearners=1
 experiments=() learner_flags=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -25,11 +30,14 @@ while [ $# -gt 0 ]; do
     --delay) delay=${2:?}; shift ;;
     --loss) loss=${2:?}; shift ;;
     --learner-flag) learner_flags+=("${2:?}"); shift ;;
-    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --learners) nlearners=${2:?}; shift ;;
+    -h|--help) sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "netns_link_throughput.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
 done
+[[ "$nlearners" =~ ^[0-9]+$ ]] && [ "$nlearners" -ge 1 ] && [ "$nlearners" -le 32 ] ||
+  { echo "netns_link_throughput.sh: --learners expects a number from 1 to 32, got '$nlearners'" >&2; exit 2; }
 [ ${#experiments[@]} -gt 0 ] ||
   experiments=("$here/deploy/experiments/config1-kp.json" "$here/deploy/experiments/config1-kp-cmaes.json")
 # shellcheck disable=SC1091
@@ -52,7 +60,10 @@ stop_services() {
   for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
   pids=()
 }
-cleanup() { set +e; stop_services; netns_destroy "$prefix"; rm -rf "$tmp"; }
+cleanup() {
+  set +e; stop_services; netns_destroy "$prefix"
+  if [ -n "${NETNS_BENCH_KEEP:-}" ]; then echo "netns_link_throughput.sh: kept $tmp" >&2; else rm -rf "$tmp"; fi
+}
 trap cleanup EXIT
 trap 'exit 130' INT
 trap 'exit 143' TERM
@@ -75,20 +86,49 @@ run_one() {
   pids+=($!)
   sleep 1
   t0=$(date +%s.%N)
-  timeout -k 5 600 ip netns exec "$(h 1)" "$learner" "$experiment" --budget "$budget" \
-    --domain "$domain" --out "$tmp/$tag" --log-level warn ${learner_flags[@]+"${learner_flags[@]}"} >"$tmp/$tag.json" 2>"$tmp/$tag.log" || rc=$?
+  if [ "$nlearners" = 1 ]; then
+    timeout -k 5 600 ip netns exec "$(h 1)" "$learner" "$experiment" --budget "$budget" \
+      --domain "$domain" --out "$tmp/$tag" --log-level warn ${learner_flags[@]+"${learner_flags[@]}"} \
+      >"$tmp/$tag.json" 2>"$tmp/$tag.log" || rc=$?
+  else
+    local k lpids=()
+    for k in $(seq 1 "$nlearners"); do
+      timeout -k 5 600 ip netns exec "$(h 1)" "$learner" "$experiment" --budget "$budget" --seed "$k" \
+        --domain "$domain" --out "$tmp/$tag.$k" --log-level warn ${learner_flags[@]+"${learner_flags[@]}"} \
+        >"$tmp/$tag.$k.json" 2>"$tmp/$tag.$k.log" &
+      lpids+=($!)
+    done
+    for k in "${!lpids[@]}"; do
+      wait "${lpids[$k]}" || { rc=$?; echo "netns_link_throughput.sh: learner $((k + 1)) ($tag) failed" >&2; }
+    done
+  fi
   local wall
   wall=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
   stop_services
   R_WALL=$wall R_AFTER=- R_WHOLE=- R_RESENT=-
   if [ "$rc" != 0 ]; then
     echo "netns_link_throughput.sh: learner ($tag) exited with status $rc; its log:" >&2
-    tail -n 20 "$tmp/$tag.log" >&2
+    tail -n 20 "$(ls "$tmp/$tag".*log | grep -v 'gen\|phys' | head -1)" >&2
     return 0
   fi
-  R_AFTER=$(field evaluations_per_s_after_first_request "$tmp/$tag.json")
-  R_WHOLE=$(field evaluations_per_s_last_process "$tmp/$tag.json")
-  R_RESENT=$(field sent_again "$tmp/$tag.json")
+  if [ "$nlearners" = 1 ]; then
+    R_AFTER=$(field evaluations_per_s_after_first_request "$tmp/$tag.json")
+    R_WHOLE=$(field evaluations_per_s_last_process "$tmp/$tag.json")
+    R_RESENT=$(field sent_again "$tmp/$tag.json")
+    return 0
+  fi
+  # The stack's rate: all committed episodes over the union of the learners' windows.
+  local k first=1e18 last=0 total=0 resent=0 f e n
+  for k in $(seq 1 "$nlearners"); do
+    f=$(field first_request_unix_s "$tmp/$tag.$k.json") e=$(field ended_unix_s "$tmp/$tag.$k.json")
+    n=$(field evaluations "$tmp/$tag.$k.json")
+    read -r first last total < <(awk -v a="$first" -v b="$last" -v t="$total" -v f="$f" -v e="$e" -v n="$n" \
+      'BEGIN { printf "%.6f %.6f %d\n", (f < a ? f : a), (e > b ? e : b), t + n }')
+    resent=$((resent + $(field sent_again "$tmp/$tag.$k.json")))
+  done
+  R_AFTER=$(awk -v t="$total" -v a="$first" -v b="$last" 'BEGIN { print (b > a ? t / (b - a) : 0) }')
+  R_WHOLE=$(awk -v t="$total" -v w="$wall" 'BEGIN { print (w > 0 ? t / w : 0) }')
+  R_RESENT=$resent
 }
 
 rtt() {  # min/avg ping round trip h1 -> h2 in ms (ping, when installed)
@@ -121,7 +161,7 @@ for e in "${experiments[@]}"; do
   notes+=("$name, impaired run: ping h1 -> h2 $rtt_impaired; link drops $drops${counters:+; emulator: $counters}")
 done
 
-printf 'netns link throughput: h1 imp-generator + imp-learner, h2 one imp-physics worker (1 slot), budget %s, %s cores\n' "$budget" "$(nproc)"
+printf 'netns link throughput: h1 imp-generator + %s imp-learner, h2 one imp-physics worker (1 slot), budget %s each, %s cores\n' "$nlearners" "$budget" "$(nproc)"
 printf "impaired = h2's link with %s ms delay and %s %% loss each way (%s); clean ping h1 -> h2: %s\n\n" "$delay" "$loss" "$how" "$rtt_clean"
 printf '| experiment | clean: committed episodes/s, from the first request / whole run | impaired: the same | ratio impaired/clean from the first request (target >= 0.8) | ratio, whole run | requests sent again, clean / impaired | learner wall time (s), clean / impaired |\n'
 printf '|---|---|---|---|---|---|---|\n'

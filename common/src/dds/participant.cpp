@@ -16,9 +16,11 @@
 #include <netdb.h>
 #include <netinet/in.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -91,8 +93,12 @@ Locator_t udp_locator(const std::string& address, int port) {
 bool is_loopback(const std::string& address) { return address.rfind("127.", 0) == 0; }
 
 // UDP only on `address` (shared memory too when it is loopback: then every participant is on
-// this host). A profile's UDPv4 descriptors keep their other settings.
-void restrict_transports(DomainParticipantQos& qos, const std::string& address, bool shm) {
+// this host). A profile's UDPv4 descriptors keep their other settings; on a network interface
+// (not loopback) a descriptor left at Fast DDS's default datagram size is limited to what the
+// interface's MTU carries unfragmented (udp_message_limit), so that a lost packet costs one
+// datagram, not the 5-45 that a large sample's IP fragments share.
+void restrict_transports(DomainParticipantQos& qos, const std::string& address, bool shm,
+                         int mtu) {
   using eprosima::fastdds::rtps::SharedMemTransportDescriptor;
   using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
   auto& transports = qos.transport().user_transports;
@@ -114,6 +120,13 @@ void restrict_transports(DomainParticipantQos& qos, const std::string& address, 
     kept.push_back(udp);
   }
   if (shm && is_loopback(address)) kept.push_back(std::make_shared<SharedMemTransportDescriptor>());
+  if (!is_loopback(address)) {
+    const std::uint32_t library_default = UDPv4TransportDescriptor().maxMessageSize;
+    for (auto& t : kept) {
+      auto udp = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(t);
+      if (udp && udp->maxMessageSize == library_default) udp->maxMessageSize = udp_message_limit(mtu);
+    }
+  }
   transports = kept;
   qos.transport().use_builtin_transports = false;
 }
@@ -150,6 +163,17 @@ std::string server_prefix(std::size_t id) {
   return buf;
 }
 
+// An alias "eth0:1" shares its device's MTU; a name the kernel does not list (or a value
+// that is not a number) gives 0, unknown.
+int interface_mtu(const std::string& name) {
+  const std::string device = name.substr(0, name.find(':'));
+  if (device.empty() || device.find('/') != std::string::npos) return 0;
+  std::ifstream in("/sys/class/net/" + device + "/mtu");
+  long mtu = 0;
+  if (!(in >> mtu) || mtu <= 0 || mtu > (1 << 20)) return 0;
+  return static_cast<int>(mtu);
+}
+
 }  // namespace
 
 std::vector<HostInterface> host_interfaces() {
@@ -166,10 +190,19 @@ std::vector<HostInterface> host_interfaces() {
       const auto* m = reinterpret_cast<const sockaddr_in*>(i->ifa_netmask);
       prefix = __builtin_popcount(ntohl(m->sin_addr.s_addr));
     }
-    out.push_back({i->ifa_name, buf, prefix});
+    out.push_back({i->ifa_name, buf, prefix, interface_mtu(i->ifa_name)});
   }
   ::freeifaddrs(list);
   return out;
+}
+
+std::uint32_t udp_message_limit(int mtu) {
+  constexpr int kIpv4AndUdpHeaders = 20 + 8;
+  constexpr int kEthernetMtu = 1500;
+  constexpr int kSmallest = 576 - kIpv4AndUdpHeaders;  // IPv4's guaranteed datagram
+  constexpr int kLargest = 65500;                      // Fast DDS's own limit
+  const int payload = (mtu > 0 ? mtu : kEthernetMtu) - kIpv4AndUdpHeaders;
+  return static_cast<std::uint32_t>(std::clamp(payload, kSmallest, kLargest));
 }
 
 std::string describe(const std::vector<HostInterface>& interfaces) {
@@ -380,7 +413,11 @@ Node::Node(const DdsConfig& config) {
       }
     }
     if (!address.empty()) {
-      restrict_transports(qos, address, servers.empty());
+      int mtu = 0;
+      for (const auto& i : interfaces) {
+        if (i.address == address) mtu = i.mtu;
+      }
+      restrict_transports(qos, address, servers.empty(), mtu);
     } else if (!profile.empty()) {
       check_profile_transports(qos, profile, interfaces);
     } else {

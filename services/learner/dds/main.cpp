@@ -162,6 +162,13 @@ int main(int argc, char** argv) {
       const double committed = result.evaluations_per_s * result.elapsed_s;  // this process's
       const double after_s = std::chrono::duration<double>(ended - first.at).count();
       summary["start_up_s"] = std::max(result.elapsed_s - after_s, 0.0);
+      // The same window on the wall clock, which every process of a host shares: a bench
+      // running several learners at once adds their episodes over the union of their windows.
+      const double ended_unix_s =
+          std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+              .count();
+      summary["first_request_unix_s"] = ended_unix_s - after_s;
+      summary["ended_unix_s"] = ended_unix_s;
       summary["evaluations_per_s_after_first_request"] = after_s > 0 ? committed / after_s : 0.0;
       summary["learner_cpu_us_per_evaluation_after_first_request"] =
           committed > 0 ? 1e6 * (cpu_s - first.usage.cpu_s) / committed : 0.0;

@@ -4,7 +4,10 @@
 # by netem when the kernel has it, else by imp-link-emulator (user space, inserted into each
 # link by deploy/netns/lib.sh; the test fails if it is not built). Before the learner starts,
 # the ping round trip h1 -> h2 must be >= 35 ms (2 x 20 ms: the delay really holds packets).
-# The run completes with the embedded run's best, bit for bit; the links dropped packets.
+# The run completes with the embedded run's best, bit for bit; the links dropped packets; and
+# no IP fragment crossed h2's interface (tcpdump there): every datagram fits the link's MTU, so
+# a lost packet costs one datagram (a 74 KB trajectory or a large result used to travel as up to
+# 45 fragments, all lost with any one of them).
 set -euo pipefail
 # shellcheck disable=SC2034,SC1091
 TEST_NAME=netns_lossy_link
@@ -42,6 +45,15 @@ read -r rtt_min rtt_avg <<<"$(rtt_ms 1 "$NETNS_SUBNET.2")" || true
 awk -v r="$rtt_min" 'BEGIN { exit !(r >= 35) }' || fail "round trip h1 -> h2 is ${rtt_min} ms (min of 5), expected >= 35: the delay is not applied"
 say "  round trip h1 -> h2: min ${rtt_min} ms, avg ${rtt_avg} ms"
 
+# Fragments on h2's interface, whichever direction (the IPv4 more-fragments flag or an offset).
+command -v tcpdump >/dev/null || fail "tcpdump is not installed (deploy/setup.sh installs it)"
+in_host 2 cap_h2 "$SERVICE_LIMIT" tcpdump -i imp0 -n -p -U -w "$TMP/cap_h2.pcap" 'ip[6:2] & 0x3fff != 0'
+deadline=$((SECONDS + 10))
+until grep -q 'listening on' "$TMP/cap_h2.log" 2>/dev/null; do
+  is_running cap_h2 && [ $SECONDS -lt $deadline ] || fail "tcpdump on h2 did not start: $(tr '\n' ' ' <"$TMP/cap_h2.log")"
+  sleep 0.1
+done
+
 t0=$(now)
 host_generator 1 gen-h1
 host_worker 2 physics-h2 1
@@ -64,4 +76,11 @@ drops=0
 for k in 2 3; do drops=$((drops + $(netns_link_drops "$NETNS_PREFIX" "$k"))); done
 [ "$drops" -gt 0 ] || fail "the links dropped no packet: the loss did not act"
 say "  $drops packets dropped on the two links"
+check "no IP fragment on h2's interface (datagrams fit the MTU)"
+# shellcheck disable=SC2046  # word splitting wanted: one pid per word
+kill -INT $(children_of "${PID_OF[cap_h2]}") "${PID_OF[cap_h2]}" 2>/dev/null || true
+deadline=$((SECONDS + 10))
+while is_running cap_h2 && [ $SECONDS -lt $deadline ]; do sleep 0.1; done
+fragments=$(tcpdump -r "$TMP/cap_h2.pcap" -n 2>/dev/null | wc -l)
+[ "$fragments" -eq 0 ] || fail "$fragments IP fragments crossed h2's interface, e.g. $(tcpdump -r "$TMP/cap_h2.pcap" -n 2>/dev/null | head -n 2 | tr '\n' ' ')"
 say "PASS (learner wall time ${T_DIST} s over $LINK, $(awk -v b="$BUDGET" -v t="$T_DIST" 'BEGIN { printf "%.1f", b / t }') committed evaluations/s)"

@@ -48,6 +48,28 @@ TEST(DdsNetwork, AnInterfaceIsNamedByNameAddressOrSubnet) {
   EXPECT_EQ(resolve_interface("lo", kHost, "x"), "127.0.0.1");
 }
 
+TEST(DdsNetwork, DatagramsOnANetworkInterfaceFitItsMtu) {
+  EXPECT_EQ(udp_message_limit(1500), 1472u);  // Ethernet
+  EXPECT_EQ(udp_message_limit(1420), 1392u);  // WireGuard's default
+  EXPECT_EQ(udp_message_limit(9000), 8972u);  // jumbo frames
+  EXPECT_EQ(udp_message_limit(0), 1472u);     // unknown: as Ethernet
+  EXPECT_EQ(udp_message_limit(100), 548u);    // never below IPv4's guaranteed 576
+  EXPECT_EQ(udp_message_limit(65536), 65500u);  // never above Fast DDS's own limit
+}
+
+TEST(DdsNetwork, TheHostsInterfacesCarryTheirMtu) {
+  std::ifstream in("/sys/class/net/lo/mtu");
+  int want = 0;
+  if (!(in >> want)) GTEST_SKIP() << "no /sys/class/net/lo/mtu on this host";
+  bool seen = false;
+  for (const auto& i : host_interfaces()) {
+    if (i.name != "lo") continue;
+    EXPECT_EQ(i.mtu, want);
+    seen = true;
+  }
+  EXPECT_TRUE(seen) << describe(host_interfaces());
+}
+
 TEST(DdsNetwork, AnInterfaceThatIsNotHereNamesItAndListsWhatIs) {
   const std::string e =
       error_of([] { resolve_interface("10.99.0.0/24", kHost, "IMP_DDS_INTERFACE='10.99.0.0/24'"); });

@@ -34,6 +34,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -71,9 +72,17 @@ struct HostInterface {
   std::string name;
   std::string address;  ///< dotted quad
   int prefix_length = 32;
+  int mtu = 0;  ///< bytes (/sys/class/net/NAME/mtu); 0: unknown
 };
 /// The host's IPv4 interfaces (getifaddrs), up or not.
 std::vector<HostInterface> host_interfaces();
+/// The largest UDP payload that crosses a link of `mtu` bytes in one IP packet (IPv4 and UDP
+/// headers off; 0, unknown: Ethernet's 1500), within [548, 65500]: the datagram size a
+/// participant on a network interface is limited to. Fast DDS's default, 65500 bytes, travels
+/// as up to 45 IP fragments, and losing one loses the whole datagram: on a lossy link the
+/// repairs, themselves large datagrams, are lost more often than not (docs/deployment.md,
+/// "Datagrams that fit the link").
+std::uint32_t udp_message_limit(int mtu);
 /// "lo 127.0.0.1/8, eth1 10.77.0.2/24": for error messages.
 std::string describe(const std::vector<HostInterface>& interfaces);
 
