@@ -93,12 +93,8 @@ Locator_t udp_locator(const std::string& address, int port) {
 bool is_loopback(const std::string& address) { return address.rfind("127.", 0) == 0; }
 
 // UDP only on `address` (shared memory too when it is loopback: then every participant is on
-// this host). A profile's UDPv4 descriptors keep their other settings; on a network interface
-// (not loopback) a descriptor left at Fast DDS's default datagram size is limited to what the
-// interface's MTU carries unfragmented (udp_message_limit), so that a lost packet costs one
-// datagram, not the 5-45 that a large sample's IP fragments share.
-void restrict_transports(DomainParticipantQos& qos, const std::string& address, bool shm,
-                         int mtu) {
+// this host). A profile's UDPv4 descriptors keep their other settings.
+void restrict_transports(DomainParticipantQos& qos, const std::string& address, bool shm) {
   using eprosima::fastdds::rtps::SharedMemTransportDescriptor;
   using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
   auto& transports = qos.transport().user_transports;
@@ -120,15 +116,22 @@ void restrict_transports(DomainParticipantQos& qos, const std::string& address, 
     kept.push_back(udp);
   }
   if (shm && is_loopback(address)) kept.push_back(std::make_shared<SharedMemTransportDescriptor>());
-  if (!is_loopback(address)) {
-    const std::uint32_t library_default = UDPv4TransportDescriptor().maxMessageSize;
-    for (auto& t : kept) {
-      auto udp = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(t);
-      if (udp && udp->maxMessageSize == library_default) udp->maxMessageSize = udp_message_limit(mtu);
-    }
-  }
   transports = kept;
   qos.transport().use_builtin_transports = false;
+}
+
+// On a network interface, UDP descriptors left at Fast DDS's default datagram size get what the
+// interface's MTU carries unfragmented (udp_message_limit): a lost packet then costs one
+// datagram, not the 5-45 that a large sample's IP fragments share. Not with DDS-Security: its
+// handshake messages (certificates, permissions) are not fragmented by Fast DDS 2.9 ("Cannot
+// serialize ParticipantGenericMessage"), and no secured participant would authenticate.
+void fit_datagrams_to_mtu(DomainParticipantQos& qos, int mtu) {
+  using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
+  const std::uint32_t library_default = UDPv4TransportDescriptor().maxMessageSize;
+  for (auto& t : qos.transport().user_transports) {
+    auto udp = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(t);
+    if (udp && udp->maxMessageSize == library_default) udp->maxMessageSize = udp_message_limit(mtu);
+  }
 }
 
 // A profile without an interface setting must restrict UDP itself, to addresses of this host.
@@ -356,6 +359,7 @@ Node::Node(const DdsConfig& config) {
   const std::string server_spec = setting(config.discovery_server, "--discovery-server",
                                           "IMP_DISCOVERY_SERVER", server_origin);
   DomainParticipantQos qos;
+  int datagram_mtu = -1;  // >= 0: on a network interface of this MTU (0: unknown); see fit_datagrams_to_mtu
   if (profile.empty() && interface_spec.empty() && peers_spec.empty() && server_spec.empty()) {
     qos = loopback_qos(config.name);
     network_ = "loopback only";
@@ -413,11 +417,13 @@ Node::Node(const DdsConfig& config) {
       }
     }
     if (!address.empty()) {
-      int mtu = 0;
-      for (const auto& i : interfaces) {
-        if (i.address == address) mtu = i.mtu;
+      restrict_transports(qos, address, servers.empty());
+      if (!is_loopback(address)) {
+        datagram_mtu = 0;
+        for (const auto& i : interfaces) {
+          if (i.address == address) datagram_mtu = i.mtu;
+        }
       }
-      restrict_transports(qos, address, servers.empty(), mtu);
     } else if (!profile.empty()) {
       check_profile_transports(qos, profile, interfaces);
     } else {
@@ -497,6 +503,8 @@ Node::Node(const DdsConfig& config) {
     apply_security(qos, security);
     identity_ = security.identity;
     network_ += ", DDS-Security as " + identity_;
+  } else if (datagram_mtu >= 0) {
+    fit_datagrams_to_mtu(qos, datagram_mtu);
   }
   // Our own listener first: it records who each remote participant is (the learner ties
   // results to it) and forwards every discovery callback to the caller's listener.

@@ -67,7 +67,8 @@ set(IMP_NETNS_SCRIPTS
   netns_link_cut
   netns_lossy_link
   netns_up_hosts
-  netns_discovery_server)
+  netns_discovery_server
+  netns_secure)
 foreach(script IN LISTS IMP_NETNS_SCRIPTS)
   add_test(NAME integration.${script}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh
