@@ -125,13 +125,18 @@ void restrict_transports(DomainParticipantQos& qos, const std::string& address, 
 // datagram, not the 5-45 that a large sample's IP fragments share. Not with DDS-Security: its
 // handshake messages (certificates, permissions) are not fragmented by Fast DDS 2.9 ("Cannot
 // serialize ParticipantGenericMessage"), and no secured participant would authenticate.
-void fit_datagrams_to_mtu(DomainParticipantQos& qos, int mtu) {
+// Returns the limit set, 0 when every descriptor kept its own.
+std::uint32_t fit_datagrams_to_mtu(DomainParticipantQos& qos, int mtu) {
   using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
   const std::uint32_t library_default = UDPv4TransportDescriptor().maxMessageSize;
+  std::uint32_t set = 0;
   for (auto& t : qos.transport().user_transports) {
     auto udp = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(t);
-    if (udp && udp->maxMessageSize == library_default) udp->maxMessageSize = udp_message_limit(mtu);
+    if (udp && udp->maxMessageSize == library_default) {
+      udp->maxMessageSize = set = udp_message_limit(mtu);
+    }
   }
+  return set;
 }
 
 // A profile without an interface setting must restrict UDP itself, to addresses of this host.
@@ -504,7 +509,9 @@ Node::Node(const DdsConfig& config) {
     identity_ = security.identity;
     network_ += ", DDS-Security as " + identity_;
   } else if (datagram_mtu >= 0) {
-    fit_datagrams_to_mtu(qos, datagram_mtu);
+    if (const std::uint32_t limit = fit_datagrams_to_mtu(qos, datagram_mtu)) {
+      network_ += ", datagrams of at most " + std::to_string(limit) + " bytes";
+    }
   }
   // Our own listener first: it records who each remote participant is (the learner ties
   // results to it) and forwards every discovery callback to the caller's listener.

@@ -82,5 +82,8 @@ kill -INT $(children_of "${PID_OF[cap_h2]}") "${PID_OF[cap_h2]}" 2>/dev/null || 
 deadline=$((SECONDS + 10))
 while is_running cap_h2 && [ $SECONDS -lt $deadline ]; do sleep 0.1; done
 fragments=$(tcpdump -r "$TMP/cap_h2.pcap" -n 2>/dev/null | wc -l)
+mtu=$(ip netns exec "$(netns_name "$NETNS_PREFIX" 2)" cat /sys/class/net/imp0/mtu)
+grep -q "datagrams of at most $((mtu - 28)) bytes" "$TMP/physics-h2.log" ||
+  fail "physics-h2 did not limit its datagrams to h2's MTU $mtu - 28: $(grep -m1 'started on domain' "$TMP/physics-h2.log")"
 [ "$fragments" -eq 0 ] || fail "$fragments IP fragments crossed h2's interface, e.g. $(tcpdump -r "$TMP/cap_h2.pcap" -n 2>/dev/null | head -n 2 | tr '\n' ' ')"
 say "PASS (learner wall time ${T_DIST} s over $LINK, $(awk -v b="$BUDGET" -v t="$T_DIST" 'BEGIN { printf "%.1f", b / t }') committed evaluations/s)"

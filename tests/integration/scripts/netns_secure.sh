@@ -43,6 +43,9 @@ for s in learner:10.77.0.1 physics-h2:10.77.0.2; do
   grep -q "DDS-Security as ${s%%:*}" "$TMP/${s%%:*}.log" ||
     fail "${s%%:*} did not run secured: $(grep -m1 'started on domain' "$TMP/${s%%:*}.log")"
 done
+if grep -q "datagrams of at most" "$TMP/physics-h2.log"; then
+  fail "physics-h2 limited its datagrams although secured: $(grep -m1 'started on domain' "$TMP/physics-h2.log")"
+fi
 if grep -l "Cannot serialize" "$TMP"/*.log >/dev/null 2>&1; then
   fail "the middleware could not serialize a message: $(grep -h -m1 'Cannot serialize' "$TMP"/*.log)"
 fi
