@@ -32,13 +32,7 @@ host_logger 1 logger-h1 "$TMP/recording"
 host_worker 2 physics-h2 1
 in_host 3 physics-other "$SERVICE_LIMIT" "$PHYS_BIN" --id physics-other --domain "$OTHER" --slots 1 --log-level info
 host_learner 1 learner "$TMP/dist" --budget "$BUDGET"
-check "learner exits 0"
-wait_exit learner
-T_DIST=$(elapsed "$t0")
-DIST=$(run_dir "$TMP/dist")
-[ -n "$DIST" ] || fail "learner created no run directory"
-expect_completed "$DIST" "$BUDGET" "through the discovery server"
-expect_same_best "$DIST" "$EMB" "through the discovery server"
+expect_learner_matches_embedded "$t0" "through the discovery server"
 check "every service went through the server, in its domain's partition"
 for s in learner physics-h2 gen-h1 logger-h1; do
   grep -q "discovery server $IMP_DISCOVERY_SERVER, partition imp.domain.$DOMAIN" "$TMP/$s.log" ||

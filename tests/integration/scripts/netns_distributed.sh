@@ -23,13 +23,7 @@ host_logger 1 logger-h1 "$TMP/recording"
 host_worker 2 physics-h2 1
 host_worker 3 physics-h3 1
 host_learner 1 learner "$TMP/dist" --budget "$BUDGET"
-check "learner exits 0"
-wait_exit learner
-T_DIST=$(elapsed "$t0")
-DIST=$(run_dir "$TMP/dist")
-[ -n "$DIST" ] || fail "learner created no run directory"
-expect_completed "$DIST" "$BUDGET" "across hosts"
-expect_same_best "$DIST" "$EMB" "across hosts"
+expect_learner_matches_embedded "$t0" "across hosts"
 expect_same_rows "$DIST" "$EMB" "across hosts"
 check "each service ran on its host's interface only (UDP, no shared memory)"
 expect_network learner 10.77.0.1

@@ -54,6 +54,19 @@ host_learner() { # K NAME OUTDIR ARGS...
     --out "$out" --log-level info "$@"
 }
 
+# expect_learner_matches_embedded T0 WHAT: the learner started as "learner" with its runs under
+# $TMP/dist exits 0, and its run completed $BUDGET evaluations with the embedded run's ($EMB)
+# best, bit for bit. Sets DIST (the run directory) and T_DIST (seconds since T0).
+expect_learner_matches_embedded() {
+  check "learner exits 0"
+  wait_exit learner
+  T_DIST=$(elapsed "$1")
+  DIST=$(run_dir "$TMP/dist")
+  [ -n "$DIST" ] || fail "learner created no run directory"
+  expect_completed "$DIST" "$BUDGET" "$2"
+  expect_same_best "$DIST" "$EMB" "$2"
+}
+
 # expect_network NAME ADDRESS: the service's log says it used the interface ADDRESS (UDP only).
 expect_network() {
   grep -q "interface $2" "$TMP/$1.log" || fail "$1 did not run on interface $2: $(grep -m1 'started on domain' "$TMP/$1.log")"

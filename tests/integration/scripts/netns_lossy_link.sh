@@ -59,13 +59,7 @@ host_generator 1 gen-h1
 host_worker 2 physics-h2 1
 host_worker 3 physics-h3 1
 host_learner 1 learner "$TMP/dist" --budget "$BUDGET"
-check "learner exits 0"
-wait_exit learner
-T_DIST=$(elapsed "$t0")
-DIST=$(run_dir "$TMP/dist")
-[ -n "$DIST" ] || fail "learner created no run directory"
-expect_completed "$DIST" "$BUDGET" "lossy links"
-expect_same_best "$DIST" "$EMB" "lossy links"
+expect_learner_matches_embedded "$t0" "lossy links"
 expect_same_rows "$DIST" "$EMB" "lossy links"
 check "packets were dropped on the links (the filter or the emulator acted)"
 for k in 2 3; do

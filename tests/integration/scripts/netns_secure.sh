@@ -30,13 +30,7 @@ t0=$(now)
 host_generator 1 gen-h1
 host_worker 2 physics-h2 1
 host_learner 1 learner "$TMP/dist" --budget "$BUDGET"
-check "learner exits 0"
-wait_exit learner
-T_DIST=$(elapsed "$t0")
-DIST=$(run_dir "$TMP/dist")
-[ -n "$DIST" ] || fail "learner created no run directory"
-expect_completed "$DIST" "$BUDGET" "secured, across hosts"
-expect_same_best "$DIST" "$EMB" "secured, across hosts"
+expect_learner_matches_embedded "$t0" "secured, across hosts"
 check "each service ran secured on its host's interface"
 for s in learner:10.77.0.1 physics-h2:10.77.0.2; do
   expect_network "${s%%:*}" "${s#*:}"
