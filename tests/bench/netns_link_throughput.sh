@@ -38,6 +38,7 @@ while [ $# -gt 0 ]; do
 done
 [[ "$nlearners" =~ ^[0-9]+$ ]] && [ "$nlearners" -ge 1 ] && [ "$nlearners" -le 32 ] ||
   { echo "netns_link_throughput.sh: --learners expects a number from 1 to 32, got '$nlearners'" >&2; exit 2; }
+seed_flag=""; [ "$nlearners" = 1 ] || seed_flag=1  # one learner keeps the experiment's seed
 [ ${#experiments[@]} -gt 0 ] ||
   experiments=("$here/deploy/experiments/config1-kp.json" "$here/deploy/experiments/config1-kp-cmaes.json")
 # shellcheck disable=SC1091
@@ -86,49 +87,43 @@ run_one() {
   pids+=($!)
   sleep 1
   t0=$(date +%s.%N)
-  if [ "$nlearners" = 1 ]; then
+  # Learner k's files are $tag.k.*; with several, learner k runs seed k (one run each).
+  local k lpids=() failed=""
+  for k in $(seq 1 "$nlearners"); do
     timeout -k 5 600 ip netns exec "$(h 1)" "$learner" "$experiment" --budget "$budget" \
-      --domain "$domain" --out "$tmp/$tag" --log-level warn ${learner_flags[@]+"${learner_flags[@]}"} \
-      >"$tmp/$tag.json" 2>"$tmp/$tag.log" || rc=$?
-  else
-    local k lpids=()
-    for k in $(seq 1 "$nlearners"); do
-      timeout -k 5 600 ip netns exec "$(h 1)" "$learner" "$experiment" --budget "$budget" --seed "$k" \
-        --domain "$domain" --out "$tmp/$tag.$k" --log-level warn ${learner_flags[@]+"${learner_flags[@]}"} \
-        >"$tmp/$tag.$k.json" 2>"$tmp/$tag.$k.log" &
-      lpids+=($!)
-    done
-    for k in "${!lpids[@]}"; do
-      wait "${lpids[$k]}" || { rc=$?; echo "netns_link_throughput.sh: learner $((k + 1)) ($tag) failed" >&2; }
-    done
-  fi
+      ${seed_flag:+--seed "$k"} --domain "$domain" --out "$tmp/$tag.$k" --log-level warn \
+      ${learner_flags[@]+"${learner_flags[@]}"} >"$tmp/$tag.$k.json" 2>"$tmp/$tag.$k.log" &
+    lpids+=($!)
+  done
+  for k in "${!lpids[@]}"; do
+    wait "${lpids[$k]}" || { rc=$?; failed=${failed:-$((k + 1))}; }
+  done
   local wall
   wall=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
   stop_services
   R_WALL=$wall R_AFTER=- R_WHOLE=- R_RESENT=-
   if [ "$rc" != 0 ]; then
-    echo "netns_link_throughput.sh: learner ($tag) exited with status $rc; its log:" >&2
-    tail -n 20 "$(ls "$tmp/$tag".*log | grep -v 'gen\|phys' | head -1)" >&2
+    echo "netns_link_throughput.sh: learner $failed ($tag) exited with status $rc; its log:" >&2
+    tail -n 20 "$tmp/$tag.$failed.log" >&2
     return 0
   fi
   if [ "$nlearners" = 1 ]; then
-    R_AFTER=$(field evaluations_per_s_after_first_request "$tmp/$tag.json")
-    R_WHOLE=$(field evaluations_per_s_last_process "$tmp/$tag.json")
-    R_RESENT=$(field sent_again "$tmp/$tag.json")
+    R_AFTER=$(field evaluations_per_s_after_first_request "$tmp/$tag.1.json")
+    R_WHOLE=$(field evaluations_per_s_last_process "$tmp/$tag.1.json")
+    R_RESENT=$(field sent_again "$tmp/$tag.1.json")
     return 0
   fi
-  # The stack's rate: all committed episodes over the union of the learners' windows.
-  local k first=1e18 last=0 total=0 resent=0 f e n
-  for k in $(seq 1 "$nlearners"); do
-    f=$(field first_request_unix_s "$tmp/$tag.$k.json") e=$(field ended_unix_s "$tmp/$tag.$k.json")
-    n=$(field evaluations "$tmp/$tag.$k.json")
-    read -r first last total < <(awk -v a="$first" -v b="$last" -v t="$total" -v f="$f" -v e="$e" -v n="$n" \
-      'BEGIN { printf "%.6f %.6f %d\n", (f < a ? f : a), (e > b ? e : b), t + n }')
-    resent=$((resent + $(field sent_again "$tmp/$tag.$k.json")))
-  done
-  R_AFTER=$(awk -v t="$total" -v a="$first" -v b="$last" 'BEGIN { print (b > a ? t / (b - a) : 0) }')
-  R_WHOLE=$(awk -v t="$total" -v w="$wall" 'BEGIN { print (w > 0 ? t / w : 0) }')
-  R_RESENT=$resent
+  # The stack's rate: all committed episodes over the union of the learners' windows (one line
+  # per learner: first request, end, evaluations, sent again).
+  local rates
+  rates=$(for k in $(seq 1 "$nlearners"); do
+            j="$tmp/$tag.$k.json"
+            echo "$(field first_request_unix_s "$j") $(field ended_unix_s "$j") $(field evaluations "$j") $(field sent_again "$j")"
+          done | awk -v w="$wall" '
+            NR == 1 || $1 < first { first = $1 } NR == 1 || $2 > last { last = $2 }
+            { total += $3; resent += $4 }
+            END { printf "%s %s %d\n", (last > first ? total / (last - first) : 0), (w > 0 ? total / w : 0), resent }')
+  read -r R_AFTER R_WHOLE R_RESENT <<<"$rates"
 }
 
 rtt() {  # min/avg ping round trip h1 -> h2 in ms (ping, when installed)

@@ -256,3 +256,30 @@ resent_count() {
 handover_count() {
   sed -n 's/.*deadline, \([0-9][0-9]*\) handed over.*/\1/p' "$TMP/$1.log" | tail -n1
 }
+
+# start_capture NAME IFACE FILTER [NETNS]: tcpdump in the background (inside network namespace
+# NETNS when given) into $TMP/NAME.pcap; waits (bounded) until it listens, else returns 1.
+start_capture() {
+  local name=$1 iface=$2 filter=$3 ns=${4:-}
+  start_bg "$name" "$SERVICE_LIMIT" ${ns:+ip netns exec "$ns"} \
+    tcpdump -i "$iface" -n -p -U -w "$TMP/$name.pcap" "$filter"
+  local deadline=$((SECONDS + 10))
+  until grep -q 'listening on' "$TMP/$name.log" 2>/dev/null; do
+    if ! is_running "$name"; then
+      return 1
+    fi
+    [ $SECONDS -lt $deadline ] || return 1
+    sleep 0.1
+  done
+}
+stop_capture() { # NAME: SIGINT (tcpdump flushes and exits), bounded wait.
+  local pid=${PID_OF[$1]}
+  # shellcheck disable=SC2046  # word splitting wanted: one pid per word
+  kill -INT $(children_of "$pid") 2>/dev/null || true
+  local deadline=$((SECONDS + 10))
+  while is_running "$1" && [ $SECONDS -lt $deadline ]; do sleep 0.1; done
+  wait "$pid" 2>/dev/null || true
+}
+count_packets() { # PCAP
+  tcpdump -r "$1" -n 2>/dev/null | wc -l
+}

@@ -47,12 +47,8 @@ say "  round trip h1 -> h2: min ${rtt_min} ms, avg ${rtt_avg} ms"
 
 # Fragments on h2's interface, whichever direction (the IPv4 more-fragments flag or an offset).
 command -v tcpdump >/dev/null || fail "tcpdump is not installed (deploy/setup.sh installs it)"
-in_host 2 cap_h2 "$SERVICE_LIMIT" tcpdump -i imp0 -n -p -U -w "$TMP/cap_h2.pcap" 'ip[6:2] & 0x3fff != 0'
-deadline=$((SECONDS + 10))
-until grep -q 'listening on' "$TMP/cap_h2.log" 2>/dev/null; do
-  is_running cap_h2 && [ $SECONDS -lt $deadline ] || fail "tcpdump on h2 did not start: $(tr '\n' ' ' <"$TMP/cap_h2.log")"
-  sleep 0.1
-done
+start_capture cap_h2 imp0 'ip[6:2] & 0x3fff != 0' "$(netns_name "$NETNS_PREFIX" 2)" ||
+  fail "tcpdump on h2 did not start: $(tr '\n' ' ' <"$TMP/cap_h2.log")"
 
 t0=$(now)
 host_generator 1 gen-h1
@@ -71,11 +67,8 @@ for k in 2 3; do drops=$((drops + $(netns_link_drops "$NETNS_PREFIX" "$k"))); do
 [ "$drops" -gt 0 ] || fail "the links dropped no packet: the loss did not act"
 say "  $drops packets dropped on the two links"
 check "no IP fragment on h2's interface (datagrams fit the MTU)"
-# shellcheck disable=SC2046  # word splitting wanted: one pid per word
-kill -INT $(children_of "${PID_OF[cap_h2]}") "${PID_OF[cap_h2]}" 2>/dev/null || true
-deadline=$((SECONDS + 10))
-while is_running cap_h2 && [ $SECONDS -lt $deadline ]; do sleep 0.1; done
-fragments=$(tcpdump -r "$TMP/cap_h2.pcap" -n 2>/dev/null | wc -l)
+stop_capture cap_h2
+fragments=$(count_packets "$TMP/cap_h2.pcap")
 mtu=$(ip netns exec "$(netns_name "$NETNS_PREFIX" 2)" cat /sys/class/net/imp0/mtu)
 grep -q "datagrams of at most $((mtu - 28)) bytes" "$TMP/physics-h2.log" ||
   fail "physics-h2 did not limit its datagrams to h2's MTU $mtu - 28: $(grep -m1 'started on domain' "$TMP/physics-h2.log")"

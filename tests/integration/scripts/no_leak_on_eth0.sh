@@ -21,32 +21,7 @@ P0=$((7400 + 250 * DOMAIN))
 P1=$((P0 + 249))
 FILTER="udp and (net 224.0.0.0/4 or portrange 7400-7999 or portrange $P0-$P1)"
 
-# start_capture NAME IFACE: tcpdump in the background, waits (bounded) until it listens.
-start_capture() {
-  local name=$1 iface=$2
-  start_bg "$name" "$SERVICE_LIMIT" tcpdump -i "$iface" -n -p -U -w "$TMP/$name.pcap" "$FILTER"
-  local deadline=$((SECONDS + 10))
-  until grep -q 'listening on' "$TMP/$name.log" 2>/dev/null; do
-    if ! is_running "$name"; then
-      return 1
-    fi
-    [ $SECONDS -lt $deadline ] || return 1
-    sleep 0.1
-  done
-}
-stop_capture() { # NAME: SIGINT (tcpdump flushes and exits), bounded wait.
-  local pid=${PID_OF[$1]}
-  # shellcheck disable=SC2046  # word splitting wanted: one pid per word
-  kill -INT $(children_of "$pid") 2>/dev/null || true
-  local deadline=$((SECONDS + 10))
-  while is_running "$1" && [ $SECONDS -lt $deadline ]; do sleep 0.1; done
-  wait "$pid" 2>/dev/null || true
-}
-count_packets() { # PCAP
-  tcpdump -r "$1" -n 2>/dev/null | wc -l
-}
-
-if ! start_capture cap_eth0 "$IFACE"; then
+if ! start_capture cap_eth0 "$IFACE" "$FILTER"; then
   reason=$(tr '\n' ' ' <"$TMP/cap_eth0.log")
   skip "cannot capture on $IFACE: $reason"
 fi
@@ -54,7 +29,7 @@ say "capturing on $IFACE: $FILTER"
 # Control: the same filter on loopback must see the run's DDS traffic (the filter and the
 # capture work, the services really talk over UDP on 127.0.0.1).
 LO_OK=1
-start_capture cap_lo lo || LO_OK=0
+start_capture cap_lo lo "$FILTER" || LO_OK=0
 
 say "distributed on DDS domain $DOMAIN: generator + 1 worker + learner --budget $BUDGET"
 t0=$(now)
