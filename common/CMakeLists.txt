@@ -30,6 +30,7 @@ imp_set_warnings(imp_version)
 # Libraries with logic never link it; services' main.cpp files and integration tests do.
 add_library(imp_dds
   src/dds/participant.cpp
+  src/dds/leading_string_filter.cpp
   src/dds/endpoints.cpp
   src/dds/contract_bounds.cpp
   src/dds/log_sink.cpp

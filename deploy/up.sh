@@ -4,7 +4,7 @@
 # under the stack directory (logs are appended to, never truncated); waits until `imp ps` sees
 # what it started. deploy/down.sh stops them.
 #   deploy/up.sh [--host H] [--sims N] [--slots K] [--experiment FILE] [--budget N]
-#                [--workers-only] [--no-generator] [--no-logger] [--no-learner]
+#                [--learners K] [--workers-only] [--no-generator] [--no-logger] [--no-learner]
 #                [--add-workers N] [--remove-workers N] [--hosts FILE]
 #                [--stack DIR] [--runs DIR] [--domain D] [--dds-profile FILE]
 #                [--dds-interface SPEC] [--wait S] [--bin DIR] [--seed S] [--secure DIR]
@@ -13,6 +13,8 @@
 #   --workers-only    only the N workers (join a stack whose generator and learner run elsewhere)
 #   --add-workers N   start N more workers on H beside those running; --remove-workers N stops
 #                     H's N newest workers (SIGTERM: they finish the episodes they run)
+#   --learners K      with --experiment: K learners at once (ids learner-H-1..K, seeds S..S+K-1
+#                     from --seed or the experiment's seed), each its own run directory
 #   --hosts FILE      one line per host: "HOST [generator] [logger] [learner] [physics=N]"
 #   ids include the host: generator-H, logger-H, learner-H, physics-H-I (unique across hosts)
 #   --secure DIR      DDS-Security for every service: the keystore of
@@ -24,7 +26,7 @@ set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin="${IMP_BUILD_DIR:-$here/build}"  # the build tree (deploy/setup.sh builds into build/)
 host="" sims=2 slots=1 experiment="" budget="" seed="" stack="$here/runs/stack" runs="$here/runs"
-domain=0 profile="" wait_s=30 add=0 remove=0 hosts_file="" iface="" secure=""
+domain=0 profile="" wait_s=30 add=0 remove=0 hosts_file="" iface="" secure="" learners=1
 want_gen=1 want_logger=1 want_learner=1
 shared=()  # the options a --hosts line passes on
 while [ $# -gt 0 ]; do
@@ -35,6 +37,7 @@ while [ $# -gt 0 ]; do
     --experiment) experiment=${2:?}; shared+=(--experiment "$2"); shift ;;
     --budget) budget=${2:?}; shared+=(--budget "$2"); shift ;;
     --seed) seed=${2:?}; shared+=(--seed "$2"); shift ;;
+    --learners) learners=${2:?}; shared+=(--learners "$2"); shift ;;
     --workers-only) want_gen=0 want_logger=0 want_learner=0 ;;
     --no-generator) want_gen=0 ;;
     --no-logger) want_logger=0 ;;
@@ -50,7 +53,7 @@ while [ $# -gt 0 ]; do
     --wait) wait_s=${2:?}; shared+=(--wait "$2"); shift ;;
     --bin) bin=${2:?}; shared+=(--bin "$2"); shift ;;
     --secure) secure=${2:?}; shared+=(--secure "$2"); shift ;;
-    -h|--help) sed -n '2,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "up.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -58,6 +61,9 @@ done
 number() { [[ "$2" =~ ^[0-9]+$ ]] || { echo "up.sh: $1 expects a number, got '$2'" >&2; exit 2; }; }
 number --sims "$sims"; number --slots "$slots"; number --add-workers "$add"
 number --remove-workers "$remove"; number --domain "$domain"; number --wait "$wait_s"
+number --learners "$learners"
+[ "$learners" -ge 1 ] || { echo "up.sh: --learners expects a number >= 1, got '$learners'" >&2; exit 2; }
+[ -z "$seed" ] || number --seed "$seed"
 
 # --hosts FILE: this script once per line, with that line's services, in file order.
 if [ -n "$hosts_file" ]; then
@@ -252,8 +258,18 @@ done
 echo "up.sh: on $host: ${expected[*]:-nothing new} up" >&2
 
 if [ -n "$experiment" ] && [ "$want_learner" = 1 ]; then
-  args=("$experiment" --out "$runs" --id "learner-$host")
+  args=("$experiment" --out "$runs")
   [ -n "$budget" ] && args+=(--budget "$budget")
-  [ -n "$seed" ] && args+=(--seed "$seed")
-  start learner "$bin/services/learner/imp-learner" "${common[@]}" "${args[@]}"
+  if [ "$learners" = 1 ]; then
+    [ -n "$seed" ] && args+=(--seed "$seed")
+    start learner "$bin/services/learner/imp-learner" "${common[@]}" "${args[@]}" --id "learner-$host"
+  else
+    # The runs of one experiment at once, on the same workers: seeds S, S+1, ... (S: --seed,
+    # else the experiment's own, a plain integer field).
+    s0=${seed:-$(sed -n 's/^ *"seed": *\([0-9][0-9]*\).*/\1/p' "$experiment" | head -n1)}
+    for k in $(seq 1 "$learners"); do
+      start "learner-$k" "$bin/services/learner/imp-learner" "${common[@]}" "${args[@]}" \
+        --id "learner-$host-$k" --seed $((${s0:-0} + k - 1))
+    done
+  fi
 fi

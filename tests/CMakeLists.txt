@@ -54,6 +54,7 @@ imp_add_test(learner_test
           unit/learner/dispatcher_test.cpp
           unit/learner/best_verifier_test.cpp
           unit/learner/learning_run_test.cpp
+          unit/learner/run_files_test.cpp
   LIBS imp::learner)
 
 # The viewer (docs/viewer.md) and ROS 2 JointState (docs/ros2.md).
@@ -93,6 +94,11 @@ add_dependencies(cli_test imp)
 # The DDS layer's network settings: interfaces, peers, discovery server, partitions per domain.
 imp_add_test(dds_network_test
   SOURCES unit/common/dds_network_test.cpp
+  LIBS imp::dds)
+
+# The content filter on requests' worker_id and results' learner_id (a real Fast DDS reader).
+imp_add_test(leading_string_filter_test
+  SOURCES unit/common/leading_string_filter_test.cpp
   LIBS imp::dds)
 
 # The contract's size bounds, enforced by GuardedPubSub on every sample read.

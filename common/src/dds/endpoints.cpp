@@ -120,6 +120,13 @@ DataWriterQos writer_qos(TopicKind kind) {
   // lossy links (2.2 ms and 40 ms round trip, 2 % loss) no change in rate. The price: a NACK
   // for a sample sent less than 5 ms before is answered after the next heartbeat instead.
   times.nackSupressionDuration = eprosima::fastrtps::Duration_t(0, 5000000);
+  // No filtering for readers at the writer: readers filter on arrival (Node::filtered_topic).
+  // Fast DDS 2.9 cannot send a fragmented sample to a reader it filters for: every such
+  // sample failed with "Cannot add RTPS submesage to the CDRMessage. Buffer too small" and
+  // never arrived (results over 1472 bytes on a namespace link, integration.netns_link_cut:
+  // the learner waited for ever); large requests and results fragment on loopback too.
+  q.writer_resource_limits().reader_filters_allocation =
+      eprosima::fastrtps::ResourceLimitedContainerConfig(0, 0, 0);
   if (kind == TopicKind::state) {
     // Liveliness lease 2 s: readers see a writer's instances lose their writer when its
     // process dies (the learner's own check is the status heartbeat's age).

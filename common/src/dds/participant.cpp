@@ -3,12 +3,14 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/log/StdoutErrConsumer.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include "imp/common/json_config.hpp"
 #include "imp/common/teardown_watchdog.hpp"
+#include "imp/dds/leading_string_filter.hpp"
 #include "imp/dds/security.hpp"
 
 #include <arpa/inet.h>
@@ -531,6 +533,14 @@ Node::Node(const DdsConfig& config) {
     throw std::runtime_error("cannot create the DDS participant '" + config.name + "' on domain " +
                              std::to_string(config.domain) + " (" + network_ + ")");
   }
+  // Before any writer exists: a writer filters for a remote reader only through a factory
+  // registered on its own participant.
+  filter_factory_ = std::make_unique<LeadingStringFilterFactory>();
+  if (participant_->register_content_filter_factory(leading_string_filter_class,
+                                                    filter_factory_.get()) != ReturnCode_t::RETCODE_OK) {
+    factory->delete_participant(participant_);
+    throw std::runtime_error("cannot register the content filter of '" + config.name + "'");
+  }
   PublisherQos publisher_qos = PUBLISHER_QOS_DEFAULT;
   SubscriberQos subscriber_qos = SUBSCRIBER_QOS_DEFAULT;
   if (!partition_.empty()) {
@@ -574,5 +584,22 @@ Topic* Node::topic(const std::string& name, TypeSupport type) {
   topics_[name] = t;
   return t;
 }
+
+TopicDescription* Node::filtered_topic(const std::string& name, TypeSupport type,
+                                       const std::string& field, const std::string& value) {
+  if (value.empty() || value.size() > 128) return nullptr;  // the contract bounds ids
+  Topic* related = topic(name, type);
+  std::lock_guard<std::mutex> lock(mutex_);
+  // The name is this participant's own (it never travels): one per topic, field and value.
+  const std::string local = name + "?" + field + "=" + value;
+  auto it = filtered_topics_.find(local);
+  if (it != filtered_topics_.end()) return it->second;
+  if (leading_string_member(type.get_type_name()) != field) return nullptr;
+  ContentFilteredTopic* t = participant_->create_contentfilteredtopic(
+      local, related, field, {value}, leading_string_filter_class);
+  if (t) filtered_topics_[local] = t;
+  return t;
+}
+
 
 }  // namespace imp::dds

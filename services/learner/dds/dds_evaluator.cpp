@@ -21,14 +21,16 @@ namespace imp::learn {
 namespace msg = imp::msg;
 
 struct DdsEvaluator::Endpoints {
-  explicit Endpoints(imp::dds::Node& node)
+  // Results are filtered on learner_id: those for other learners are dropped undecoded.
+  Endpoints(imp::dds::Node& node, const std::string& learner_id)
       : scene(node, imp::dds::topic::scene, imp::dds::TopicKind::state),
         policy(node, imp::dds::topic::policy, imp::dds::TopicKind::state),
         trajectory_request(node, imp::dds::topic::trajectory_request, imp::dds::TopicKind::state),
         trajectory(node, imp::dds::topic::trajectory, imp::dds::TopicKind::state),
         trajectory_held(node, imp::dds::topic::trajectory, imp::dds::TopicKind::state),
         request(node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream),
-        result(node, imp::dds::topic::episode_result, imp::dds::TopicKind::stream),
+        result(node, imp::dds::topic::episode_result, imp::dds::TopicKind::stream,
+               imp::dds::FieldFilter{"learner_id", learner_id}),
         status(node, imp::dds::topic::service_status, imp::dds::TopicKind::state) {}
   imp::dds::Writer<msg::ScenePubSubType, msg::Scene> scene;
   imp::dds::Writer<msg::PolicyPubSubType, msg::Policy> policy;
@@ -43,7 +45,7 @@ struct DdsEvaluator::Endpoints {
 DdsEvaluator::DdsEvaluator(imp::dds::ServiceRuntime& runtime, const ExperimentSetup& setup,
                            DdsEvaluatorOptions options)
     : rt_(runtime), setup_(setup), options_(options),
-      io_(std::make_unique<Endpoints>(runtime.node())),
+      io_(std::make_unique<Endpoints>(runtime.node(), runtime.id())),
       dispatcher_(options.dispatch, Clock::now()),
       verifier_(setup.spec().objective.goal, options.verify_best), senders_(runtime.node().secured()) {
   const ExperimentSpec& spec = setup.spec();
@@ -60,6 +62,11 @@ DdsEvaluator::DdsEvaluator(imp::dds::ServiceRuntime& runtime, const ExperimentSe
                                                 .count());
   request_writer_ = io_->request.guid_hex();
   own_prefix_ = imp::dds::prefix_hex(runtime.node().participant()->guid().guidPrefix);
+  if (!io_->result.filtered()) {
+    rt_.log().warn("results are read unfiltered (every learner's reach this one): the middleware "
+                   "refused the content filter on the id '{}'",
+                   imp::text::printable(rt_.id(), 256));
+  }
 }
 
 DdsEvaluator::~DdsEvaluator() = default;
@@ -102,6 +109,8 @@ void DdsEvaluator::start() {
   throw std::runtime_error("no trajectory from imp-generator within " +
                            std::to_string(options_.trajectory_wait_s) + " s (is it running?)");
 }
+
+bool DdsEvaluator::results_filtered() const { return io_->result.filtered(); }
 
 std::size_t DdsEvaluator::free_slots() const { return dispatcher_.free_slots(); }
 
@@ -203,6 +212,7 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     a.kind = s.kind();
     a.state = s.state();
     a.slots = s.slots();
+    a.in_flight = s.in_flight();
     const auto& confirmed = s.request_writers();
     a.confirmed = std::find(confirmed.begin(), confirmed.end(), request_writer_) != confirmed.end();
     for (const auto& line : dispatcher_.on_status(a, now)) rt_.log().info("{}", text::printable(line));
@@ -217,7 +227,10 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
 
   for (const auto& from : io_->result.wait_take_from(wait)) {
     const msg::EpisodeResult& r = from.sample;
-    if (r.learner_id() != rt_.id() || r.incarnation() != incarnation_) continue;
+    if (r.learner_id() != rt_.id() || r.incarnation() != incarnation_) {
+      ++others_results_;
+      continue;
+    }
     if (!senders_.result_from(r.worker_id().to_string(), from.writer.substr(0, 24))) {
       if (senders_.refused_results() <= 10) {
         rt_.log().warn("{} result(s) of request {} naming worker '{}' refused: not sent by that "

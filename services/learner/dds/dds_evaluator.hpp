@@ -75,6 +75,11 @@ class DdsEvaluator final : public Evaluator {
   /// Messages of this run: requests written, and result samples taken that were ours.
   std::uint64_t requests_sent() const { return batch_; }
   std::uint64_t result_samples() const { return result_samples_; }
+  /// Result samples for other learners (or an older incarnation) that reached this one's code:
+  /// the result reader's content filter drops the other learners' before.
+  std::uint64_t others_results() const { return others_results_; }
+  /// Whether the result reader was made with its content filter (on learner_id).
+  bool results_filtered() const;
   /// Speculative candidates a worker skipped as moot (speculation.hpp).
   std::uint64_t moot_answers() const { return moot_answers_; }
   /// Notices sent to workers holding a chain's later candidates (speculation.hpp).
@@ -98,6 +103,7 @@ class DdsEvaluator final : public Evaluator {
   std::uint64_t incarnation_ = 0;
   std::uint64_t batch_ = 0;
   std::uint64_t result_samples_ = 0;
+  std::uint64_t others_results_ = 0;
   std::uint64_t moot_answers_ = 0;
   std::uint64_t moot_notices_ = 0;
   struct Endpoints;

@@ -182,13 +182,17 @@ int main(int argc, char** argv) {
     // What batching saved: a population leaves in one request per worker and comes back in
     // few result samples (every message costs both sides thread wake-ups).
     summary["messages"] = {{"requests_sent", evaluator.requests_sent()},
-                           {"result_samples", evaluator.result_samples()}};
+                           {"result_samples", evaluator.result_samples()},
+                           {"others_result_samples", evaluator.others_results()},
+                           {"results_filtered", evaluator.results_filtered()}};
     // Speculative candidates the workers skipped because an earlier one of their chain did
     // better (they would have been run only to be discarded).
     summary["moot_skipped"] = evaluator.moot_answers();
     summary["moot_notices"] = evaluator.moot_notices();
     summary["sent_again"] = c.resent_lost + c.resent_deadline;
     summary["handed_over"] = c.handed_over;
+    // Past the deadline on the only worker, which still held work: waited for, not sent again.
+    summary["deadline_kept"] = c.deadline_kept;
     summary["results_dropped"] = {{"duplicate", c.dropped_duplicate},
                                   {"unknown", c.dropped_unknown},
                                   {"unaddressed", c.dropped_unaddressed},

@@ -61,6 +61,7 @@ std::vector<std::string> Dispatcher::on_status(const WorkerAnnouncement& a, Cloc
   w.hardware = a.kind == "hardware";
   if (a.confirmed && !w.confirmed) log.push_back("worker " + a.id + " confirmed the handshake");
   w.confirmed = a.confirmed;
+  w.in_flight = a.in_flight;
   w.last_seen = now;
   if (usable(w, now)) w.waited_in_vain = false;  // checks may wait for it again
   return log;
@@ -198,12 +199,13 @@ std::vector<std::string> Dispatcher::check(Clock::time_point now) {
     }
   }
   std::vector<std::uint64_t> expired;
+  std::map<std::string, std::size_t> kept;  // by worker: logged once per check
   for (auto& [id, p] : pending_) {
     if (p.worker.empty()) continue;
     auto w = workers_.find(p.worker);
     const double deadline = options_.deadline_s +
                             (w != workers_.end() && w->second.hardware ? options_.hardware_extra_s : 0.0);
-    if (now - p.sent <= seconds(deadline)) continue;
+    if (now - p.deadline_from <= seconds(deadline)) continue;
     if (w != workers_.end() && !w->second.answered && ++w->second.missed >= options_.demote_after) {
       w->second.demoted_until = now + seconds(options_.demotion_s);
       w->second.missed = 0;
@@ -211,15 +213,41 @@ std::vector<std::string> Dispatcher::check(Clock::time_point now) {
       log.push_back("worker " + w->first + " demoted for " + std::to_string(options_.demotion_s) +
                     " s: it never answered");
     }
+    // No other worker to try, and this one said after the request left that it holds work:
+    // the copy there is the one to wait for.
+    if (w != workers_.end() && usable(w->second, now) && w->second.last_seen > p.sent &&
+        w->second.in_flight > 0 && !usable_outside(p, {w->first}, now)) {
+      p.deadline_from = now;
+      ++counters_.deadline_kept;
+      ++kept[w->first];
+      continue;
+    }
     log.push_back("candidate " + std::to_string(id) + " sent again (deadline passed on " +
                   p.worker + ")");
     expired.push_back(id);
   }
+  for (const auto& [worker, n] : kept) {
+    log.push_back(std::to_string(n) + " candidate(s) past the deadline kept on " + worker +
+                  ": no other worker, and it holds " + std::to_string(workers_.at(worker).in_flight) +
+                  " episode(s)");
+  }
   for (auto id = expired.rbegin(); id != expired.rend(); ++id) {  // oldest first, at the front
-    requeue(*id, pending_.at(*id), true);
+    Pending& p = pending_.at(*id);
+    requeue(*id, p, true);
+    p.elsewhere = true;
     ++counters_.resent_deadline;
   }
   return log;
+}
+
+bool Dispatcher::usable_outside(const Pending& p, const std::set<std::string>& except,
+                                Clock::time_point now) const {
+  for (const auto& [id, w] : workers_) {
+    if (except.count(id) || !usable(w, now)) continue;
+    if (!p.avoid.empty() && (w.hardware || p.avoid.count(id))) continue;
+    return true;
+  }
+  return false;
 }
 
 bool Dispatcher::usable(const Worker& w, Clock::time_point now) const {
@@ -300,6 +328,10 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
       unassigned_.pop_front();
       continue;
     }
+    // Past its deadline: not back to a worker that holds a copy while another can take it.
+    if (p->second.elsewhere && !usable_outside(p->second, p->second.sent_to, now)) {
+      p->second.elsewhere = false;
+    }
     // The least loaded usable worker with room; ties: the first by id.
     std::string best;
     double best_load = 0.0;
@@ -309,6 +341,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
       any_room = true;
       // A check must be reproducible bit for bit: never on a real-time (hardware) worker.
       if (!p->second.avoid.empty() && (w.hardware || p->second.avoid.count(wid))) continue;
+      if (p->second.elsewhere && p->second.sent_to.count(wid)) continue;
       const double load = static_cast<double>(w.outstanding.size()) / w.slots;
       if (best.empty() || load < best_load) {
         best_load = load;
@@ -326,6 +359,8 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     ++pending.attempt;
     pending.worker = best;
     pending.sent = now;
+    pending.deadline_from = now;
+    pending.elsewhere = false;
     pending.sent_to.insert(best);
     workers_[best].outstanding.insert(id);
     auto [slot, added] = batch_of.try_emplace(best, out.size());

@@ -74,10 +74,16 @@ std::string new_run_directory(const std::string& parent, const std::string& name
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
   const std::string base = parent + "/" + name + "-" + stamp;
+  make_directories(parent);
+  // mkdir claims the name: learners started in the same second (runs at once, on one --out)
+  // each get their own, where "does it exist? then create it" let two share one.
   std::string dir = base;
-  for (int k = 2; exists(dir); ++k) dir = base + "-" + std::to_string(k);
-  make_directories(dir);
-  return dir;
+  for (int k = 2;; ++k) {
+    if (::mkdir(dir.c_str(), 0755) == 0) return dir;
+    if (errno != EEXIST) fail("cannot create directory", dir);
+    if (k > 100000) fail("no free run directory name after", dir);
+    dir = base + "-" + std::to_string(k);
+  }
 }
 
 }  // namespace imp::learn

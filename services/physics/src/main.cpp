@@ -74,8 +74,9 @@ int main(int argc, char** argv) {
     node.announce_stopping(slots, static_cast<std::uint32_t>(queue.size() + running.load()),
                            completed.load());
     rt.log().info("stopping: finishing {} running episode(s), {} queued handed back; {} "
-                  "speculative candidate(s) answered moot since start",
-                  running.load(), queue.size(), node.moot_skipped());
+                  "speculative candidate(s) answered moot since start; {} request(s) for "
+                  "other workers reached this one",
+                  running.load(), queue.size(), node.moot_skipped(), node.others_requests());
     stop.store(true);
     queue.wake_all();
     for (auto& t : threads) t.join();

@@ -78,11 +78,13 @@ struct WorkerNode::Endpoints {
   using TrajectoryReader = dds::Reader<msg::TrajectoryPubSubType, msg::Trajectory>;
   using RequestReader = dds::Reader<msg::EpisodeRequestPubSubType, msg::EpisodeRequest>;
   using ResultWriter = dds::Writer<msg::EpisodeResultPubSubType, msg::EpisodeResult>;
-  explicit Endpoints(dds::Node& node)
+  // Requests are filtered on worker_id: those for other workers are dropped undecoded.
+  Endpoints(dds::Node& node, const std::string& worker_id)
       : scenes(node, dds::topic::scene, dds::TopicKind::state),
         policies(node, dds::topic::policy, dds::TopicKind::state),
         trajectories(node, dds::topic::trajectory, dds::TopicKind::state),
-        requests(node, dds::topic::episode_request, dds::TopicKind::stream),
+        requests(node, dds::topic::episode_request, dds::TopicKind::stream,
+                 dds::FieldFilter{"worker_id", worker_id}),
         results(node, dds::topic::episode_result, dds::TopicKind::stream) {}
   SceneReader scenes;
   PolicyReader policies;
@@ -97,7 +99,7 @@ WorkerNode::WorkerNode(dds::ServiceRuntime& rt, WorkerCatalog& catalog, WorkQueu
       slots_(slots),
       catalog_(catalog),
       queue_(queue),
-      endpoints_(std::make_unique<Endpoints>(rt.node())),
+      endpoints_(std::make_unique<Endpoints>(rt.node(), rt.id())),
       last_status_(Clock::now() - std::chrono::seconds(1)) {
   endpoints_->requests.set_gate([this](const msg::EpisodeRequest& m, const std::string& writer) {
     return worth_waking_for(m, writer);
@@ -105,10 +107,18 @@ WorkerNode::WorkerNode(dds::ServiceRuntime& rt, WorkerCatalog& catalog, WorkQueu
   endpoints_->requests.set_consumer([this](msg::EpisodeRequest&& m, const std::string& writer) {
     take_request(m, writer);
   });
+  if (!endpoints_->requests.filtered()) {
+    rt_.log().warn("requests are read unfiltered (every worker's reach this one): the middleware "
+                   "refused the content filter on the id '{}'",
+                   text::printable(rt_.id(), 256));
+  }
 }
 
 bool WorkerNode::worth_waking_for(const msg::EpisodeRequest& m, const std::string& writer) {
-  if (m.worker_id() != rt_.id()) return false;
+  if (m.worker_id() != rt_.id()) {
+    ++others_requests_;
+    return false;
+  }
   const std::string source = writer.substr(0, 24);
   const std::size_t n = std::min(m.candidates().size(), max_candidates_per_request);
   if (queue_.admits(source, m.learner_id().to_string(), n)) return true;

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Generator + 2 workers (1 slot each) shared by two learners at once (seeds 1 and 2, budget 300
 # each, own --id and --out): both complete and each matches the embedded run with its seed.
+# The content filters keep each message to its addressee: no learner receives the other's
+# results, no worker the other's requests (both counted by the services).
 set -euo pipefail
 # shellcheck disable=SC2034,SC2046,SC1091  # TEST_NAME/DOMAIN are read by common.sh
 TEST_NAME=two_learners
@@ -44,4 +46,17 @@ for l in L1 L2; do
   notices=$((notices + ${n:-0}))
 done
 [ "$notices" -ge 1 ] || fail "no moot notice in either summary (DHC on two workers speculates across them)"
+check "each learner read its results through its content filter, and got none of the other's"
+for l in L1 L2; do
+  grep -q '"results_filtered": *true' "$TMP/$l.out" || fail "$l's summary has no \"results_filtered\": true"
+  others=$(grep -o '"others_result_samples": *[0-9]*' "$TMP/$l.out" | grep -o '[0-9]*$')
+  [ "${others:-missing}" = 0 ] || fail "$l received ${others:-an unknown number of} result sample(s) for the other learner"
+done
+check "each worker got only its own requests (its stop line counts the others' that reached it)"
+for w in w1 w2; do
+  kill -INT "$(service_pid "$w")"
+  wait "${PID_OF[$w]}" || fail "$w did not stop cleanly on SIGINT"
+  grep -q 'stopping: .* 0 request(s) for other workers reached this one' "$TMP/$w.log" ||
+    fail "$w: $(grep -o '[0-9]* request(s) for other workers reached this one' "$TMP/$w.log" || echo 'no stop line')"
+done
 say "PASS (L1 ${T1} s, L2 ${T2} s wall time; sent again: L1 $(resent_count L1), L2 $(resent_count L2))"

@@ -175,7 +175,7 @@ TEST(DdsNetwork, SecurityWithADiscoveryServerIsRefusedAsAConfigurationError) {
   const fs::path ks = fs::temp_directory_path() / ("imp-ks-ds-" + std::to_string(::getpid()));
   fs::create_directories(ks / "public");
   fs::create_directories(ks / "identities" / "t");
-  for (const fs::path f : {ks / "public" / "ca.cert.pem", ks / "public" / "governance.p7s",
+  for (const fs::path& f : {ks / "public" / "ca.cert.pem", ks / "public" / "governance.p7s",
                            ks / "identities" / "t" / "cert.pem", ks / "identities" / "t" / "key.pem",
                            ks / "identities" / "t" / "permissions.p7s"}) {
     std::ofstream(f) << "x";  // only looked for: the refusal comes before they are read

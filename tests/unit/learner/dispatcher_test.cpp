@@ -240,6 +240,63 @@ TEST_F(DispatcherTest, ALostWorkersCandidatesGoElsewhere) {
   EXPECT_EQ(batches[0].worker, "b");
 }
 
+WorkerAnnouncement holding(const std::string& id, std::uint32_t slots, std::uint32_t in_flight) {
+  WorkerAnnouncement a = worker(id, slots);
+  a.in_flight = in_flight;
+  return a;
+}
+
+TEST_F(DispatcherTest, PastTheDeadlineOnTheOnlyWorkerThatHoldsWorkACandidateStaysThere) {
+  // A stalled worker (its status still comes) holds the request: a second copy behind the
+  // first only doubled its queue. What it says it holds decides.
+  d.on_status(worker("a", 1), t0);
+  submit(2);
+  ASSERT_EQ(total_sends(d.dispatch(t0)), 2u);
+  d.on_result("a", 1, false, 0.001, t0 + milliseconds(10));  // it answered once: not demoted
+  auto t = t0 + milliseconds(3100);
+  d.on_status(holding("a", 1, 1), t);
+  d.check(t);
+  EXPECT_TRUE(d.dispatch(t).empty());
+  EXPECT_EQ(d.counters().deadline_kept, 1u);
+  EXPECT_EQ(d.counters().resent_deadline, 0u);
+  // Its deadline started again: not kept twice in one deadline.
+  d.check(t + milliseconds(1000));
+  EXPECT_EQ(d.counters().deadline_kept, 1u);
+  // Then it says it holds nothing: the request is lost there, and goes again, to it.
+  t += milliseconds(3100);
+  d.on_status(holding("a", 1, 0), t);
+  d.check(t);
+  EXPECT_EQ(d.counters().resent_deadline, 1u);
+  const auto batches = d.dispatch(t);
+  ASSERT_EQ(batches.size(), 1u);
+  EXPECT_EQ(batches[0].worker, "a");
+  EXPECT_EQ(batches[0].sends.at(0).candidate, 2u);
+  EXPECT_EQ(batches[0].sends.at(0).attempt, 2u);
+  EXPECT_EQ(d.on_result("a", 2, false, 0.001, t + milliseconds(10)), ResultAction::deliver);
+}
+
+TEST_F(DispatcherTest, PastTheDeadlineACandidateGoesToAnotherWorkerNotBackToItsHolder) {
+  d.on_status(holding("a", 1, 1), t0);
+  d.on_status(holding("b", 1, 0), t0);
+  d.submit(1, {1.0});
+  auto first = d.dispatch(t0);
+  ASSERT_EQ(first.size(), 1u);
+  ASSERT_EQ(first[0].worker, "a");  // ties go to the first id
+  const auto t = t0 + milliseconds(3100);
+  d.on_status(holding("a", 1, 1), t);
+  d.on_status(holding("b", 1, 0), t);
+  d.check(t);
+  EXPECT_EQ(d.counters().resent_deadline, 1u);
+  EXPECT_EQ(d.counters().deadline_kept, 0u);
+  // a now looks as free as b, and sorts first: the copy must still go to b.
+  const auto batches = d.dispatch(t);
+  ASSERT_EQ(batches.size(), 1u);
+  EXPECT_EQ(batches[0].worker, "b");
+  // Whichever answers first is delivered; the other copy is a late duplicate.
+  EXPECT_EQ(d.on_result("a", 1, false, 0.001, t + milliseconds(5)), ResultAction::deliver);
+  EXPECT_EQ(d.on_result("b", 1, false, 0.001, t + milliseconds(6)), ResultAction::drop);
+}
+
 TEST_F(DispatcherTest, AResultForACandidateRequeuedButNotYetResentIsDeliveredOnce) {
   // The defect: a worker paused past the loss deadline answers after its work was queued
   // again but before it went out; the candidate must be delivered once and never sent.

@@ -193,6 +193,13 @@ class Writer {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };
 
+/// A reader's content filter: only samples whose string member `field` equals `value`
+/// (Node::filtered_topic).
+struct FieldFilter {
+  std::string field;
+  std::string value;
+};
+
 /// A sample with the GUID (32 hex digits) of the writer that sent it; its first 24 digits are
 /// the sending participant's GUID prefix (Node::participant_identity).
 template <class Data>
@@ -210,6 +217,22 @@ class Reader {
     reader_ = subscriber_->create_datareader(topic, reader_qos(kind), &listener_);
     if (!reader_) throw std::runtime_error("cannot create DDS reader on " + topic_name);
   }
+  /// Only the samples that pass `filter`; the others are dropped on arrival, undecoded (a
+  /// worker does not decode every other worker's requests, nor a learner every other
+  /// learner's results). Where the filter cannot be made (filtered() is false) the reader
+  /// takes the whole topic, so the owner still checks what it takes.
+  Reader(Node& node, const std::string& topic_name, TopicKind kind, const FieldFilter& filter)
+      : listener_(this), subscriber_(node.subscriber()) {
+    eprosima::fastdds::dds::TypeSupport type(new GuardedPubSub<PubSub>());
+    eprosima::fastdds::dds::TopicDescription* topic =
+        node.filtered_topic(topic_name, type, filter.field, filter.value);
+    filtered_ = topic != nullptr;
+    if (!topic) topic = node.topic(topic_name, type);
+    reader_ = subscriber_->create_datareader(topic, reader_qos(kind), &listener_);
+    if (!reader_) throw std::runtime_error("cannot create DDS reader on " + topic_name);
+  }
+  /// Whether the reader was made with its content filter (see the constructor).
+  bool filtered() const { return filtered_; }
   /// Deletes the DataReader before the queue its listener fills goes away, so that no
   /// middleware thread can deliver into freed memory.
   ~Reader() {
@@ -348,6 +371,7 @@ class Reader {
   Listener listener_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  bool filtered_ = false;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<Data> queue_;

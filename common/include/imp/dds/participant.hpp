@@ -66,6 +66,7 @@ struct DdsConfig {
 };
 
 class ParticipantDirectory;
+class LeadingStringFilterFactory;
 
 /// An IPv4 interface of this host.
 struct HostInterface {
@@ -127,6 +128,15 @@ class Node {
   /// The topic `name` of `type` (registered on first use).
   eprosima::fastdds::dds::Topic* topic(const std::string& name,
                                        eprosima::fastdds::dds::TypeSupport type);
+  /// The samples of topic `name` whose leading string member `field` equals `value`: a
+  /// content-filtered topic (leading_string_filter.hpp); the others are dropped on arrival,
+  /// before they are decoded. nullptr when the type's leading member is not `field`, `value`
+  /// is empty or over 128 characters, or the middleware refuses the filter: the caller then
+  /// reads the whole topic.
+  eprosima::fastdds::dds::TopicDescription* filtered_topic(const std::string& name,
+                                                           eprosima::fastdds::dds::TypeSupport type,
+                                                           const std::string& field,
+                                                           const std::string& value);
   bool loopback_only() const { return loopback_only_; }
   /// The partition of every endpoint ("" when none: no discovery server).
   const std::string& partition() const { return partition_; }
@@ -148,6 +158,9 @@ class Node {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::map<std::string, eprosima::fastdds::dds::TopicDescription*> filtered_topics_;
+  /// Registered on the participant, which the destructor deletes before this goes.
+  std::unique_ptr<LeadingStringFilterFactory> filter_factory_;
   std::unique_ptr<ParticipantDirectory> directory_;  ///< the participant's listener
   std::string identity_;
   std::mutex mutex_;

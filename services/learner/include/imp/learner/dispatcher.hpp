@@ -12,7 +12,12 @@
 //   one batch. With short episodes a worker that still has queued work is refilled only once
 //   `refill_batch` candidates fit (fewer, larger requests and result samples).
 // - Nothing is lost: a candidate whose worker is lost (no status for lost_after) or passes
-//   its deadline is sent again to another worker; a worker announcing "stopping" hands its
+//   its deadline is sent again to another worker, never to one that holds a copy while
+//   another can take it. Past its deadline on the only usable worker it stays there (its
+//   deadline starts again) while that worker's status says it holds work: the request was
+//   delivered (reliable, after the handshake), and a second copy behind the first only
+//   doubled the worker's queue under a stall. A worker that says it holds nothing has lost
+//   it: it is sent again, to that worker if need be. A worker announcing "stopping" hands its
 //   candidates back at once (a hand-over, not a loss); a worker that lets requests pass their
 //   deadline without ever answering is demoted (not used for a while); a "not ready" answer
 //   (the worker lacks the scene, policy or trajectory yet) is retried without counting as an
@@ -84,6 +89,8 @@ struct WorkerAnnouncement {
   std::string state;  ///< "stopping" hands work back at once
   std::uint32_t slots = 0;
   bool confirmed = false;  ///< its status lists this learner's request writer
+  /// Episodes it holds now, queued or running, for every learner (ServiceStatus.in_flight).
+  std::uint32_t in_flight = 0;
 };
 
 struct Send {
@@ -113,6 +120,8 @@ enum class ResultAction {
 struct DispatcherCounters {
   std::size_t resent_lost = 0;      ///< worker lost
   std::size_t resent_deadline = 0;  ///< deadline passed
+  /// Deadline passed on the only usable worker, which still held work: kept there.
+  std::size_t deadline_kept = 0;
   std::size_t handed_over = 0;      ///< worker stopped gracefully
   std::size_t not_ready = 0;
   std::size_t dropped_duplicate = 0;
@@ -190,6 +199,7 @@ class Dispatcher {
     bool confirmed = false;
     bool answered = false;
     std::uint32_t missed = 0;  ///< deadlines passed in a row while never having answered
+    std::uint32_t in_flight = 0;  ///< as its last status said
     /// A best check waited for it and was given back: it never became usable. Checks do not
     /// wait for it again until it is (a worker that announces itself but never confirms the
     /// handshake otherwise held every new best for the whole wait).
@@ -202,6 +212,9 @@ class Dispatcher {
     std::string worker;  ///< empty: waiting to be sent
     std::uint32_t attempt = 0;
     Clock::time_point sent;
+    Clock::time_point deadline_from;  ///< sent, or when its deadline passed and it was kept
+    /// Sent again past its deadline: not to a worker in sent_to while another can take it.
+    bool elsewhere = false;
     Clock::time_point first_not_ready;
     bool not_ready_seen = false;
     std::set<std::string> sent_to;
@@ -210,6 +223,8 @@ class Dispatcher {
     Clock::time_point unplaceable_since{};  ///< no worker outside `avoid` since then
   };
   bool usable(const Worker& w, Clock::time_point now) const;
+  /// Whether a usable worker other than those in `except` could take `p` (checks: no hardware).
+  bool usable_outside(const Pending& p, const std::set<std::string>& except, Clock::time_point now) const;
   std::uint32_t capacity(const Worker& w, std::uint32_t share) const;
   /// Whether `w` may get a candidate now (DispatcherOptions::refill_batch); `filling`: a
   /// request to it was opened in this dispatch.

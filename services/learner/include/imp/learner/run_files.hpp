@@ -15,7 +15,8 @@ void write_json_atomically(const std::string& path, const nlohmann::json& value)
 /// Creates the directory and its parents (like mkdir -p).
 void make_directories(const std::string& path);
 
-/// "<parent>/<name>-YYYYMMDD-HHMMSS" (local time), with "-2", "-3"... if it exists.
+/// Creates and returns "<parent>/<name>-YYYYMMDD-HHMMSS" (local time), with "-2", "-3"... if
+/// that exists; processes creating one at the same time each get their own.
 std::string new_run_directory(const std::string& parent, const std::string& name);
 
 }  // namespace imp::learn

@@ -14,6 +14,7 @@
 #include "imp/physics/speculation_chains.hpp"
 #include "imp/physics/work_queue.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -50,6 +51,9 @@ class WorkerNode {
   WorkResult run(EpisodeWorker& worker, const WorkItem& item);
   /// Speculative candidates answered moot so far.
   std::uint64_t moot_skipped() const { return chains_.skipped(); }
+  /// Requests addressed to other workers that reached this one's code so far (the request
+  /// reader's content filter drops them before; 0 unless it could not be made).
+  std::uint64_t others_requests() const { return others_requests_.load(); }
   /// Gives one result (thread-safe: slot threads call it); it leaves with the rest of its
   /// request, in one sample (result_batcher.hpp).
   void send(const WorkResult& result);
@@ -98,6 +102,7 @@ class WorkerNode {
   std::mutex gate_mutex_;                               // guards gate_passed_ (receive thread)
   std::map<std::string, std::chrono::steady_clock::time_point> gate_passed_;  // over-share sources
   std::uint64_t evicted_ = 0;           // items evicted from a full queue for a smaller source
+  std::atomic<std::uint64_t> others_requests_{0};  // addressed to another worker (the gate)
   // Result instances (one per learner id) by their last write, guarded by results_mutex_.
   // The writer holds 256 instances and Fast DDS frees one only once it is unregistered and
   // every reader acknowledged that: without this, 256 learner ids (a new one per request is
