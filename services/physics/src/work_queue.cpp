@@ -220,11 +220,16 @@ bool WorkQueue::pop(WorkItem& out, std::chrono::milliseconds wait) {
   const bool may_hold = backlog_turn || (over_asking && !over_askings_turn());
   const auto hold = over_asking ? std::max(limits_.light_hold, limits_.over_asking_hold)
                                 : limits_.light_hold;
-  if (may_hold && limits_.light_hold.count() > 0 && queued >= limits_.heavy_backlog &&
+  // Waits that keep seeing nobody come back (light sources far away) are made only as probes.
+  const bool holds_pay = light_hold_success_ >= limits_.light_hold_useful ||
+                         limits_.light_hold_probe_every <= 1 ||
+                         turns_ % limits_.light_hold_probe_every == 0;
+  if (may_hold && holds_pay && limits_.light_hold.count() > 0 && queued >= limits_.heavy_backlog &&
       light_source_awaited(Clock::now())) {
     // At most once per pop, and only in front of a backlog: a light source's next item is
     // probably a round trip away.
-    cv_.wait_for(lock, hold, [&] { return light_source_back(); });
+    const bool back = cv_.wait_for(lock, hold, [&] { return light_source_back(); });
+    light_hold_success_ = 0.9 * light_hold_success_ + (back ? 0.1 : 0.0);
     if (queued_ == 0) return false;  // another slot took what there was meanwhile
     s = pick(backlog_turn);  // the light source's item if it came; `s` may have been freed
     queued = queued_items(s->second.queues);

@@ -231,6 +231,33 @@ TEST(WorkQueue, InFrontOfABacklogItWaitsForALightSourcesNextItem) {
   EXPECT_EQ(out.candidate, 1u);
 }
 
+// Waits that never see a light source come back (a learner far away: its next request is a
+// long round trip off) stop, but for probes: the flood is then served at once.
+TEST(WorkQueue, WaitsThatNeverSeeALightSourceComeBackStop) {
+  WorkQueueLimits limits;
+  limits.light_hold = milliseconds(10);
+  WorkQueue q(limits);
+  for (std::uint64_t c = 0; c < 200; ++c) ASSERT_TRUE(q.push(item("spoof", c, 1, "flooder"), true));
+  ASSERT_TRUE(q.push(item("real", 0, 1, "learner"), true));
+  WorkItem out;
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));  // pop 1
+  ASSERT_EQ(out.source, "learner");
+  // 40 pops while the learner does not come back: 30 of them would wait (fewest-first turns).
+  for (int i = 0; i < 40; ++i) {
+    ASSERT_TRUE(q.pop(out, milliseconds(0)));
+    ASSERT_EQ(out.source, "flooder");
+  }
+  // Pop 42: a fewest-first turn that is no probe. Its item comes 3 ms later, within the hold
+  // that the queue would have waited before.
+  std::thread next([&] {
+    std::this_thread::sleep_for(milliseconds(3));
+    q.push(item("real", 1, 1, "learner"), true);
+  });
+  ASSERT_TRUE(q.pop(out, milliseconds(0)));
+  next.join();
+  EXPECT_EQ(out.source, "flooder");
+}
+
 // A light source that has been quiet longer than light_window is no longer waited for.
 TEST(WorkQueue, ALightSourceQuietPastItsWindowIsNotWaitedFor) {
   WorkQueueLimits limits;

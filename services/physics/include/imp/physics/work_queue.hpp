@@ -7,7 +7,12 @@
 // `light_hold` for a light source served within `light_window` that has nothing queued now:
 // a sequential learner sends its next request only after its result, a round trip after the
 // worker has picked its next item, so without the wait a flood's backlog would run one of its
-// episodes for each of the learner's (half the worker). A flood gets the round-robin turns; a
+// episodes for each of the learner's (half the worker). The queue keeps count of how often a
+// wait saw a light source come back: while fewer than one in five do (`light_hold_useful`),
+// it waits only on one pop in `light_hold_probe_every`. Light sources far away never come back
+// within 500 us: with eight DHC learners behind a 40 ms link sharing one worker, the waits
+// idled it a fifth of the time (docs/deployment.md, "Several learners on one slow link").
+// A flood gets the round-robin turns; a
 // population method's long queue too, so next to sequential learners it gets less than an
 // equal share (docs/security.md, "Floods"). A source holding more than `over_asking` queued
 // items — more than the protocol lets learners hold at a worker — gives its round-robin turns
@@ -63,6 +68,10 @@ struct WorkQueueLimits {
   /// (longer than light_hold: it costs no legitimate backlog anything).
   std::chrono::microseconds over_asking_hold{2000};
   std::chrono::microseconds light_hold{500};  ///< 0: never wait for a light source
+  /// The share of waits that must see a light source come back (a moving average) for the
+  /// queue to go on waiting on every pop; below it, it waits on one pop in this many.
+  double light_hold_useful = 0.2;
+  std::uint64_t light_hold_probe_every = 16;
   std::chrono::milliseconds light_window{2000};
 };
 
@@ -149,6 +158,7 @@ class WorkQueue {
   std::uint64_t turns_ = 0;         ///< pops so far
   std::string round_robin_source_;  ///< the source the last round-robin turn served
   std::map<std::string, Clock::time_point> light_served_;  ///< light sources, when last served
+  double light_hold_success_ = 1.0;  ///< moving average: waits that saw a light source back
   static constexpr std::size_t kMaxLight = 64;
 };
 
