@@ -56,9 +56,11 @@ report() {  # report K DIR: the run's summary, plots and the learned gains again
   "$imp" plot "$2"
   python3 "$here/tools/match_report.py" --imp "$imp" "$2"  # learned vs analytic optimum, landscape.png
 }
-progress() {  # each learner's committed evaluations so far, from imp ps
-  "$imp" ps --json --wait 2 --domain "$domain" 2>/dev/null |
-    grep -o '"learners":\[.*\]' | grep -o '"evaluations":[0-9]*,"evaluations_per_s":[0-9.e+-]*' >&2 || true
+progress() {  # each learner's committed evaluations so far, from imp ps (one line)
+  local line
+  line=$("$imp" ps --json --wait 2 --domain "$domain" 2>/dev/null | grep -o '"learners":\[.*\]' |
+    grep -o '"evaluations":[0-9]*,"evaluations_per_s":[0-9.e+-]*' | tr '\n' ' ' || true)
+  [ -z "$line" ] || echo "main-job.sh: $line" >&2
 }
 
 if [ "$embedded" -eq 0 ]; then
