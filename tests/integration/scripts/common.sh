@@ -146,6 +146,19 @@ wait_exit() {
   esac
 }
 
+# expect_only_own_requests WORKER...: stops each worker (SIGINT) and checks that its stop line
+# counts no request for another worker (its request reader's content filter drops them).
+expect_only_own_requests() {
+  local w
+  check "each worker got only its own requests (its stop line counts the others' that reached it)"
+  for w in "$@"; do
+    kill -INT "$(service_pid "$w")"
+    wait "${PID_OF[$w]}" || fail "$w did not stop cleanly on SIGINT"
+    grep -q 'stopping: .* 0 request(s) for other workers reached this one' "$TMP/$w.log" ||
+      fail "$w: $(grep -o '[0-9]* request(s) for other workers reached this one' "$TMP/$w.log" || echo 'no stop line')"
+  done
+}
+
 # run_dir OUTDIR: the single run directory the learner created under OUTDIR (empty if none yet).
 run_dir() {
   local d

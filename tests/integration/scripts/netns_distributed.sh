@@ -37,4 +37,5 @@ for w in physics-h2 physics-h3; do
   [ "$n" -gt 0 ] || fail "the logger recorded no result from $w"
   say "  $w: $n results in the recording"
 done
+expect_only_own_requests physics-h2 physics-h3
 say "PASS (learner wall time ${T_DIST} s)"

@@ -52,11 +52,5 @@ for l in L1 L2; do
   others=$(grep -o '"others_result_samples": *[0-9]*' "$TMP/$l.out" | grep -o '[0-9]*$')
   [ "${others:-missing}" = 0 ] || fail "$l received ${others:-an unknown number of} result sample(s) for the other learner"
 done
-check "each worker got only its own requests (its stop line counts the others' that reached it)"
-for w in w1 w2; do
-  kill -INT "$(service_pid "$w")"
-  wait "${PID_OF[$w]}" || fail "$w did not stop cleanly on SIGINT"
-  grep -q 'stopping: .* 0 request(s) for other workers reached this one' "$TMP/$w.log" ||
-    fail "$w: $(grep -o '[0-9]* request(s) for other workers reached this one' "$TMP/$w.log" || echo 'no stop line')"
-done
+expect_only_own_requests w1 w2
 say "PASS (L1 ${T1} s, L2 ${T2} s wall time; sent again: L1 $(resent_count L1), L2 $(resent_count L2))"
