@@ -103,13 +103,14 @@ if [ "$parallel" -eq 1 ]; then
   # In the order of their seeds (each run directory's experiment.json holds its own).
   made=$(new_run_dirs "$before")
   k=0
-  while read -r seed dir; do
+  while read -r seed dir; do  # dir: the rest of the line, spaces included
     k=$((k + 1))
     echo "main-job.sh: run $k of $nruns (seed $seed): $dir" >&2
     report "$k" "$dir"
-  done < <(for d in $made; do
+  done < <(while IFS= read -r d; do
+             [ -n "$d" ] || continue
              echo "$(sed -n 's/^ *"seed": *\([0-9][0-9]*\).*/\1/p' "$d/experiment.json" | head -n1) $d"
-           done | sort -n)
+           done <<<"$made" | sort -n)
   [ "$k" = "$nruns" ] || { echo "main-job.sh: $nruns runs started, $k run directories found in $runs" >&2; exit 1; }
   exit 0
 fi
