@@ -216,8 +216,10 @@ std::vector<std::string> Dispatcher::check(Clock::time_point now) {
     // No other worker to try, and this one said after the request left that it holds work:
     // the copy there is the one to wait for.
     if (w != workers_.end() && usable(w->second, now) && w->second.last_seen > p.sent &&
-        w->second.in_flight > 0 && !usable_outside(p, {w->first}, now)) {
+        w->second.in_flight > 0 && p.kept < options_.max_deadline_keeps &&
+        !usable_outside(p, {w->first}, now)) {
       p.deadline_from = now;
+      ++p.kept;
       ++counters_.deadline_kept;
       ++kept[w->first];
       continue;
@@ -360,6 +362,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     pending.worker = best;
     pending.sent = now;
     pending.deadline_from = now;
+    pending.kept = 0;
     pending.elsewhere = false;
     pending.sent_to.insert(best);
     workers_[best].outstanding.insert(id);

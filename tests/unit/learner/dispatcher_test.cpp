@@ -263,6 +263,7 @@ TEST_F(DispatcherTest, PastTheDeadlineOnTheOnlyWorkerThatHoldsWorkACandidateStay
   d.check(t + milliseconds(1000));
   EXPECT_EQ(d.counters().deadline_kept, 1u);
   // Then it says it holds nothing: the request is lost there, and goes again, to it.
+  // (Candidate 2 is the one left; candidate 1 was answered.)
   t += milliseconds(3100);
   d.on_status(holding("a", 1, 0), t);
   d.check(t);
@@ -273,6 +274,28 @@ TEST_F(DispatcherTest, PastTheDeadlineOnTheOnlyWorkerThatHoldsWorkACandidateStay
   EXPECT_EQ(batches[0].sends.at(0).candidate, 2u);
   EXPECT_EQ(batches[0].sends.at(0).attempt, 2u);
   EXPECT_EQ(d.on_result("a", 2, false, 0.001, t + milliseconds(10)), ResultAction::deliver);
+}
+
+TEST_F(DispatcherTest, AfterTwoDeadlinesKeptOnABusyWorkerACopyGoesToItAnyway) {
+  // A slot of the worker may be stuck while its status goes on saying it is busy: the wait is
+  // bounded (DispatcherOptions::max_deadline_keeps), then a copy goes, which a free slot runs.
+  d.on_status(worker("a", 2), t0);
+  submit(2);
+  ASSERT_EQ(total_sends(d.dispatch(t0)), 2u);
+  d.on_result("a", 1, false, 0.001, t0 + milliseconds(10));  // it answered once: not demoted
+  auto t = t0;
+  for (int deadline = 1; deadline <= 3; ++deadline) {
+    t += milliseconds(3100);
+    d.on_status(holding("a", 2, 1), t);
+    d.check(t);
+  }
+  EXPECT_EQ(d.counters().deadline_kept, 2u);
+  EXPECT_EQ(d.counters().resent_deadline, 1u);
+  const auto batches = d.dispatch(t);
+  ASSERT_EQ(batches.size(), 1u);
+  EXPECT_EQ(batches[0].worker, "a");
+  EXPECT_EQ(batches[0].sends.at(0).candidate, 2u);
+  EXPECT_EQ(batches[0].sends.at(0).attempt, 2u);
 }
 
 TEST_F(DispatcherTest, PastTheDeadlineACandidateGoesToAnotherWorkerNotBackToItsHolder) {

@@ -14,10 +14,12 @@
 // - Nothing is lost: a candidate whose worker is lost (no status for lost_after) or passes
 //   its deadline is sent again to another worker, never to one that holds a copy while
 //   another can take it. Past its deadline on the only usable worker it stays there (its
-//   deadline starts again) while that worker's status says it holds work: the request was
-//   delivered (reliable, after the handshake), and a second copy behind the first only
-//   doubled the worker's queue under a stall. A worker that says it holds nothing has lost
-//   it: it is sent again, to that worker if need be. A worker announcing "stopping" hands its
+//   deadline starts again, at most max_deadline_keeps times) while that worker's status says
+//   it holds work: the request was delivered (reliable, after the handshake), and a second
+//   copy behind the first only doubled the worker's queue under a stall. A worker that says
+//   it holds nothing has lost it, and after the keeps a copy goes anyway (a slot of the
+//   worker may be stuck while another is free): it is sent again, to that worker if need be.
+//   A worker announcing "stopping" hands its
 //   candidates back at once (a hand-over, not a loss); a worker that lets requests pass their
 //   deadline without ever answering is demoted (not used for a while); a "not ready" answer
 //   (the worker lacks the scene, policy or trajectory yet) is retried without counting as an
@@ -48,6 +50,9 @@ namespace imp::learn {
 struct DispatcherOptions {
   double lost_after_s = 2.0;        ///< a worker without status for this long is lost
   double deadline_s = 3.0;          ///< unanswered this long: sent again elsewhere
+  /// Deadlines a candidate may wait through on the only usable worker, which still holds
+  /// work, before a copy is sent to it anyway.
+  std::uint32_t max_deadline_keeps = 2;
   double hardware_extra_s = 0.0;    ///< added to hardware workers' deadline (2 x episode)
   std::uint32_t min_ahead = 1;      ///< candidates queued at a worker beyond its slots
   std::uint32_t max_ahead = 32;
@@ -213,6 +218,7 @@ class Dispatcher {
     std::uint32_t attempt = 0;
     Clock::time_point sent;
     Clock::time_point deadline_from;  ///< sent, or when its deadline passed and it was kept
+    std::uint32_t kept = 0;           ///< deadlines it waited through since it was sent
     /// Sent again past its deadline: not to a worker in sent_to while another can take it.
     bool elsewhere = false;
     Clock::time_point first_not_ready;
