@@ -62,6 +62,16 @@ progress() {  # each learner's committed evaluations so far, from imp ps (one li
     grep -o '"evaluations":[0-9]*,"evaluations_per_s":[0-9.e+-]*' | tr '\n' ' ' || true)
   [ -z "$line" ] || echo "main-job.sh: $line" >&2
 }
+wait_learners() {  # wait_learners PID...: until none runs (started by up.sh: not our children)
+  local pid alive=1
+  while [ "$alive" = 1 ]; do
+    alive=0
+    for pid in "$@"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    [ "$alive" = 1 ] || break
+    sleep 2
+    progress
+  done
+}
 
 if [ "$embedded" -eq 0 ]; then
   stack="$runs/stack"
@@ -91,13 +101,7 @@ if [ "$parallel" -eq 1 ]; then
   if [ "$embedded" -eq 1 ]; then
     for pid in "${pids[@]}"; do wait "$pid" || failed=1; done
   else
-    while :; do
-      alive=0
-      for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
-      [ "$alive" = 1 ] || break
-      sleep 2
-      progress
-    done
+    wait_learners "${pids[@]}"
   fi
   [ "$failed" = 0 ] || { echo "main-job.sh: a run failed (see its output above)" >&2; exit 1; }
   # In the order of their seeds (each run directory's experiment.json holds its own).
@@ -124,10 +128,7 @@ for k in $(seq 1 "$nruns"); do
       --seed "$seed" --stack "$stack" --runs "$runs" --domain "$domain"
     pid=$(cat "$stack/pids/$(hostname)/learner.pid")
     echo "main-job.sh: run $k of $nruns (seed $seed) learning (follow the logs with: $imp tail --domain $domain)" >&2
-    while kill -0 "$pid" 2>/dev/null; do
-      sleep 2
-      progress
-    done
+    wait_learners "$pid"
   fi
   report "$k" "$(new_run_dirs "$before" | tail -n 1)"
 done

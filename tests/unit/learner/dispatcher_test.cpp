@@ -246,13 +246,28 @@ WorkerAnnouncement holding(const std::string& id, std::uint32_t slots, std::uint
   return a;
 }
 
+// The deadline tests' start: candidates 1 and 2 sent to the only worker "a", which answers 1
+// (so it is not demoted as mute) and still holds 2.
+void send_two_and_answer_one(Dispatcher& d, Clock::time_point t0, std::uint32_t slots) {
+  d.on_status(worker("a", slots), t0);
+  for (std::uint64_t i = 1; i <= 2; ++i) d.submit(i, {double(i)});
+  ASSERT_EQ(total_sends(d.dispatch(t0)), 2u);
+  d.on_result("a", 1, false, 0.001, t0 + milliseconds(10));
+}
+
+// What `d` sends at `t`: candidate 2 again, to "a", as its second attempt.
+void expect_candidate_two_sent_again_to_a(Dispatcher& d, Clock::time_point t) {
+  const auto batches = d.dispatch(t);
+  ASSERT_EQ(batches.size(), 1u);
+  EXPECT_EQ(batches[0].worker, "a");
+  EXPECT_EQ(batches[0].sends.at(0).candidate, 2u);
+  EXPECT_EQ(batches[0].sends.at(0).attempt, 2u);
+}
+
 TEST_F(DispatcherTest, PastTheDeadlineOnTheOnlyWorkerThatHoldsWorkACandidateStaysThere) {
   // A stalled worker (its status still comes) holds the request: a second copy behind the
   // first only doubled its queue. What it says it holds decides.
-  d.on_status(worker("a", 1), t0);
-  submit(2);
-  ASSERT_EQ(total_sends(d.dispatch(t0)), 2u);
-  d.on_result("a", 1, false, 0.001, t0 + milliseconds(10));  // it answered once: not demoted
+  send_two_and_answer_one(d, t0, 1);
   auto t = t0 + milliseconds(3100);
   d.on_status(holding("a", 1, 1), t);
   d.check(t);
@@ -268,21 +283,14 @@ TEST_F(DispatcherTest, PastTheDeadlineOnTheOnlyWorkerThatHoldsWorkACandidateStay
   d.on_status(holding("a", 1, 0), t);
   d.check(t);
   EXPECT_EQ(d.counters().resent_deadline, 1u);
-  const auto batches = d.dispatch(t);
-  ASSERT_EQ(batches.size(), 1u);
-  EXPECT_EQ(batches[0].worker, "a");
-  EXPECT_EQ(batches[0].sends.at(0).candidate, 2u);
-  EXPECT_EQ(batches[0].sends.at(0).attempt, 2u);
+  expect_candidate_two_sent_again_to_a(d, t);
   EXPECT_EQ(d.on_result("a", 2, false, 0.001, t + milliseconds(10)), ResultAction::deliver);
 }
 
 TEST_F(DispatcherTest, AfterTwoDeadlinesKeptOnABusyWorkerACopyGoesToItAnyway) {
   // A slot of the worker may be stuck while its status goes on saying it is busy: the wait is
   // bounded (DispatcherOptions::max_deadline_keeps), then a copy goes, which a free slot runs.
-  d.on_status(worker("a", 2), t0);
-  submit(2);
-  ASSERT_EQ(total_sends(d.dispatch(t0)), 2u);
-  d.on_result("a", 1, false, 0.001, t0 + milliseconds(10));  // it answered once: not demoted
+  send_two_and_answer_one(d, t0, 2);
   auto t = t0;
   for (int deadline = 1; deadline <= 3; ++deadline) {
     t += milliseconds(3100);
@@ -291,11 +299,7 @@ TEST_F(DispatcherTest, AfterTwoDeadlinesKeptOnABusyWorkerACopyGoesToItAnyway) {
   }
   EXPECT_EQ(d.counters().deadline_kept, 2u);
   EXPECT_EQ(d.counters().resent_deadline, 1u);
-  const auto batches = d.dispatch(t);
-  ASSERT_EQ(batches.size(), 1u);
-  EXPECT_EQ(batches[0].worker, "a");
-  EXPECT_EQ(batches[0].sends.at(0).candidate, 2u);
-  EXPECT_EQ(batches[0].sends.at(0).attempt, 2u);
+  expect_candidate_two_sent_again_to_a(d, t);
 }
 
 TEST_F(DispatcherTest, PastTheDeadlineACandidateGoesToAnotherWorkerNotBackToItsHolder) {
