@@ -55,6 +55,7 @@ imp_add_test(learner_test
           unit/learner/best_verifier_test.cpp
           unit/learner/learning_run_test.cpp
           unit/learner/run_files_test.cpp
+          unit/learner/independent_runs_test.cpp
   LIBS imp::learner)
 
 # The viewer (docs/viewer.md) and ROS 2 JointState (docs/ros2.md).

@@ -7,6 +7,7 @@ add_library(imp_learner
   src/dhc.cpp
   src/cmaes.cpp
   src/restart_optimizer.cpp
+  src/independent_runs.cpp
   src/nlopt_optimizer.cpp
   src/experiment.cpp
   src/evaluator.cpp

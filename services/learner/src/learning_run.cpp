@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <deque>
+#include <limits>
 #include <map>
 #include <set>
 #include <fstream>
@@ -333,12 +334,24 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
     // A row is written once the optimizer says whether it used the value (a speculative
     // optimizer may decide only when an earlier candidate's value arrives).
     unresolved.emplace(told.id, Row{p.evaluations, told, p.best_value});
+    // Where the best changed, for an optimizer that reports commits after later tells
+    // (Resolution::evaluation, independent runs); otherwise the count after this tell.
+    std::size_t best_evaluation = p.evaluations;
     if (auto settled = optimizer->take_resolved()) {
+      double reported_best = best.known ? best.value : std::numeric_limits<double>::quiet_NaN();
       for (const Resolution& r : *settled) {
         auto row = unresolved.find(r.id);
         if (row == unresolved.end()) {
           if (!r.committed && !moot.erase(r.id)) discarded_untold.insert(r.id);
           continue;
+        }
+        if (r.committed && r.evaluation != 0) {
+          row->second.evaluation = r.evaluation;
+          row->second.best = r.best;
+          if (!(r.best == reported_best)) {
+            best_evaluation = r.evaluation;
+            reported_best = r.best;
+          }
         }
         write_row(row->second, r.committed);
         unresolved.erase(row);
@@ -362,7 +375,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
         if (r->weights != best_x) continue;
         best.known = true;
         best.value = optimizer->best_value();
-        best.evaluation = p.evaluations;
+        best.evaluation = best_evaluation;
         best.weights = r->weights;
         best.summary = physics::summary_to_json(r->summary);
         break;

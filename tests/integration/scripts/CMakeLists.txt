@@ -14,6 +14,7 @@ set(IMP_INTEGRATION_SCRIPTS
   restart_same_id
   logger_first_request
   two_learners
+  independent_runs
   main_job_parallel
   forged_results
   flood_learner_ids

@@ -63,6 +63,10 @@ struct OptimizerProgress {
 struct Resolution {
   std::uint64_t id = 0;
   bool committed = true;
+  /// For a commit reported after later tells (independent_runs.hpp): its committed evaluation
+  /// number and the best value so far including it. 0: the counts after the candidate's tell.
+  std::size_t evaluation = 0;
+  double best = 0.0;
 };
 
 class Optimizer {
