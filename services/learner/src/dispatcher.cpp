@@ -75,13 +75,15 @@ void Dispatcher::submit(std::uint64_t candidate, std::vector<double> weights,
                         const Speculation& speculation) {
   submit(candidate, std::move(weights), std::set<std::string>{});
   pending_[candidate].speculation = speculation;
-  if (speculation.chain != 0 && speculation.chain != chain_) {
-    if (chain_ != 0) {  // the chain asked before ended (a success, or the run moved on)
-      const double ran = static_cast<double>(std::max<std::size_t>(chain_ran_, 1));
+  if (speculation.chain == 0) return;
+  ChainState& c = chains_[speculation.stream];
+  if (speculation.chain != c.chain) {
+    if (c.chain != 0) {  // the stream's chain asked before ended (a success, or the run moved on)
+      const double ran = static_cast<double>(std::max<std::size_t>(c.ran, 1));
       chain_length_ = chain_length_ == 0.0 ? ran : 0.8 * chain_length_ + 0.2 * ran;
     }
-    chain_ = speculation.chain;
-    chain_ran_ = 0;
+    c.chain = speculation.chain;
+    c.ran = 0;
   }
 }
 
@@ -434,8 +436,9 @@ ResultAction Dispatcher::on_result(const std::string& worker, std::uint64_t cand
     episode_s_ = episode_s_ == 0.0 ? run_time_s : (1 - a) * episode_s_ + a * run_time_s;
   }
   // A moot answer comes with no run time (NaN): only candidates that ran count.
-  if (!not_ready && chain_ != 0 && pending.speculation.chain == chain_ && std::isfinite(run_time_s)) {
-    ++chain_ran_;
+  if (!not_ready && pending.speculation.chain != 0 && std::isfinite(run_time_s)) {
+    auto c = chains_.find(pending.speculation.stream);
+    if (c != chains_.end() && c->second.chain == pending.speculation.chain) ++c->second.ran;
   }
   // Whoever answered first wins; the copies elsewhere become late duplicates.
   if (!pending.worker.empty() && pending.worker != worker) {
@@ -465,15 +468,25 @@ std::size_t Dispatcher::free_slots() const {
   }
   free = free > waiting ? free - waiting : 0;
   if (const std::size_t limit = speculation_limit(now); limit > 0) {
-    std::size_t in_chain = 0;
-    for (const auto& [id, p] : pending_) in_chain += p.speculation.chain == chain_ ? 1 : 0;
-    free = std::min(free, limit > in_chain ? limit - in_chain : 0);
+    // Each stream may hold `limit` of its current chain; the optimizer asks from the stream
+    // with the fewest out first (independent_runs.hpp), so the sum is what may be asked.
+    std::map<std::uint32_t, std::size_t> in_chain;
+    for (const auto& [id, p] : pending_) {
+      auto c = chains_.find(p.speculation.stream);
+      if (c != chains_.end() && p.speculation.chain == c->second.chain) ++in_chain[c->first];
+    }
+    std::size_t allowed = 0;
+    for (const auto& [stream, c] : chains_) {
+      const std::size_t n = in_chain[stream];
+      allowed += limit > n ? limit - n : 0;
+    }
+    free = std::min(free, allowed);
   }
   return free;
 }
 
 std::size_t Dispatcher::speculation_limit(Clock::time_point now) const {
-  if (chain_ == 0 || chain_length_ <= 0.0 || options_.speculation_depth_factor <= 0.0) return 0;
+  if (chains_.empty() || chain_length_ <= 0.0 || options_.speculation_depth_factor <= 0.0) return 0;
   std::size_t floor = 0;  // every slot busy and the fewest queued (min_ahead) at each worker
   for (const auto& [id, w] : workers_) {
     if (w.confirmed && now >= w.demoted_until) floor += w.slots + std::max<std::uint32_t>(options_.min_ahead, 1);

@@ -35,6 +35,7 @@ class IndependentRuns final : public Optimizer {
 
   std::string name() const override { return name_; }
   std::size_t generation_size() const override { return run_.front().optimizer->generation_size(); }
+  bool numbers_commits() const override { return true; }
 
   std::optional<Candidate> ask() override {
     if (done()) return std::nullopt;
@@ -72,6 +73,7 @@ class IndependentRuns final : public Optimizer {
       Speculation s = c->speculation;
       // Chains are unique per learner run: the runs' own chains are spread over K.
       if (s.chain != 0) s.chain = (s.chain - 1) * runs_ + pick + 1;
+      s.stream = static_cast<std::uint32_t>(pick);
       asked_.emplace(id, Asked{pick, c->id, c->x, false});
       return Candidate{id, std::move(c->x), s};
     }

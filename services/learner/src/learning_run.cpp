@@ -318,6 +318,10 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   // evaluation are then those of the embedded run. An answer that comes before an earlier
   // candidate's waits here; the optimizer could not use it before that one anyway (a
   // speculation commits in order, a population once the generation is complete).
+  // An optimizer that numbers its own commits (Optimizer::numbers_commits: independent runs,
+  // each committing its own candidates in order) is told each value as it arrives: waiting
+  // for an earlier ask would hold one run's values behind another's.
+  const bool tell_on_arrival = optimizer->numbers_commits();
   std::deque<std::uint64_t> tell_order;                // asked, not told yet, in ask order
   std::map<std::uint64_t, EvaluationResult> waiting;   // answered before an earlier ask
   std::set<std::uint64_t> answered_moot;               // nothing to tell for these
@@ -418,7 +422,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       } else {
         evaluator.submit(candidate->id, candidate->x);
       }
-      tell_order.push_back(candidate->id);
+      if (!tell_on_arrival) tell_order.push_back(candidate->id);
       ++in_flight;
     }
     if (in_flight == 0 && nothing_to_ask && !moot.empty()) {
@@ -427,7 +431,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       // that outvoted it). Evaluated after all, unchained.
       for (auto& [id, weights] : moot) {
         evaluator.submit(id, weights);
-        tell_order.push_back(id);
+        if (!tell_on_arrival) tell_order.push_back(id);
         ++in_flight;
       }
       if (options.progress) {
@@ -445,12 +449,16 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       // Skipped by its worker; the optimizer discards it once the better candidate before it
       // is committed (it may have been already).
       --in_flight;
-      answered_moot.insert(result->id);
+      if (!tell_on_arrival) answered_moot.insert(result->id);
       if (!discarded_untold.erase(result->id)) moot.emplace(result->id, std::move(result->weights));
     } else if (result) {
       --in_flight;
       const std::uint64_t id = result->id;
-      waiting.emplace(id, std::move(*result));
+      if (tell_on_arrival) {
+        tell(std::move(*result));
+      } else {
+        waiting.emplace(id, std::move(*result));
+      }
     }
     tell_in_order();
     if (!valid_before && valid_results == 0 && results_seen >= kStopAfterInvalidResults) {

@@ -240,13 +240,18 @@ class Dispatcher {
   /// A usable worker's share of a generation (0 without one): computed once per dispatch.
   std::uint32_t generation_share() const;
   void requeue(std::uint64_t id, Pending& p, bool front);
-  /// The most candidates of the current chain that may be outstanding, or none (no limit).
+  /// The most candidates of a stream's current chain that may be outstanding, or none (no
+  /// limit).
   std::size_t speculation_limit(Clock::time_point now) const;
 
-  // Speculation depth: the chain asked last, how many of its candidates ran (answered, not
-  // moot), and the mean length of the chains that ended (EWMA; 0 until one ended).
-  std::uint64_t chain_ = 0;
-  std::size_t chain_ran_ = 0;
+  // Speculation depth: per stream (an independent run of the optimizer; one for a plain
+  // method), the chain asked last and how many of its candidates ran (answered, not moot);
+  // and the mean length of the chains that ended (EWMA over all streams; 0 until one ended).
+  struct ChainState {
+    std::uint64_t chain = 0;
+    std::size_t ran = 0;
+  };
+  std::map<std::uint32_t, ChainState> chains_;
   double chain_length_ = 0.0;
 
   DispatcherOptions options_;

@@ -86,6 +86,10 @@ class Optimizer {
   /// population method's generation); 1 for a sequential method, also a speculative one
   /// (its extra asks may be discarded). Evaluators use it to send a generation at once.
   virtual std::size_t generation_size() const { return 1; }
+  /// True when every committed Resolution carries its evaluation number and best so far, so
+  /// that values may be told as they arrive (independent runs); false: the learner tells
+  /// values in ask order and numbers rows by progress() after each tell.
+  virtual bool numbers_commits() const { return false; }
   virtual nlohmann::json save() const = 0;
   virtual void restore(const nlohmann::json& state) = 0;
 };

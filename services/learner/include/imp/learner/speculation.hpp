@@ -18,6 +18,9 @@ struct Speculation {
   /// The value to beat: the current point's (infinite when it has none yet).
   double beat = std::numeric_limits<double>::quiet_NaN();
   bool maximize = true;  ///< better means greater (else smaller)
+  /// Which of the optimizer's independent runs asked it (independent_runs.hpp; 0: the only
+  /// one). Each run has a chain of its own at a time; not sent to workers.
+  std::uint32_t stream = 0;
 };
 
 }  // namespace imp::learn
