@@ -102,6 +102,11 @@ imp_add_test(leading_string_filter_test
   SOURCES unit/common/leading_string_filter_test.cpp
   LIBS imp::dds)
 
+# A writer's matched readers, by participant: the learner's half of the worker handshake.
+imp_add_test(writer_matches_test
+  SOURCES unit/common/writer_matches_test.cpp
+  LIBS imp::dds)
+
 # The contract's size bounds, enforced by GuardedPubSub on every sample read.
 imp_add_test(contract_bounds_test
   SOURCES unit/common/contract_bounds_test.cpp

@@ -28,7 +28,8 @@ struct DdsEvaluator::Endpoints {
         trajectory_request(node, imp::dds::topic::trajectory_request, imp::dds::TopicKind::state),
         trajectory(node, imp::dds::topic::trajectory, imp::dds::TopicKind::state),
         trajectory_held(node, imp::dds::topic::trajectory, imp::dds::TopicKind::state),
-        request(node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream),
+        request(node, imp::dds::topic::episode_request, imp::dds::TopicKind::stream,
+                /*track_matches=*/true),
         result(node, imp::dds::topic::episode_result, imp::dds::TopicKind::stream,
                imp::dds::FieldFilter{"learner_id", learner_id}),
         status(node, imp::dds::topic::service_status, imp::dds::TopicKind::state) {}
@@ -213,8 +214,13 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     a.state = s.state();
     a.slots = s.slots();
     a.in_flight = s.in_flight();
+    // The handshake needs both sides: the worker's reader has matched our request writer (it
+    // lists it), and our writer has matched a reader of the worker's participant. Matching is
+    // one-sided, and under packet loss the second can lag a discovery round: a request written
+    // before went to nobody, and the only worker was demoted for "never answering" it.
     const auto& confirmed = s.request_writers();
-    a.confirmed = std::find(confirmed.begin(), confirmed.end(), request_writer_) != confirmed.end();
+    a.confirmed = std::find(confirmed.begin(), confirmed.end(), request_writer_) != confirmed.end() &&
+                  io_->request.matched_participant(prefix);
     for (const auto& line : dispatcher_.on_status(a, now)) rt_.log().info("{}", text::printable(line));
   }
   for (const auto& line : dispatcher_.check(now)) rt_.log().warn("{}", text::printable(line));

@@ -272,16 +272,20 @@ std::uint32_t Dispatcher::capacity(const Worker& w, std::uint32_t share) const {
   // Enough queued at the worker to cover the round trip: slots x rtt / episode more.
   // Episodes that take no measurable time (a stub worker, zero-step pings) need the deepest
   // pipeline: every round trip the worker would otherwise wait for is pure loss.
+  // Places that held a moot candidate (skipped at once, answered a round trip later) held no
+  // episode: with several independent runs much of the speculation ends moot, and over a slow
+  // link the worker idled with its pipeline full. Both the depth and its cap count episodes.
+  const double useful = std::max(0.25, 1.0 - moot_share_);
   std::uint32_t ahead = options_.min_ahead;
   if (rtt_s_ > 0.0) {
     const double need = episode_s_ > 0.0
-                            ? std::ceil(static_cast<double>(w.slots) * rtt_s_ / episode_s_)
+                            ? std::ceil(static_cast<double>(w.slots) * rtt_s_ / episode_s_ / useful)
                             : 1e6;
     ahead = std::max(ahead, static_cast<std::uint32_t>(std::min(need, 1e6)));
   }
   // A population's values are all needed before the next ask: queueing the worker's share at
   // once costs it nothing and saves the round trips in between.
-  std::uint32_t limit = options_.max_ahead;
+  std::uint32_t limit = static_cast<std::uint32_t>(std::ceil(options_.max_ahead / useful));
   if (share > w.slots) {
     ahead = std::max(ahead, share - w.slots);
     limit = std::max(limit, options_.max_generation_ahead);
@@ -434,6 +438,10 @@ ResultAction Dispatcher::on_result(const std::string& worker, std::uint64_t cand
     const double a = 0.1;
     rtt_s_ = rtt_s_ == 0.0 ? rtt : (1 - a) * rtt_s_ + a * rtt;
     episode_s_ = episode_s_ == 0.0 ? run_time_s : (1 - a) * episode_s_ + a * run_time_s;
+  }
+  if (!not_ready && pending.worker == worker) {
+    const double moot = std::isfinite(run_time_s) ? 0.0 : 1.0;
+    moot_share_ = 0.95 * moot_share_ + 0.05 * moot;
   }
   // A moot answer comes with no run time (NaN): only candidates that ran count.
   if (!not_ready && pending.speculation.chain != 0 && std::isfinite(run_time_s)) {

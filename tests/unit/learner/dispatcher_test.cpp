@@ -127,6 +127,37 @@ TEST_F(DispatcherTest, PipelineDepthFollowsTheMeasuredRoundTrip) {
   EXPECT_EQ(d.capacity("w1"), 1u + 5u + (options().refill_batch - 1));
 }
 
+// A moot answer (a speculation skipped at the worker, no episode) held a place in the pipeline
+// for a round trip without work: with several independent runs many do, and over a 40 ms link
+// the worker idled with its pipeline full. The depth and its cap count episodes.
+TEST_F(DispatcherTest, MootAnswersDeepenThePipelineAtMostFourfold) {
+  d.on_status(worker("w1", 1), t0);
+  submit(1);
+  d.dispatch(t0);
+  d.on_result("w1", 1, false, 0.001, t0 + milliseconds(6));  // 5 ms to hide, 1 ms episodes
+  const std::size_t batch_room = options().refill_batch - 1;
+  EXPECT_EQ(d.capacity("w1"), 1u + 5u + batch_room);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto answer_moot = [&](std::uint64_t from, std::uint64_t to) {
+    for (std::uint64_t id = from; id <= to; ++id) {
+      d.submit(id, {double(id)}, Speculation{1, 0.0, true});
+      ASSERT_EQ(total_sends(d.dispatch(t0)), 1u);
+      ASSERT_EQ(d.on_result("w1", id, false, nan, t0 + milliseconds(6)), ResultAction::deliver);
+    }
+  };
+  answer_moot(2, 11);  // 10 moot answers: ~40 % of the places held nothing
+  EXPECT_EQ(d.capacity("w1"), 1u + 9u + batch_room);  // ceil(5 / 0.60)
+  answer_moot(12, 61);
+  EXPECT_EQ(d.capacity("w1"), 1u + 20u + batch_room);  // at most 4 x 5
+  // Episodes that ran bring it back (to 5, or 6 while the average still holds a trace).
+  for (std::uint64_t id = 62; id <= 161; ++id) {
+    d.submit(id, {double(id)});
+    d.dispatch(t0);
+    d.on_result("w1", id, false, 0.001, t0 + milliseconds(6));
+  }
+  EXPECT_LE(d.capacity("w1"), 1u + 6u + batch_room);
+}
+
 TEST_F(DispatcherTest, InstantEpisodesGetTheDeepestPipeline) {
   d.on_status(worker("w1", 1), t0);
   submit(1);
@@ -598,7 +629,10 @@ TEST_F(DispatcherTest, AChainsCandidatesInFlightFollowTheMeasuredChainLength) {
     ASSERT_EQ(deep.on_result("w1", i, false, i <= 3 ? 0.0 : nan, t0 + milliseconds(1), nullptr, 0.0),
               ResultAction::deliver);
   }
-  EXPECT_EQ(deep.free_slots(), 33u);  // chain 1 has not ended: still no limit
+  // Chain 1 has not ended: still no limit, only the pipeline, which 7 moot answers of 11
+  // deepened (MootAnswersDeepenThePipelineAtMostFourfold).
+  EXPECT_GT(deep.capacity("w1"), 33u);
+  EXPECT_EQ(deep.free_slots(), deep.capacity("w1"));
   deep.submit(11, {11.0}, Speculation{2, 1.0, true});  // chain 2 starts: chain 1 was 3 long
   EXPECT_EQ(deep.free_slots(), 5u);  // 2 x 3 in flight at most, one of them asked
   for (std::uint64_t i = 12; i <= 16; ++i) deep.submit(i, {double(i)}, Speculation{2, 1.0, true});

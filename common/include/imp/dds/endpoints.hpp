@@ -6,6 +6,8 @@
 #include "imp/dds/participant.hpp"
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -155,13 +157,26 @@ class GuardedPubSub final : public PubSub {
 template <class PubSub, class Data>
 class Writer {
  public:
-  Writer(Node& node, const std::string& topic_name, TopicKind kind)
-      : Writer(node, topic_name, writer_qos(kind)) {}
-  Writer(Node& node, const std::string& topic_name, const eprosima::fastdds::dds::DataWriterQos& qos) {
+  Writer(Node& node, const std::string& topic_name, TopicKind kind, bool track_matches = false)
+      : Writer(node, topic_name, writer_qos(kind), track_matches) {}
+  /// `track_matches`: keep the set of matched readers (matched_participant); the DataWriter is
+  /// then deleted with this object, so it must go before its Node, as a Reader does.
+  Writer(Node& node, const std::string& topic_name, const eprosima::fastdds::dds::DataWriterQos& qos,
+         bool track_matches = false)
+      : listener_(this), publisher_(node.publisher()), tracking_(track_matches) {
     auto* topic = node.topic(topic_name, eprosima::fastdds::dds::TypeSupport(new GuardedPubSub<PubSub>()));
-    writer_ = node.publisher()->create_datawriter(topic, qos);
+    writer_ = tracking_ ? publisher_->create_datawriter(
+                              topic, qos, &listener_, eprosima::fastdds::dds::StatusMask::publication_matched())
+                        : publisher_->create_datawriter(topic, qos);
     if (!writer_) throw std::runtime_error("cannot create DDS writer on " + topic_name);
   }
+  ~Writer() {
+    if (!tracking_) return;  // the participant deletes it with its other entities
+    writer_->set_listener(nullptr);
+    publisher_->delete_datawriter(writer_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
   /// False when the middleware refused the sample (e.g. resources exhausted).
   bool write(const Data& sample) {
     return writer_->write(const_cast<Data*>(&sample));
@@ -188,9 +203,45 @@ class Writer {
   }
   /// This writer's GUID as 32 hex digits: what a reader lists once it has matched it.
   std::string guid_hex() const { return handle_hex(writer_->get_instance_handle()); }
+  /// Whether this writer has matched a reader of the participant whose GUID prefix is
+  /// `prefix` (24 hex digits). Matching is one-sided: a reader that matched this writer
+  /// (what a worker confirms) gets nothing until this writer has matched it too, which under
+  /// packet loss can come a discovery round later; a sample written before is never sent to
+  /// it (volatile durability).
+  bool matched_participant(const std::string& prefix) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = matched_readers_.lower_bound(prefix);
+    return it != matched_readers_.end() && it->compare(0, prefix.size(), prefix) == 0;
+  }
 
  private:
+  class Listener : public eprosima::fastdds::dds::DataWriterListener {
+   public:
+    explicit Listener(Writer* owner) : owner_(owner) {}
+    void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                                const eprosima::fastdds::dds::PublicationMatchedStatus& info) override {
+      try {
+        const std::string reader = handle_hex(info.last_subscription_handle);
+        std::lock_guard<std::mutex> lock(owner_->mutex_);
+        if (info.current_count_change > 0) {
+          owner_->matched_readers_.insert(reader);
+        } else if (info.current_count_change < 0) {
+          owner_->matched_readers_.erase(reader);
+        }
+      } catch (...) {
+      }
+    }
+
+   private:
+    Writer* owner_;
+  };
+
+  Listener listener_;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  bool tracking_ = false;
+  mutable std::mutex mutex_;
+  std::set<std::string> matched_readers_;  ///< GUIDs (32 hex digits) of the readers matched now
 };
 
 /// A reader's content filter: only samples whose string member `field` equals `value`

@@ -267,6 +267,9 @@ class Dispatcher {
   std::set<std::uint64_t> delivered_;
   double rtt_s_ = 0.0;      ///< EWMA of (result time - send time - queue time - run time)
   double episode_s_ = 0.0;  ///< EWMA of the workers' run time per episode
+  /// EWMA of the share of answers that were moot (skipped, no episode): those places at a
+  /// worker hold no work, so the pipeline is deepened by 1 / (1 - share), at most 4x.
+  double moot_share_ = 0.0;
   std::size_t generation_ = 1;
   DispatcherCounters counters_;
 };
