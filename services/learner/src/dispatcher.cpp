@@ -269,7 +269,8 @@ std::uint32_t Dispatcher::generation_share() const {
 }
 
 std::uint32_t Dispatcher::capacity(const Worker& w, std::uint32_t share) const {
-  // Enough queued at the worker to cover the round trip: slots x rtt / episode more.
+  // Enough queued at the worker to cover the round trip: slots x rtt / episode more, times
+  // pipeline_margin (results wait in batches, a lost packet is late).
   // Episodes that take no measurable time (a stub worker, zero-step pings) need the deepest
   // pipeline: every round trip the worker would otherwise wait for is pure loss.
   // Places that held a moot candidate (skipped at once, answered a round trip later) held no
@@ -279,7 +280,8 @@ std::uint32_t Dispatcher::capacity(const Worker& w, std::uint32_t share) const {
   std::uint32_t ahead = options_.min_ahead;
   if (rtt_s_ > 0.0) {
     const double need = episode_s_ > 0.0
-                            ? std::ceil(static_cast<double>(w.slots) * rtt_s_ / episode_s_ / useful)
+                            ? std::ceil(options_.pipeline_margin * static_cast<double>(w.slots) * rtt_s_ /
+                                        episode_s_ / useful)
                             : 1e6;
     ahead = std::max(ahead, static_cast<std::uint32_t>(std::min(need, 1e6)));
   }

@@ -121,10 +121,12 @@ TEST_F(DispatcherTest, PipelineDepthFollowsTheMeasuredRoundTrip) {
   d.on_status(worker("w1", 1), t0);
   submit(1);
   d.dispatch(t0);
-  // Episode 1 ms, answered after 6 ms: 5 ms of round trip to hide -> 5 ahead (and the
+  // Episode 1 ms, answered after 6 ms: 5 ms of round trip to hide -> 2 x 5 ahead (the
+  // pipeline margin; and the
   // room a refill batch waits for, since episodes are short).
   EXPECT_EQ(d.on_result("w1", 1, false, 0.001, t0 + milliseconds(6)), ResultAction::deliver);
-  EXPECT_EQ(d.capacity("w1"), 1u + 5u + (options().refill_batch - 1));
+  ASSERT_EQ(options().pipeline_margin, 2.0);
+  EXPECT_EQ(d.capacity("w1"), 1u + 10u + (options().refill_batch - 1));
 }
 
 // A moot answer (a speculation skipped at the worker, no episode) held a place in the pipeline
@@ -136,7 +138,7 @@ TEST_F(DispatcherTest, MootAnswersDeepenThePipelineAtMostFourfold) {
   d.dispatch(t0);
   d.on_result("w1", 1, false, 0.001, t0 + milliseconds(6));  // 5 ms to hide, 1 ms episodes
   const std::size_t batch_room = options().refill_batch - 1;
-  EXPECT_EQ(d.capacity("w1"), 1u + 5u + batch_room);
+  EXPECT_EQ(d.capacity("w1"), 1u + 10u + batch_room);  // 2 x 5 (the margin)
   const double nan = std::numeric_limits<double>::quiet_NaN();
   auto answer_moot = [&](std::uint64_t from, std::uint64_t to) {
     for (std::uint64_t id = from; id <= to; ++id) {
@@ -146,16 +148,16 @@ TEST_F(DispatcherTest, MootAnswersDeepenThePipelineAtMostFourfold) {
     }
   };
   answer_moot(2, 11);  // 10 moot answers: ~40 % of the places held nothing
-  EXPECT_EQ(d.capacity("w1"), 1u + 9u + batch_room);  // ceil(5 / 0.60)
+  EXPECT_EQ(d.capacity("w1"), 1u + 17u + batch_room);  // ceil(10 / 0.60)
   answer_moot(12, 61);
-  EXPECT_EQ(d.capacity("w1"), 1u + 20u + batch_room);  // at most 4 x 5
-  // Episodes that ran bring it back (to 5, or 6 while the average still holds a trace).
+  EXPECT_EQ(d.capacity("w1"), 1u + 40u + batch_room);  // at most 4 x 10
+  // Episodes that ran bring it back (to 10, or 11 while the average still holds a trace).
   for (std::uint64_t id = 62; id <= 161; ++id) {
     d.submit(id, {double(id)});
     d.dispatch(t0);
     d.on_result("w1", id, false, 0.001, t0 + milliseconds(6));
   }
-  EXPECT_LE(d.capacity("w1"), 1u + 6u + batch_room);
+  EXPECT_LE(d.capacity("w1"), 1u + 11u + batch_room);
 }
 
 TEST_F(DispatcherTest, InstantEpisodesGetTheDeepestPipeline) {
@@ -163,7 +165,7 @@ TEST_F(DispatcherTest, InstantEpisodesGetTheDeepestPipeline) {
   submit(1);
   d.dispatch(t0);
   EXPECT_EQ(d.on_result("w1", 1, false, 0.0, t0 + microseconds(150)), ResultAction::deliver);
-  EXPECT_EQ(d.capacity("w1"), 1u + 32u);  // max_ahead: nothing to hide the round trip behind
+  EXPECT_EQ(d.capacity("w1"), 1u + options().max_ahead);  // nothing to hide the round trip behind
 }
 
 TEST_F(DispatcherTest, TimeQueuedAtTheWorkerIsNotRoundTrip) {
@@ -175,7 +177,7 @@ TEST_F(DispatcherTest, TimeQueuedAtTheWorkerIsNotRoundTrip) {
   std::vector<double> w;
   // 6 ms in all: 1 ms episode, 4 ms queued behind others, 1 ms of network.
   d.on_result("w1", 1, false, 0.001, t0 + milliseconds(6), &w, 0.004);
-  EXPECT_EQ(d.capacity("w1"), 1u + 1u + (options().refill_batch - 1));
+  EXPECT_EQ(d.capacity("w1"), 1u + 2u + (options().refill_batch - 1));  // 2 x 1 ms
 }
 
 // Every request and every result sample wakes a thread at both ends (~50-100 us of learner CPU
@@ -611,7 +613,7 @@ TEST_F(DispatcherTest, AChainsCandidatesInFlightFollowTheMeasuredChainLength) {
   DispatcherOptions o = options();
   o.speculation_depth_factor = 2.0;
   // Instant episodes a millisecond's round trip away: the pipeline goes as deep as it can
-  // (1 slot + max_ahead 32), as against the stub worker.
+  // (1 slot + max_ahead), as against the stub worker.
   auto instant_worker = [&](Dispatcher& fresh) {
     fresh.on_status(worker("w1", 1), t0);
     fresh.submit(100, {0.0});
@@ -621,7 +623,8 @@ TEST_F(DispatcherTest, AChainsCandidatesInFlightFollowTheMeasuredChainLength) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   Dispatcher deep(o, t0);
   instant_worker(deep);
-  EXPECT_EQ(deep.free_slots(), 33u);  // no chain has ended yet: no limit
+  const std::size_t deepest = 1u + o.max_ahead;
+  EXPECT_EQ(deep.free_slots(), deepest);  // no chain has ended yet: no limit
   // Chain 1: 10 asked, 3 ran (the third did better), 7 answered moot (no run time).
   for (std::uint64_t i = 1; i <= 10; ++i) deep.submit(i, {double(i)}, Speculation{1, 0.0, true});
   ASSERT_EQ(total_sends(deep.dispatch(t0)), 10u);
@@ -631,7 +634,7 @@ TEST_F(DispatcherTest, AChainsCandidatesInFlightFollowTheMeasuredChainLength) {
   }
   // Chain 1 has not ended: still no limit, only the pipeline, which 7 moot answers of 11
   // deepened (MootAnswersDeepenThePipelineAtMostFourfold).
-  EXPECT_GT(deep.capacity("w1"), 33u);
+  EXPECT_GT(deep.capacity("w1"), deepest);
   EXPECT_EQ(deep.free_slots(), deep.capacity("w1"));
   deep.submit(11, {11.0}, Speculation{2, 1.0, true});  // chain 2 starts: chain 1 was 3 long
   EXPECT_EQ(deep.free_slots(), 5u);  // 2 x 3 in flight at most, one of them asked
@@ -649,7 +652,7 @@ TEST_F(DispatcherTest, AChainsCandidatesInFlightFollowTheMeasuredChainLength) {
   unlimited.on_result("w1", 1, false, 0.0, t0 + milliseconds(1), nullptr, 0.0);
   unlimited.on_result("w1", 2, false, 0.0, t0 + milliseconds(1), nullptr, 0.0);
   unlimited.submit(3, {3.0}, Speculation{2, 0.0, true});
-  EXPECT_EQ(unlimited.free_slots(), 32u);
+  EXPECT_EQ(unlimited.free_slots(), deepest - 1);
 }
 
 }  // namespace

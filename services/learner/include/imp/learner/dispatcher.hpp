@@ -6,7 +6,8 @@
 // - Handshake: a worker is used only once its status lists this learner's request writer
 //   (its reader has matched it; a request written before that would be lost).
 // - Pipelining: a worker holds up to slots + ahead candidates, `ahead` following the
-//   measured round trip and episode time (the bandwidth-delay product), at least
+//   measured round trip and episode time (the bandwidth-delay product, times
+//   `pipeline_margin`, divided by the share of places that moot answers held), at least
 //   `min_ahead`; with a population optimizer (set_generation), deep enough that a whole
 //   generation leaves at once, shared among the workers. Candidates for one worker leave in
 //   one batch. With short episodes a worker that still has queued work is refilled only once
@@ -55,7 +56,14 @@ struct DispatcherOptions {
   std::uint32_t max_deadline_keeps = 2;
   double hardware_extra_s = 0.0;    ///< added to hardware workers' deadline (2 x episode)
   std::uint32_t min_ahead = 1;      ///< candidates queued at a worker beyond its slots
-  std::uint32_t max_ahead = 32;
+  /// Candidates queued at a worker cover this many times the round trip's worth of episodes
+  /// (slots x rtt / episode): exactly one round trip's worth left the worker idle whenever a
+  /// result waited in a batch or a packet was late (one learner with 32 independent DHC runs
+  /// over 20 ms + 2 %: 0.66 of the clean rate at 1, 0.88 at 2).
+  double pipeline_margin = 2.0;
+  /// At most this many queued beyond its slots (2 x the 22 episodes of a 40 ms round trip
+  /// with 1.8 ms episodes, with room).
+  std::uint32_t max_ahead = 64;
   /// The deepest queue for a population's share (it is evaluated whole anyway).
   std::uint32_t max_generation_ahead = 255;
   /// Candidates per request at most (the contract's bound, idl/imp.idl: a worker refuses the
