@@ -75,6 +75,7 @@ class IndependentRuns final : public Optimizer {
       if (s.chain != 0) s.chain = (s.chain - 1) * runs_ + pick + 1;
       s.stream = static_cast<std::uint32_t>(pick);
       asked_.emplace(id, Asked{pick, c->id, c->x, false});
+      if (!r.reports_resolutions) r.ask_order.push_back(id);
       return Candidate{id, std::move(c->x), s};
     }
     return std::nullopt;
@@ -102,6 +103,20 @@ class IndependentRuns final : public Optimizer {
     a.told = true;
     a.value = value;
     r.exhausted = false;
+    if (!r.reports_resolutions) {
+      // Its tells commit at once, in the order they come: told in the run's ask order, as the
+      // learner tells a single run, so that its commits do not follow the workers' timing.
+      while (!r.ask_order.empty()) {
+        const auto front = asked_.find(r.ask_order.front());
+        if (front == asked_.end() || !front->second.told) break;
+        r.ask_order.pop_front();
+        r.optimizer->tell(front->second.inner_id, front->second.value);
+        r.outer_of.erase(front->second.inner_id);
+        r.held.push_back(Held{front->first, front->second.x, front->second.value, true});
+      }
+      release();
+      return;
+    }
     r.optimizer->tell(a.inner_id, value);
     auto settled = r.optimizer->take_resolved();
     if (!settled) settled = std::vector<Resolution>{Resolution{a.inner_id, true}};
@@ -233,8 +248,13 @@ class IndependentRuns final : public Optimizer {
     bool told = false;
   };
   struct Run {
-    explicit Run(std::unique_ptr<Optimizer> o) : optimizer(std::move(o)) {}
+    explicit Run(std::unique_ptr<Optimizer> o)
+        : optimizer(std::move(o)), reports_resolutions(optimizer->take_resolved().has_value()) {}
     std::unique_ptr<Optimizer> optimizer;
+    // DHC reports what it committed (take_resolved) and orders out-of-order tells itself;
+    // the others commit each tell at once, so the wrapper tells them in ask order.
+    bool reports_resolutions;
+    std::deque<std::uint64_t> ask_order;  // for those: asked, not yet told to the run
     std::unordered_map<std::uint64_t, std::uint64_t> outer_of;  // the run's id -> ours
     std::deque<Held> held;       // committed by the run, not yet reported, in its commit order
     std::size_t reported = 0;    // commits reported

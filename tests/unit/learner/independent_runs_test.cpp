@@ -116,6 +116,26 @@ TEST(IndependentRuns, OutOfOrderValuesGiveTheSequentialCommitsAndBest) {
   }
 }
 
+// The wrapper is not DHC's: a population method (CMA-ES, whose tells commit at once) and a
+// restarted NLopt method give the same commits in any order of values, and resume exactly.
+TEST(IndependentRuns, OtherAlgorithmsInterleaveAndResumeToo) {
+  for (const char* algorithm : {"cmaes", "bobyqa"}) {
+    const OptimizerSettings s = with_runs(box(3, -5.12, 5.12, 600, 9), 3);
+    auto sequential = make_optimizer(algorithm, s);
+    const std::vector<Commit> expected = drive(*sequential, 1, 1);
+    ASSERT_EQ(expected.size(), 600u) << algorithm;
+    auto parallel = make_optimizer(algorithm, s);
+    EXPECT_TRUE(drive(*parallel, 8, 4) == expected) << algorithm;
+    auto first = make_optimizer(algorithm, s);
+    std::vector<Commit> got = drive(*first, 8, 7, 250);
+    auto resumed = make_optimizer(algorithm, s);
+    resumed->restore(nlohmann::json::parse(first->save().dump()));
+    const std::vector<Commit> rest = drive(*resumed, 8, 8);
+    got.insert(got.end(), rest.begin(), rest.end());
+    EXPECT_TRUE(got == expected) << algorithm << ": resumed";
+  }
+}
+
 TEST(IndependentRuns, SpeculationChainsStayDistinctAcrossRuns) {
   auto opt = make_optimizer("dhc", with_runs(box(3, -5.12, 5.12, 600, 5), 3));
   std::map<std::uint64_t, double> beat_of_chain;
