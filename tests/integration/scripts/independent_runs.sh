@@ -2,7 +2,8 @@
 # Three independent DHC runs in one learner (optimizer parameter independent_runs: 3) on two
 # workers, against the embedded run of the same experiment: the runs' commits come back in
 # whatever order two workers answer, and are reported in one fixed interleaving, so the best
-# and every committed row of evaluations.csv must be the embedded run's.
+# and every committed row of evaluations.csv must be the embedded run's; also after the
+# learner is killed mid-run and resumed.
 set -euo pipefail
 # shellcheck disable=SC2034,SC2046,SC1091  # TEST_NAME/DOMAIN are read by common.sh
 TEST_NAME=independent_runs
@@ -27,4 +28,27 @@ DIST=$(run_dir "$TMP/dist")
 expect_completed "$DIST" "$BUDGET" "distributed"
 expect_same_best "$DIST" "$EMB" "distributed"
 expect_same_rows "$DIST" "$EMB" "distributed"
+
+# Killed mid-run and resumed: a checkpoint can fall while some run is ahead of its turn (its
+# commits held); the resumed learner asks those again and numbers them at their turn.
+say "distributed again, the learner killed (SIGKILL) at >= 200 rows and resumed (--resume)"
+start_learner learner2 "$TMP/dist2" --budget "$BUDGET" --checkpoint-interval 0.1
+deadline=$((SECONDS + 60))
+until DIST2=$(run_dir "$TMP/dist2") && [ -n "$DIST2" ] && [ "$(data_rows "$DIST2/evaluations.csv")" -ge 200 ]; do
+  is_running learner2 || fail "learner2 ended before it could be killed"
+  [ $SECONDS -lt $deadline ] || fail "learner2 wrote fewer than 200 rows in 60 s"
+  sleep 0.05
+done
+kill -KILL "$(service_pid learner2)"
+wait "${PID_OF[learner2]}" 2>/dev/null || true
+held=$(python3 -c 'import json,sys; print(sum(len(r["held"]) for r in json.load(open(sys.argv[1]))["optimizer"]["runs"]))' \
+  "$DIST2/checkpoint.json" 2>/dev/null || echo "?")
+say "  killed at $(data_rows "$DIST2/evaluations.csv") rows; the last checkpoint held $held commit(s) ahead of their turn"
+start_bg learner2r "$LEARNER_LIMIT" "$LEARNER_BIN" --resume "$DIST2" --id learner2 --domain "$DOMAIN" \
+  --log-level info
+check "resumed learner exits 0"
+wait_exit learner2r
+expect_completed "$DIST2" "$BUDGET" "killed and resumed"
+expect_same_best "$DIST2" "$EMB" "killed and resumed"
+expect_same_rows "$DIST2" "$EMB" "killed and resumed"
 say "PASS ($(resent_count learner) sent again, $(data_rows "$DIST/evaluations.csv") rows in evaluations.csv)"
