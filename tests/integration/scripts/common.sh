@@ -239,6 +239,19 @@ expect_same_rows() {
   [ "$ea" = "$eb" ] || fail "$label: best.json names evaluation $ea, the embedded run's $eb"
   say "  ok"
 }
+# expect_run_matches_embedded NAME OUTDIR LABEL: the learner NAME exits 0, and its run under
+# OUTDIR (set as DIST) completed BUDGET evaluations with the best and the committed rows of the
+# embedded run in EMB.
+expect_run_matches_embedded() {
+  local name=$1 out=$2 label=$3
+  check "$name exits 0"
+  wait_exit "$name"
+  DIST=$(run_dir "$out")
+  [ -n "$DIST" ] || fail "$name created no run directory under $out"
+  expect_completed "$DIST" "$BUDGET" "$label"
+  expect_same_best "$DIST" "$EMB" "$label"
+  expect_same_rows "$DIST" "$EMB" "$label"
+}
 # expect_completed RUN_DIR BUDGET LABEL: summary.json says completed with BUDGET evaluations.
 expect_completed() {
   local s=$1/summary.json budget=$2 label=$3

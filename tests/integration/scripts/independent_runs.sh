@@ -21,24 +21,15 @@ start_generator gen
 start_worker w1 1
 start_worker w2 1
 start_learner learner "$TMP/dist" --budget "$BUDGET"
-check "learner exits 0"
-wait_exit learner
-DIST=$(run_dir "$TMP/dist")
-[ -n "$DIST" ] || fail "learner created no run directory under $TMP/dist"
-expect_completed "$DIST" "$BUDGET" "distributed"
-expect_same_best "$DIST" "$EMB" "distributed"
-expect_same_rows "$DIST" "$EMB" "distributed"
+expect_run_matches_embedded learner "$TMP/dist" "distributed"
+ROWS=$(data_rows "$DIST/evaluations.csv")
 
 # Killed mid-run and resumed: a checkpoint can fall while some run is ahead of its turn (its
 # commits held); the resumed learner asks those again and numbers them at their turn.
 say "distributed again, the learner killed (SIGKILL) at >= 200 rows and resumed (--resume)"
 start_learner learner2 "$TMP/dist2" --budget "$BUDGET" --checkpoint-interval 0.1
-deadline=$((SECONDS + 60))
-until DIST2=$(run_dir "$TMP/dist2") && [ -n "$DIST2" ] && [ "$(data_rows "$DIST2/evaluations.csv")" -ge 200 ]; do
-  is_running learner2 || fail "learner2 ended before it could be killed"
-  [ $SECONDS -lt $deadline ] || fail "learner2 wrote fewer than 200 rows in 60 s"
-  sleep 0.05
-done
+WAIT_ROWS_LEARNER=learner2 wait_rows "$TMP/dist2" 200 60
+DIST2=$(run_dir "$TMP/dist2")
 kill -KILL "$(service_pid learner2)"
 wait "${PID_OF[learner2]}" 2>/dev/null || true
 held=$(python3 -c 'import json,sys; print(sum(len(r["held"]) for r in json.load(open(sys.argv[1]))["optimizer"]["runs"]))' \
@@ -46,9 +37,5 @@ held=$(python3 -c 'import json,sys; print(sum(len(r["held"]) for r in json.load(
 say "  killed at $(data_rows "$DIST2/evaluations.csv") rows; the last checkpoint held $held commit(s) ahead of their turn"
 start_bg learner2r "$LEARNER_LIMIT" "$LEARNER_BIN" --resume "$DIST2" --id learner2 --domain "$DOMAIN" \
   --log-level info
-check "resumed learner exits 0"
-wait_exit learner2r
-expect_completed "$DIST2" "$BUDGET" "killed and resumed"
-expect_same_best "$DIST2" "$EMB" "killed and resumed"
-expect_same_rows "$DIST2" "$EMB" "killed and resumed"
-say "PASS ($(resent_count learner) sent again, $(data_rows "$DIST/evaluations.csv") rows in evaluations.csv)"
+expect_run_matches_embedded learner2r "$TMP/dist2" "killed and resumed"
+say "PASS ($(resent_count learner) sent again, $ROWS rows in evaluations.csv)"

@@ -23,13 +23,7 @@ start_generator gen
 start_worker w1 1
 start_worker w2 1
 start_learner learner "$TMP/dist" --budget "$BUDGET"
-check "learner exits 0"
-wait_exit learner
-DIST=$(run_dir "$TMP/dist")
-[ -n "$DIST" ] || fail "learner created no run directory under $TMP/dist"
-expect_completed "$DIST" "$BUDGET" "distributed"
-expect_same_best "$DIST" "$EMB" "distributed"
-expect_same_rows "$DIST" "$EMB" "distributed"
+expect_run_matches_embedded learner "$TMP/dist" "distributed"
 
 requests=$(sed -n 's/.*"requests_sent": *\([0-9][0-9]*\).*/\1/p' "$TMP/learner.out")
 samples=$(sed -n 's/.*"result_samples": *\([0-9][0-9]*\).*/\1/p' "$TMP/learner.out")
