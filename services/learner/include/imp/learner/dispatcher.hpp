@@ -29,8 +29,9 @@
 //   counted.
 // - Speculation depth: past a chain's success every later candidate of it is moot, asked and
 //   answered for nothing; the chain's candidates in flight are capped by the chain lengths
-//   measured so far (DispatcherOptions::speculation_depth_factor). With instant episodes
-//   (a stub worker: 33 places) 7.4 moot answers per committed episode became 2.7, and the
+//   measured so far (DispatcherOptions::speculation_depth_factor), per stream (each of an
+//   optimizer's independent runs has a chain of its own at a time). With instant episodes
+//   (a stub worker, then 33 places) 7.4 moot answers per committed episode became 2.7, and the
 //   committed rate 18.5k/s became 21.5-21.9k/s.
 // - Deterministic where it matters: the committed run does not depend on which worker
 //   answers (workers of one build give bit-identical values); ties go to the first id.
