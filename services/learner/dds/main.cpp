@@ -7,6 +7,7 @@
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
 #include "imp/learner/learning_run.hpp"
+#include "imp/learner/optimizer.hpp"
 #include "imp/learner/run_files.hpp"
 
 #include <CLI/CLI.hpp>
@@ -15,6 +16,7 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
 using namespace imp;
 
@@ -79,8 +81,23 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  std::unique_ptr<learn::ExperimentSetup> setup_ptr;
   try {
-    learn::ExperimentSetup setup(spec);
+    setup_ptr = std::make_unique<learn::ExperimentSetup>(spec);
+    // The optimizer's parameters are checked before anything starts, as `imp learn` does: a
+    // bad one is a usage error (exit 2), not a failure after the trajectory has come.
+    learn::make_optimizer(spec.algorithm, setup_ptr->optimizer_settings());
+  } catch (const config::ConfigError& e) {
+    std::cerr << "imp-learner: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "imp-learner: " << (resume_dir.empty() ? experiment_file : resume_dir + "/experiment.json")
+              << ": $.optimizer: " << e.what() << "\n";
+    return 2;
+  }
+
+  try {
+    learn::ExperimentSetup& setup = *setup_ptr;
     imp::dds::ServiceRuntime rt("learner", options);
     std::string run_dir = resume_dir;
     if (run_dir.empty()) {

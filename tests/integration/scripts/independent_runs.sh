@@ -13,6 +13,15 @@ IMP_EXPERIMENT=${IMP_EXPERIMENT:-$(cd "$(dirname "$0")/../../assets/experiments"
 source "$(dirname "$0")/common.sh"
 EXPERIMENT_NAME=tiny-config1-3runs
 
+check "imp-learner refuses a bad independent_runs at once (exit 2, naming it), before any DDS"
+python3 -c 'import json,sys; e=json.load(open(sys.argv[1])); e["optimizer"]["parameters"]["independent_runs"]=0; e["scene"]=sys.argv[2]+"/deploy/scenes/paper-config1.json"; e["trajectory"]=sys.argv[2]+"/deploy/trajectories/paper-config1.json"; json.dump(e,open(sys.argv[3],"w"))' \
+  "$EXPERIMENT" "$REPO_ROOT" "$TMP/bad-runs.json"
+rc=0
+timeout -k 2 20 "$LEARNER_BIN" "$TMP/bad-runs.json" --domain "$DOMAIN" --out "$TMP/bad" 2>"$TMP/bad.err" || rc=$?
+[ "$rc" = 2 ] || fail "imp-learner exited $rc on independent_runs 0 (wanted 2): $(head -c 300 "$TMP/bad.err")"
+grep -q "independent_runs" "$TMP/bad.err" || fail "imp-learner's error does not name independent_runs: $(head -c 300 "$TMP/bad.err")"
+say "  ok: $(head -c 160 "$TMP/bad.err")"
+
 say "embedded reference: imp learn --budget $BUDGET (3 runs of 200)"
 EMB=$(run_embedded "$TMP/embedded" --budget "$BUDGET")
 
