@@ -6,6 +6,7 @@
 #include "imp/dds/topics.hpp"
 
 #include "imp/msg/impPubSubTypes.h"
+#include "imp_test_support.hpp"
 #include "wire_payload.hpp"
 
 #include <fastdds/dds/core/StackAllocatedSequence.hpp>
@@ -161,10 +162,8 @@ TEST(LeadingStringFilterDds, AFilteredReaderGetsOnlyItsOwnSamples) {
   EXPECT_FALSE(wrong.filtered());
   Writer<msg::EpisodeRequestPubSubType, msg::EpisodeRequest> writer(writer_node, topic::episode_request,
                                                                      TopicKind::stream);
+  test::wait_until([&] { return writer.matched() >= 3 && mine.matched() >= 1; });
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while ((writer.matched() < 3 || mine.matched() < 1) && std::chrono::steady_clock::now() < until) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
   ASSERT_GE(writer.matched(), 3);
   for (const char* w : {"w2", "w1", "w10", "w1"}) {
     msg::EpisodeRequest r;

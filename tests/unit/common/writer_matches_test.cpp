@@ -5,25 +5,17 @@
 #include "imp/dds/security.hpp"
 #include "imp/dds/topics.hpp"
 #include "imp/msg/impPubSubTypes.h"
+#include "imp_test_support.hpp"
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <memory>
 #include <string>
-#include <thread>
 
 namespace imp::dds {
 namespace {
 
-template <class Done>
-bool wait_for(Done done) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!done() && std::chrono::steady_clock::now() < until) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return done();
-}
+using test::wait_until;
 
 TEST(WriterMatches, ATrackingWriterKnowsTheParticipantsWhoseReadersItMatched) {
   DdsConfig config;
@@ -43,12 +35,12 @@ TEST(WriterMatches, ATrackingWriterKnowsTheParticipantsWhoseReadersItMatched) {
   EXPECT_FALSE(writer.matched_participant(reader_prefix));
   auto reader = std::make_unique<Reader<msg::EpisodeRequestPubSubType, msg::EpisodeRequest>>(
       reader_node, topic::episode_request, TopicKind::stream);
-  ASSERT_TRUE(wait_for([&] { return writer.matched_participant(reader_prefix); }));
+  ASSERT_TRUE(wait_until([&] { return writer.matched_participant(reader_prefix); }));
   // A participant without a reader on the topic is not matched, though it is discovered.
   EXPECT_FALSE(writer.matched_participant(bystander_prefix));
   EXPECT_FALSE(writer.matched_participant(reader_prefix.substr(0, 23) + "x"));
   reader.reset();
-  EXPECT_TRUE(wait_for([&] { return !writer.matched_participant(reader_prefix); }))
+  EXPECT_TRUE(wait_until([&] { return !writer.matched_participant(reader_prefix); }))
       << "a reader deleted is unmatched";
 }
 
