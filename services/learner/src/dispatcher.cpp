@@ -84,16 +84,33 @@ void Dispatcher::submit(std::uint64_t candidate, std::vector<double> weights,
     }
     c.chain = speculation.chain;
     c.ran = 0;
+    c.pending = 0;  // the older chain's candidates still out no longer count against it
   }
+  ++c.pending;
 }
 
 void Dispatcher::submit(std::uint64_t candidate, std::vector<double> weights,
                         std::set<std::string> avoid) {
+  if (auto old = pending_.find(candidate); old != pending_.end()) forget(old);
   Pending p;
   p.weights = std::move(weights);
   p.avoid = std::move(avoid);
-  pending_[candidate] = std::move(p);
+  pending_.emplace(candidate, std::move(p));
   unassigned_.push_back(candidate);
+  ++unsent_;
+}
+
+std::map<std::uint64_t, Dispatcher::Pending>::iterator Dispatcher::forget(
+    std::map<std::uint64_t, Pending>::iterator p) {
+  const Pending& gone = p->second;
+  if (gone.worker.empty()) --unsent_;
+  if (gone.speculation.chain != 0) {
+    auto c = chains_.find(gone.speculation.stream);
+    if (c != chains_.end() && c->second.chain == gone.speculation.chain && c->second.pending > 0) {
+      --c->second.pending;
+    }
+  }
+  return pending_.erase(p);
 }
 
 const Speculation* Dispatcher::speculation_of(std::uint64_t candidate) const {
@@ -142,6 +159,7 @@ bool Dispatcher::is_hardware(const std::string& worker) const {
 void Dispatcher::requeue(std::uint64_t id, Pending& p, bool front) {
   auto w = workers_.find(p.worker);
   if (w != workers_.end()) w->second.outstanding.erase(id);
+  if (!p.worker.empty()) ++unsent_;
   p.worker.clear();
   if (front) {
     unassigned_.push_front(id);
@@ -172,7 +190,7 @@ std::vector<std::uint64_t> Dispatcher::take_unplaceable(Clock::time_point now, d
       if (!w.hardware && !p.avoid.count(id) && !usable(w, now)) w.waited_in_vain = true;
     }
     out.push_back(it->first);
-    it = pending_.erase(it);  // its id left in unassigned_ is skipped by dispatch()
+    it = forget(it);  // its id left in unassigned_ is skipped by dispatch()
   }
   return out;
 }
@@ -188,6 +206,7 @@ std::vector<std::string> Dispatcher::check(Clock::time_point now) {
         auto p = pending_.find(*id);
         if (p == pending_.end() || p->second.worker != lost) continue;
         p->second.worker.clear();
+        ++unsent_;
         unassigned_.push_front(*id);
         ++counters_.resent_lost;
         ++n;
@@ -302,7 +321,15 @@ std::uint32_t Dispatcher::refill_batch(const Worker& w) const {
   // worker takes with it (or that waits past the deadline behind long episodes).
   const bool short_episodes =
       !w.hardware && episode_s_ > 0.0 && episode_s_ < options_.refill_below_episode_s;
-  return short_episodes ? std::max<std::uint32_t>(options_.refill_batch, 1) : 1;
+  if (!short_episodes) return 1;
+  // Independent runs (one stream each) have a candidate each to give at any time: a refill
+  // can wait for the worker's share of them. With 32 runs on one worker a batch of 32 instead
+  // of 4 took the learner from 84 to 36 us of CPU per episode at the same rate; with one
+  // sequential run a larger batch only delayed refills (2 workers: 7 % fewer episodes/s).
+  const std::size_t share = chains_.size() / std::max<std::size_t>(workers_.size(), 1);
+  const std::size_t batch = std::max<std::size_t>(
+      options_.refill_batch, std::min<std::size_t>(share, options_.max_refill_batch));
+  return static_cast<std::uint32_t>(std::max<std::size_t>(batch, 1));
 }
 
 bool Dispatcher::has_room(const Worker& w, std::uint32_t share, bool filling) const {
@@ -368,6 +395,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     Pending& pending = p->second;
     ++pending.attempt;
     pending.worker = best;
+    --unsent_;
     pending.sent = now;
     pending.deadline_from = now;
     pending.kept = 0;
@@ -457,7 +485,7 @@ ResultAction Dispatcher::on_result(const std::string& worker, std::uint64_t cand
   }
   const bool gave_up = not_ready;
   if (weights) *weights = std::move(pending.weights);
-  pending_.erase(p);
+  forget(p);
   delivered_.insert(candidate);
   return gave_up ? ResultAction::give_up : ResultAction::deliver;
 }
@@ -471,25 +499,15 @@ std::size_t Dispatcher::free_slots() const {
     const std::size_t cap = capacity(w, share);
     free += cap > w.outstanding.size() ? cap - w.outstanding.size() : 0;
   }
-  std::size_t waiting = 0;
-  for (std::uint64_t id : unassigned_) {
-    auto p = pending_.find(id);
-    if (p != pending_.end() && p->second.worker.empty()) ++waiting;
-  }
-  free = free > waiting ? free - waiting : 0;
+  // Counted as they change (unsent_, ChainState::pending), not by walking pending_: this is
+  // asked before every candidate, and with many candidates out the walk was 40 % of the
+  // learner's CPU (32 independent DHC runs against the stub worker).
+  free = free > unsent_ ? free - unsent_ : 0;
   if (const std::size_t limit = speculation_limit(now); limit > 0) {
     // Each stream may hold `limit` of its current chain; the optimizer asks from the stream
     // with the fewest out first (independent_runs.hpp), so the sum is what may be asked.
-    std::map<std::uint32_t, std::size_t> in_chain;
-    for (const auto& [id, p] : pending_) {
-      auto c = chains_.find(p.speculation.stream);
-      if (c != chains_.end() && p.speculation.chain == c->second.chain) ++in_chain[c->first];
-    }
     std::size_t allowed = 0;
-    for (const auto& [stream, c] : chains_) {
-      const std::size_t n = in_chain[stream];
-      allowed += limit > n ? limit - n : 0;
-    }
+    for (const auto& [stream, c] : chains_) allowed += limit > c.pending ? limit - c.pending : 0;
     free = std::min(free, allowed);
   }
   return free;

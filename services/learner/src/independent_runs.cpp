@@ -4,6 +4,7 @@
 
 #include "imp/common/random.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -40,9 +41,11 @@ class IndependentRuns final : public Optimizer {
   std::optional<Candidate> ask() override {
     if (done()) return std::nullopt;
     // Commits held at a save are asked again first: their rows were never written.
-    for (std::size_t i = 0; i < runs_; ++i) {
+    // (Counted, so that the commits waiting for their turn are not walked on every ask.)
+    for (std::size_t i = 0; unasked_held_ > 0 && i < runs_; ++i) {
       for (Held& h : run_[i].held) {
         if (h.outer_id != 0) continue;
+        --unasked_held_;
         h.outer_id = next_id_++;
         asked_.emplace(h.outer_id, Asked{i, 0, h.x, true});
         ++run_[i].outstanding;
@@ -51,15 +54,18 @@ class IndependentRuns final : public Optimizer {
     }
     // The run with the fewest candidates out asks first: each run's next real step goes
     // before another run's speculation. Ties rotate, from the run after the last one asked.
-    for (std::size_t tried = 0; tried < runs_; ++tried) {
-      std::size_t pick = runs_;
-      for (std::size_t k = 0; k < runs_; ++k) {
-        const std::size_t i = (ask_cursor_ + k) % runs_;
-        if (run_[i].exhausted || run_[i].optimizer->done()) continue;
-        if (pick == runs_ || run_[i].outstanding < run_[pick].outstanding) pick = i;
-      }
-      if (pick == runs_) return std::nullopt;
+    // A run that has nothing to ask is passed over for the next in that order (sorted once,
+    // not searched again after each run that gave nothing).
+    order_.clear();  // (candidates out, place in the rotation)
+    for (std::size_t k = 0; k < runs_; ++k) {
+      const Run& r = run_[(ask_cursor_ + k) % runs_];
+      if (!r.exhausted && !r.optimizer->done()) order_.emplace_back(r.outstanding, k);
+    }
+    std::sort(order_.begin(), order_.end());
+    for (const auto& [out, k] : order_) {
+      const std::size_t pick = (ask_cursor_ + k) % runs_;
       auto c = run_[pick].optimizer->ask();
+      run_[pick].last = run_[pick].optimizer->progress();
       if (!c) {
         run_[pick].exhausted = true;  // until its next tell
         continue;
@@ -111,6 +117,7 @@ class IndependentRuns final : public Optimizer {
         if (front == asked_.end() || !front->second.told) break;
         r.ask_order.pop_front();
         r.optimizer->tell(front->second.inner_id, front->second.value);
+        r.last = r.optimizer->progress();
         r.outer_of.erase(front->second.inner_id);
         r.held.push_back(Held{front->first, front->second.x, front->second.value, true});
       }
@@ -118,6 +125,7 @@ class IndependentRuns final : public Optimizer {
       return;
     }
     r.optimizer->tell(a.inner_id, value);
+    r.last = r.optimizer->progress();
     auto settled = r.optimizer->take_resolved();
     if (!settled) settled = std::vector<Resolution>{Resolution{a.inner_id, true}};
     for (const Resolution& s : *settled) {
@@ -151,11 +159,11 @@ class IndependentRuns final : public Optimizer {
     p.evaluations_asked = asked_count_;
     p.best_value = best_value_;
     for (const Run& r : run_) {
-      const OptimizerProgress q = r.optimizer->progress();
+      const OptimizerProgress& q = r.last;
       p.step_size = std::max(p.step_size, q.step_size);
       p.restarts += q.restarts;
     }
-    p.current_value = run_[best_run_].optimizer->progress().current_value;
+    p.current_value = run_[best_run_].last.current_value;
     return p;
   }
 
@@ -198,15 +206,18 @@ class IndependentRuns final : public Optimizer {
                                   " independent " + name_ + " runs of this dimension");
     }
     std::vector<Run> restored;
+    std::size_t unasked = 0;
     for (std::size_t i = 0; i < runs_; ++i) {
       const auto& s = j.at("runs").at(i);
       Run r{make_(independent_run_settings(settings_, runs_, i))};
       r.optimizer->restore(s.at("state"));
+      r.last = r.optimizer->progress();
       r.reported = saved::integer<std::size_t>(s, "reported");
       if (!s.contains("held") || !s.at("held").is_array()) {
         throw std::invalid_argument("saved state: runs[" + std::to_string(i) + "].held: expected an array");
       }
       for (const auto& h : s.at("held")) {
+        ++unasked;
         r.held.push_back(Held{0, h.at("x").get<std::vector<double>>(),
                               value_from_json(h.at("value"), "held value"), false});
         ++r.outstanding;
@@ -218,6 +229,7 @@ class IndependentRuns final : public Optimizer {
       restored.push_back(std::move(r));
     }
     run_ = std::move(restored);
+    unasked_held_ = unasked;
     reported_ = saved::integer<std::size_t>(j, "reported");
     turn_ = saved::integer<std::size_t>(j, "turn");
     best_run_ = saved::integer<std::size_t>(j, "best_run");
@@ -249,7 +261,8 @@ class IndependentRuns final : public Optimizer {
   };
   struct Run {
     explicit Run(std::unique_ptr<Optimizer> o)
-        : optimizer(std::move(o)), reports_resolutions(optimizer->take_resolved().has_value()) {}
+        : optimizer(std::move(o)), reports_resolutions(optimizer->take_resolved().has_value()),
+          last(optimizer->progress()) {}
     std::unique_ptr<Optimizer> optimizer;
     // DHC reports what it committed (take_resolved) and orders out-of-order tells itself;
     // the others commit each tell at once, so the wrapper tells them in ask order.
@@ -260,6 +273,9 @@ class IndependentRuns final : public Optimizer {
     std::size_t reported = 0;    // commits reported
     std::size_t outstanding = 0; // asked, not yet reported or discarded
     bool exhausted = false;      // asked nothing last time; asked again after a tell
+    // The run's progress as of its last ask, tell or restore (progress() is asked after every
+    // tell, and asking each of K runs each time was O(K) inner calls per evaluation).
+    OptimizerProgress last;
   };
 
   // A run is out of the interleaving once it has ended and everything it committed is
@@ -268,7 +284,7 @@ class IndependentRuns final : public Optimizer {
   bool finished(std::size_t i) const {
     const Run& r = run_[i];
     return r.held.empty() && r.optimizer->done() &&
-           r.reported == r.optimizer->progress().evaluations;
+           r.reported == r.last.evaluations;
   }
 
   bool better(double a, double b) const {
@@ -322,7 +338,10 @@ class IndependentRuns final : public Optimizer {
   std::size_t reported_ = 0;
   std::size_t turn_ = 0;
   std::size_t ask_cursor_ = 0;
+  // ask(): the runs that may ask, in the order they may (kept to reuse its storage).
+  std::vector<std::pair<std::size_t, std::size_t>> order_;
   std::size_t asked_count_ = 0;
+  std::size_t unasked_held_ = 0;  // restored held commits not asked again yet (Held::outer_id 0)
   std::uint64_t next_id_ = 1;
   std::vector<double> best_x_;
   double best_value_ = 0.0;

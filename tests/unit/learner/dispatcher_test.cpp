@@ -67,6 +67,31 @@ TEST_F(DispatcherTest, OneBatchPerWorkerFilledUpToSlotsPlusAhead) {
   EXPECT_EQ(d.free_slots(), 0u);
 }
 
+// free_slots() counts the candidates waiting to be sent as they come and go (not by walking
+// every pending one): a candidate taken back from a lost worker waits again, and one answered
+// late by that worker after all no longer does.
+TEST_F(DispatcherTest, FreeSlotsFollowCandidatesTakenBackAndAnsweredLate) {
+  d.on_status(worker("w1", 1), t0);  // capacity 2: 1 slot + min_ahead 1
+  submit(3);
+  EXPECT_EQ(d.free_slots(), 0u);
+  ASSERT_EQ(total_sends(d.dispatch(t0)), 2u);
+  EXPECT_EQ(d.free_slots(), 0u);  // 2 held, 1 waiting
+  ASSERT_EQ(d.on_result("w1", 1, false, 0.0, t0, nullptr, 0.0), ResultAction::deliver);
+  EXPECT_EQ(d.free_slots(), 0u);  // 1 held, 1 waiting
+  ASSERT_EQ(total_sends(d.dispatch(t0)), 1u);
+  ASSERT_EQ(d.on_result("w1", 2, false, 0.0, t0, nullptr, 0.0), ResultAction::deliver);
+  EXPECT_EQ(d.free_slots(), 1u);  // 3 held
+  d.check(t0 + milliseconds(2500));  // w1 lost: 3 waits again, and nobody can take work
+  EXPECT_EQ(d.free_slots(), 0u);
+  d.on_status(worker("w2", 1), t0 + milliseconds(2500));
+  EXPECT_EQ(d.free_slots(), 1u);  // w2's 2 places, one of them for 3
+  // w1 answers 3 after all (it was sent there): delivered, and nothing waits any more.
+  ASSERT_EQ(d.on_result("w1", 3, false, 0.0, t0 + milliseconds(2600), nullptr, 0.0),
+            ResultAction::deliver);
+  EXPECT_EQ(d.free_slots(), 2u);
+  EXPECT_TRUE(d.dispatch(t0 + milliseconds(2600)).empty());
+}
+
 TEST_F(DispatcherTest, TheLeastLoadedWorkerGetsTheNextCandidate) {
   d.on_status(worker("a", 1), t0);
   d.on_status(worker("b", 1), t0);
@@ -643,6 +668,12 @@ TEST_F(DispatcherTest, AChainsCandidatesInFlightFollowTheMeasuredChainLength) {
   // A second worker raises the floor to 2 x (1 slot + 1 queued) = 4: below 6, no change.
   deep.on_status(worker("w2", 1), t0);
   EXPECT_EQ(deep.free_slots(), 0u);
+  // Once one of chain 2's candidates is answered, one more of it may be asked.
+  ASSERT_EQ(total_sends(deep.dispatch(t0)), 6u);
+  const std::string holder = deep.sent_to(11) ? *deep.sent_to(11)->begin() : "";
+  ASSERT_EQ(deep.on_result(holder, 11, false, 0.0, t0 + milliseconds(1), nullptr, 0.0),
+            ResultAction::deliver);
+  EXPECT_EQ(deep.free_slots(), 1u);
   // Without the limit the pipelines decide.
   o.speculation_depth_factor = 0.0;
   Dispatcher unlimited(o, t0);

@@ -93,6 +93,9 @@ struct DispatcherOptions {
   /// got a result per episode. 1: refill at every free place. Only for simulation workers
   /// whose measured episodes are shorter than refill_below_episode_s.
   std::uint32_t refill_batch = 4;
+  /// With independent runs (Speculation::stream) the batch is each worker's share of the
+  /// runs, from refill_batch up to this.
+  std::uint32_t max_refill_batch = 32;
   double refill_below_episode_s = 0.01;
 };
 
@@ -244,11 +247,14 @@ class Dispatcher {
   /// Whether `w` may get a candidate now (DispatcherOptions::refill_batch); `filling`: a
   /// request to it was opened in this dispatch.
   bool has_room(const Worker& w, std::uint32_t share, bool filling) const;
-  /// Candidates a refill of `w` waits for (1 unless its episodes are short).
+  /// Candidates a refill of `w` waits for (1 unless its episodes are short; more with many
+  /// independent runs).
   std::uint32_t refill_batch(const Worker& w) const;
   /// A usable worker's share of a generation (0 without one): computed once per dispatch.
   std::uint32_t generation_share() const;
   void requeue(std::uint64_t id, Pending& p, bool front);
+  /// Erases a pending candidate, keeping unsent_ and its chain's count true.
+  std::map<std::uint64_t, Pending>::iterator forget(std::map<std::uint64_t, Pending>::iterator p);
   /// The most candidates of a stream's current chain that may be outstanding, or none (no
   /// limit).
   std::size_t speculation_limit(Clock::time_point now) const;
@@ -259,6 +265,7 @@ class Dispatcher {
   struct ChainState {
     std::uint64_t chain = 0;
     std::size_t ran = 0;
+    std::size_t pending = 0;  ///< candidates of `chain` in pending_
   };
   std::map<std::uint32_t, ChainState> chains_;
   double chain_length_ = 0.0;
@@ -273,6 +280,7 @@ class Dispatcher {
   std::set<std::string> distrusted_;
   std::map<std::uint64_t, Pending> pending_;
   std::deque<std::uint64_t> unassigned_;
+  std::size_t unsent_ = 0;  ///< pending_ entries with no worker (each is in unassigned_)
   std::set<std::uint64_t> delivered_;
   double rtt_s_ = 0.0;      ///< EWMA of (result time - send time - queue time - run time)
   double episode_s_ = 0.0;  ///< EWMA of the workers' run time per episode
