@@ -245,6 +245,25 @@ TEST_F(DispatcherTest, ShortEpisodesRefillAWorkerInBatches) {
   EXPECT_EQ(lone[0].sends.front().candidate, 11u);
 }
 
+// Independent runs (a stream each) have a candidate each to give at any time: a worker's
+// refill waits for its share of the runs (up to max_refill_batch), not for refill_batch.
+TEST_F(DispatcherTest, ARefillWaitsForTheWorkersShareOfTheIndependentRuns) {
+  d.on_status(worker("w1", 1), t0);
+  d.on_status(worker("w2", 1), t0);
+  d.submit(1, {1.0});
+  d.dispatch(t0);
+  // 1 ms episode, 0.2 ms of round trip: 1 ahead.
+  d.on_result(*d.sent_to(1)->begin(), 1, false, 0.001, t0 + microseconds(1200));
+  EXPECT_EQ(d.capacity("w1"), 1u + 1u + 3u) << "one run: refill_batch";
+  auto t = t0 + milliseconds(2);
+  std::uint64_t id = 1;
+  for (std::uint32_t run = 0; run < 20; ++run) d.submit(++id, {0.0}, Speculation{run + 1, 0.0, true, run});
+  EXPECT_EQ(d.capacity("w1"), 1u + 1u + 9u) << "20 runs on 2 workers: batches of 10";
+  EXPECT_EQ(total_sends(d.dispatch(t)), 20u);  // room for 11 each
+  for (std::uint32_t run = 20; run < 100; ++run) d.submit(++id, {0.0}, Speculation{run + 1, 0.0, true, run});
+  EXPECT_EQ(d.capacity("w1"), 1u + 1u + (options().max_refill_batch - 1)) << "at most max_refill_batch";
+}
+
 // Long episodes (here 50 ms) and hardware workers are refilled at every free place: batching
 // would save nothing worth the deeper queue a lost worker takes with it.
 TEST_F(DispatcherTest, LongEpisodesAndHardwareWorkersAreNotRefilledInBatches) {
