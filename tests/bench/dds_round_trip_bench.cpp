@@ -1,6 +1,8 @@
 // Benchmark (not a test): request-to-result round trip of a zero-step episode through
 // imp-physics, side by side with a bare Fast DDS ping-pong of the same payload (same types,
 // same loopback participants, an echo process that answers at once). Target: ours <= 1.1x.
+// imp-physics runs as deployed (an idle slot polls 200 us for the next request before it
+// sleeps) and with --idle-spin-us 0 (the slot thread sleeps and the receive thread wakes it).
 // The answering process's CPU time and context switches per ping are printed beside: they
 // are its own cost, where the round trip also holds the kernel's and the pinger's. So is the
 // asking process's (this one): a bare request-reply client, the floor of a learner's CPU per
@@ -228,8 +230,9 @@ int main(int argc, char** argv) {
                   "[--physics PATH]\n"
                   "Round trip of a zero-step episode through imp-physics vs a bare Fast DDS\n"
                   "ping-pong of the same messages, loopback, sequential pings (N measured, default\n"
-                  "500, after W unmeasured, default 20); R rounds of bare then ours (default 3),\n"
-                  "each with a fresh peer. Also the CPU time and context switches per ping of\n"
+                  "500, after W unmeasured, default 20); R rounds of bare, then imp-physics as\n"
+                  "deployed, then imp-physics --idle-spin-us 0 (default 3), each with a fresh\n"
+                  "peer. Also the CPU time and context switches per ping of\n"
                   "the answering process and of this one (all threads, from /proc).\n");
       return 0;
     } else if (a == "--pings" && i + 1 < argc) {
@@ -308,9 +311,28 @@ int main(int argc, char** argv) {
 
   // Rounds of bare, then ours, each with a fresh peer: the machine's speed drifts by 10-20 %
   // between minutes on this virtual machine, and one block of each would compare two moments.
-  std::vector<Stats> bare_rounds, ours_rounds;
-  std::vector<double> ratios;
+  // imp-physics runs twice a round: as deployed (its idle slot polls for the next request,
+  // --idle-spin-us 200), and with the poll off (the slot thread sleeps and is woken).
+  std::vector<Stats> bare_rounds, ours_rounds, sleeping_rounds;
+  std::vector<double> ratios, sleeping_ratios;
   Stats ours{};
+  auto ping_physics = [&](const char* idle_spin_us) {
+    pid_t worker = fork();
+    if (worker == 0) {
+      execl(physics.c_str(), physics.c_str(), "--domain", domain_text.c_str(), "--id",
+            "bench-worker", "--log-level", "warn", "--idle-spin-us", idle_spin_us,
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    request.worker_id("bench-worker");
+    wait_matched(writer, reader);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // scene and trajectory arrive
+    const Stats s = ping(writer, reader, request, pings, warm_up, worker);
+    kill(worker, SIGTERM);
+    waitpid(worker, nullptr, 0);
+    wait_unmatched(writer, reader);
+    return s;
+  };
   pid_t echo = echo_first;
   for (int round = 0; round < rounds; ++round) {
     if (round > 0) {
@@ -323,27 +345,21 @@ int main(int argc, char** argv) {
     waitpid(echo, nullptr, 0);
     wait_unmatched(writer, reader);
 
-    pid_t worker = fork();
-    if (worker == 0) {
-      execl(physics.c_str(), physics.c_str(), "--domain", domain_text.c_str(), "--id",
-            "bench-worker", "--log-level", "warn", static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    request.worker_id("bench-worker");
-    wait_matched(writer, reader);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1000));  // scene and trajectory arrive
-    ours = ping(writer, reader, request, pings, warm_up, worker);
-    kill(worker, SIGTERM);
-    waitpid(worker, nullptr, 0);
-    wait_unmatched(writer, reader);
-    std::printf("round %d: bare %.1f us, imp-physics %.1f us (median), ratio %.2f; the peer's CPU "
-                "per ping: bare %.1f us (%.2f switches), imp-physics %.1f us (%.2f switches)\n",
-                round + 1, bare.median_us, ours.median_us, ours.median_us / bare.median_us,
-                bare.peer_cpu_us, bare.peer_switches, ours.peer_cpu_us, ours.peer_switches);
+    ours = ping_physics("200");
+    const Stats sleeping = ping_physics("0");
+    std::printf("round %d: bare %.1f us, imp-physics %.1f us, without the idle poll %.1f us "
+                "(medians), ratios %.2f and %.2f; the peer's CPU per ping: bare %.1f us (%.2f "
+                "switches), imp-physics %.1f us (%.2f), without the poll %.1f us (%.2f)\n",
+                round + 1, bare.median_us, ours.median_us, sleeping.median_us,
+                ours.median_us / bare.median_us, sleeping.median_us / bare.median_us,
+                bare.peer_cpu_us, bare.peer_switches, ours.peer_cpu_us, ours.peer_switches,
+                sleeping.peer_cpu_us, sleeping.peer_switches);
     std::fflush(stdout);
     bare_rounds.push_back(bare);
     ours_rounds.push_back(ours);
+    sleeping_rounds.push_back(sleeping);
     ratios.push_back(ours.median_us / bare.median_us);
+    sleeping_ratios.push_back(sleeping.median_us / bare.median_us);
   }
   std::vector<Stats> both = bare_rounds;  // the asking side of either path
   both.insert(both.end(), ours_rounds.begin(), ours_rounds.end());
@@ -353,7 +369,8 @@ int main(int argc, char** argv) {
   std::printf("| path | median of the rounds' medians (us) | the answering process per ping: CPU "
               "(us), context switches (medians of the rounds) |\n|---|---|---|\n");
   for (const auto& [label, path] : {std::pair{"bare Fast DDS ping-pong", &bare_rounds},
-                                    std::pair{"imp-physics", &ours_rounds}}) {
+                                    std::pair{"imp-physics (idle poll 200 us, the default)", &ours_rounds},
+                                    std::pair{"imp-physics --idle-spin-us 0", &sleeping_rounds}}) {
     std::printf("| %s | %.1f | %.1f, %.2f |\n", label, median_of(*path, &Stats::median_us),
                 median_of(*path, &Stats::peer_cpu_us), median_of(*path, &Stats::peer_switches));
   }
@@ -364,6 +381,7 @@ int main(int argc, char** argv) {
               median_of(both, &Stats::own_cpu_us), median_of(both, &Stats::own_switches));
   std::printf("\nimp-physics's own time per ping (median, last round): episode %.1f us, queued %.1f us\n",
               ours.worker_run_us, ours.worker_queue_us);
-  std::printf("\nratio ours/bare (median of the rounds' ratios) = %.2f (target <= 1.1)\n", median(ratios));
+  std::printf("\nratio ours/bare (median of the rounds' ratios) = %.2f (target <= 1.1); without the idle "
+              "poll %.2f\n", median(ratios), median(sleeping_ratios));
   return 0;
 }

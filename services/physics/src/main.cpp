@@ -31,12 +31,21 @@ int main(int argc, char** argv) {
   imp::dds::add_service_options(app, options);
   unsigned slots = 1;
   app.add_option("--slots", slots, "Episodes run at once (threads; default 1)")->check(CLI::Range(1, 256));
+  unsigned idle_spin_us = 200;
+  app.add_option("--idle-spin-us", idle_spin_us,
+                 "An idle slot polls this long for the next request before it sleeps, which "
+                 "saves waking it (default 200; 0: never; off on a single-CPU host; polls that "
+                 "keep finding nothing are made only now and then)")
+      ->check(CLI::Range(0, 10000));
   if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
 
   try {
     imp::dds::ServiceRuntime rt("physics", options);
     physics::WorkerCatalog catalog;
-    physics::WorkQueue queue;
+    physics::WorkQueueLimits limits;
+    // With one CPU the poll would only hold up the thread that brings the request.
+    if (std::thread::hardware_concurrency() > 1) limits.idle_spin = std::chrono::microseconds(idle_spin_us);
+    physics::WorkQueue queue(limits);
     physics::WorkerNode node(rt, catalog, queue, slots);
     auto send = [&](const physics::WorkResult& r) { node.send(r); };
     std::atomic<bool> stop{false};

@@ -208,7 +208,42 @@ bool WorkQueue::light_source_back() const {
   return false;
 }
 
+namespace {
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+}  // namespace
+
+bool WorkQueue::poll_for_item() {
+  if (limits_.idle_spin.count() <= 0) return false;
+  if (queued_.load(std::memory_order_relaxed) > 0) return true;
+  bool expected = false;
+  if (!polling_.compare_exchange_strong(expected, true, std::memory_order_acquire)) return false;
+  const bool pays = idle_spin_success_ >= limits_.idle_spin_useful ||
+                    limits_.idle_spin_probe_every <= 1 || ++idle_pops_ % limits_.idle_spin_probe_every == 0;
+  bool found = false;
+  if (pays) {
+    const auto until = Clock::now() + limits_.idle_spin;
+    while (!(found = queued_.load(std::memory_order_relaxed) > 0) && Clock::now() < until) cpu_relax();
+    idle_spin_success_ = 0.9 * idle_spin_success_ + (found ? 0.1 : 0.0);
+    polls_.fetch_add(1, std::memory_order_relaxed);
+    if (found) polls_found_.fetch_add(1, std::memory_order_relaxed);
+  }
+  polling_.store(false, std::memory_order_release);
+  return found;
+}
+
+IdleSpinCounts WorkQueue::idle_spin_counts() const {
+  return IdleSpinCounts{polls_.load(std::memory_order_relaxed), polls_found_.load(std::memory_order_relaxed)};
+}
+
 bool WorkQueue::pop(WorkItem& out, std::chrono::milliseconds wait) {
+  // The lock is taken after the poll: the receive thread must be able to push meanwhile.
+  if (wait.count() > 0) poll_for_item();
   std::unique_lock<std::mutex> lock(mutex_);
   if (!cv_.wait_for(lock, wait, [&] { return queued_ > 0; })) return false;
   const bool backlog_turn = ++turns_ % kRoundRobinEvery != 0;

@@ -368,6 +368,40 @@ TEST(WorkQueue, ASourceThatLeftIsFreed) {
   EXPECT_TRUE(q.recheck([](const WorkItem&) { return true; }).empty());  // nothing parked left
 }
 
+// An idle slot polls for the next item before it sleeps (WorkQueueLimits::idle_spin): a poll
+// finds an item pushed meanwhile, and once polls keep finding nothing only one pop in
+// idle_spin_probe_every polls.
+TEST(WorkQueue, IdlePollsFindItemsAndAreMadeOnlyNowAndThenOnceTheyDoNotPay) {
+  WorkQueueLimits limits;
+  limits.idle_spin = std::chrono::microseconds(2000);
+  limits.idle_spin_probe_every = 8;
+  WorkQueue q(limits);
+  WorkItem out;
+  // Nothing comes: each pop polls (and then waits) in vain until the polls' success rate
+  // (from 1, x0.9 per miss) is below 0.2 after 16 misses; then one pop in 8 polls.
+  for (int i = 0; i < 16 + 32; ++i) ASSERT_FALSE(q.pop(out, milliseconds(1)));
+  EXPECT_EQ(q.idle_spin_counts().polls, 16u + 32u / 8u);
+  EXPECT_EQ(q.idle_spin_counts().found, 0u);
+  // Without polls the queue works as before.
+  WorkQueue plain;
+  ASSERT_FALSE(plain.pop(out, milliseconds(1)));
+  EXPECT_EQ(plain.idle_spin_counts().polls, 0u);
+  // A poll that an item ends: pushed from another thread while a pop polls (a long window,
+  // so that the push lands inside it however slow the machine).
+  WorkQueueLimits patient = limits;
+  patient.idle_spin = std::chrono::microseconds(2000000);
+  WorkQueue p(patient);
+  std::thread pusher([&] {
+    std::this_thread::sleep_for(milliseconds(20));
+    p.push(item("a", 7), true);
+  });
+  ASSERT_TRUE(p.pop(out, milliseconds(5000)));
+  pusher.join();
+  EXPECT_EQ(out.candidate, 7u);
+  EXPECT_EQ(p.idle_spin_counts().polls, 1u);
+  EXPECT_EQ(p.idle_spin_counts().found, 1u);
+}
+
 TEST(WorkerCatalog, RejectsAPolicyWhoseHashDoesNotMatchAndReportsWhatIsMissing) {
   WorkerCatalog c;
   EXPECT_NE(c.add_policy("0000000000000000", "{}"), "");

@@ -33,6 +33,7 @@
 
 #include "imp/physics/episode_worker.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
@@ -73,6 +74,21 @@ struct WorkQueueLimits {
   double light_hold_useful = 0.2;
   std::uint64_t light_hold_probe_every = 16;
   std::chrono::milliseconds light_window{2000};
+  /// An idle slot polls this long for the next item before it sleeps (0: never). Waking a
+  /// sleeping slot thread costs the hand-over from the receive thread ~12-17 us here, most
+  /// of what a request's round trip through imp-physics costs beyond a bare Fast DDS echo.
+  /// One slot polls at a time; while polls keep finding nothing (fewer than idle_spin_useful
+  /// of them found an item, a moving average) only one pop in idle_spin_probe_every polls,
+  /// so a worker whose learner is far away or gone does not keep burning its idle time.
+  std::chrono::microseconds idle_spin{0};
+  double idle_spin_useful = 0.2;
+  std::uint64_t idle_spin_probe_every = 16;
+};
+
+/// What the idle polls did (WorkQueueLimits::idle_spin).
+struct IdleSpinCounts {
+  std::uint64_t polls = 0;  ///< polls made
+  std::uint64_t found = 0;  ///< polls that an item ended
 };
 
 class WorkQueue {
@@ -114,6 +130,7 @@ class WorkQueue {
   std::size_t learners() const; ///< learners holding a queued or parked item, all sources
   std::size_t sources() const;  ///< sources with a queued or parked item now
   void wake_all() { cv_.notify_all(); }
+  IdleSpinCounts idle_spin_counts() const;
 
  private:
   struct Parked {
@@ -152,8 +169,18 @@ class WorkQueue {
   // With mutex_ held: whether such a light source has an item queued again.
   bool light_source_back() const;
 
+  // Polls for an item without the lock (idle_spin), if no other slot is polling and polls
+  // pay; true if one arrived.
+  bool poll_for_item();
+
   std::string last_source_;
-  std::size_t queued_ = 0;
+  // Written with mutex_ held; read without it only by poll_for_item(), as a hint.
+  std::atomic<std::size_t> queued_{0};
+  // The polling slot's: only the thread that set polling_ touches the rest.
+  std::atomic<bool> polling_{false};
+  double idle_spin_success_ = 1.0;  ///< moving average: polls that found an item
+  std::uint64_t idle_pops_ = 0;     ///< pops that found the queue empty, while polls did not pay
+  std::atomic<std::uint64_t> polls_{0}, polls_found_{0};
   static constexpr std::uint64_t kRoundRobinEvery = 4;
   std::uint64_t turns_ = 0;         ///< pops so far
   std::string round_robin_source_;  ///< the source the last round-robin turn served
