@@ -80,7 +80,7 @@ std::vector<ResultGroup> ResultBatcher::take_stale(Clock::time_point now) {
   std::lock_guard<std::mutex> lock(mutex_);
   for (auto k = holding_.begin(); k != holding_.end();) {
     Open& o = open_.at(*k);
-    if (now - o.oldest < max_hold_) {
+    if (now - o.oldest < (o.whole ? max_hold_whole_ : max_hold_)) {
       ++k;
       continue;
     }

@@ -93,10 +93,13 @@ TEST(ResultBatcher, AWholeRequestWaitsForItsLastAnswerEvenWhenTheWorkerRunsDry) 
   const auto last = b.add(answer("P", 1, 3), true, t);
   ASSERT_EQ(last.size(), 1u);
   EXPECT_EQ(candidates(last[0]), (std::vector<std::uint64_t>{1, 2, 3})) << "one sample";
-  // Still bounded in time: a whole request held past max_hold reports what it has.
+  // Still bounded in time: a whole request held past max_hold_whole (500 ms; a plain request's
+  // 20 ms do not apply to it) reports what it has.
   b.expect("src", "P", 1, 3, 2, true);
   EXPECT_TRUE(b.add(answer("P", 3, 8), true, t).empty());
-  const auto stale = b.take_stale(t + 20ms);
+  EXPECT_TRUE(b.take_stale(t + 20ms).empty());
+  EXPECT_TRUE(b.take_stale(t + 499ms).empty());
+  const auto stale = b.take_stale(t + 500ms);
   ASSERT_EQ(stale.size(), 1u);
   EXPECT_EQ(candidates(stale[0]), (std::vector<std::uint64_t>{8}));
 }

@@ -6,11 +6,14 @@
 // CPU per episode; a request's candidates are what the learner can use together anyway (a
 // population, or a speculative DHC run). So that a batch of slow (hardware) episodes still
 // reports what it has, answers held longer than `max_hold` leave without the rest, which
-// follow in a later sample of the same batch. No DDS here: imp::physics::WorkerNode writes
+// follow in a later sample of the same batch. A request the learner asked to be answered whole
+// (a population's share, of no use to it in part) is held up to `max_hold_whole`: flushed every
+// 20 ms, a share of 48 two-millisecond episodes left in 4-5 samples instead of one. No DDS here: imp::physics::WorkerNode writes
 // what this class hands out. Thread-safe (slot threads add, the poll thread flushes).
 
 #include "imp/physics/episode_worker.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -34,8 +37,11 @@ struct ResultGroup {
 class ResultBatcher {
  public:
   using Clock = std::chrono::steady_clock;
-  explicit ResultBatcher(std::chrono::milliseconds max_hold = std::chrono::milliseconds(20))
-      : max_hold_(max_hold) {}
+  /// `max_hold_whole` stays well below a learner's deadline for a candidate (3 s by default):
+  /// a result held past it would be sent again elsewhere.
+  explicit ResultBatcher(std::chrono::milliseconds max_hold = std::chrono::milliseconds(20),
+                         std::chrono::milliseconds max_hold_whole = std::chrono::milliseconds(500))
+      : max_hold_(max_hold), max_hold_whole_(std::max(max_hold, max_hold_whole)) {}
 
   /// A request was taken from `source` (the sending participant, WorkItem::source): `answers`
   /// results will be given for it (run, refused or not ready). `whole`: the learner asked for
@@ -53,7 +59,8 @@ class ResultBatcher {
   /// An expected answer that will never be given (its item was evicted from a full queue):
   /// returns the request's held answers if that was the last one outstanding.
   std::vector<ResultGroup> abandon(const WorkItem& item);
-  /// Groups whose oldest answer has waited `max_hold`, to send without the rest.
+  /// Groups whose oldest answer has waited `max_hold` (`max_hold_whole` for a whole request),
+  /// to send without the rest.
   std::vector<ResultGroup> take_stale(Clock::time_point now = Clock::now());
   /// Everything held, complete or not (the worker is stopping).
   std::vector<ResultGroup> take_all();
@@ -78,7 +85,7 @@ class ResultBatcher {
   };
   static ResultGroup group_of(const Key& key, std::vector<WorkResult> results);
 
-  std::chrono::milliseconds max_hold_;
+  std::chrono::milliseconds max_hold_, max_hold_whole_;
   mutable std::mutex mutex_;
   std::map<Key, Open> open_;
   // The requests holding answers now (a few: those partly answered). The stale and running-dry
