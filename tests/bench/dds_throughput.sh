@@ -6,13 +6,16 @@
 # a stub worker that answers at once (tests/bench/stub_worker.cpp). Every rate counts
 # committed evaluations only.
 # Targets (issue 7): 1 worker >= 0.95x embedded, 2 workers >= 1.7x, learner CPU <= 10 us per
-# committed episode, stub >= 20k episodes/s. By default it runs three experiments: configuration
-# 1 with DHC (a sequential method: its speculative asks are partly discarded), with CMA-ES
+# committed episode, stub >= 20k episodes/s. By default it runs five experiments: configuration
+# 1 with DHC (a sequential method: its speculative asks are partly discarded), with DHC as 32
+# independent runs (tests/bench/experiments/config1-kp-dhc-32runs.json: a different search,
+# docs/experiment-file.md), with CMA-ES
 # (`deploy/experiments/config1-kp-cmaes.json`, the default population of 7 for 3 variables:
-# a generation leaves in one request per worker and comes back in one sample each) and with
+# a generation leaves in one request per worker and comes back in one sample each), with
 # CMA-ES of population 8 (tests/bench/experiments/config1-kp-cmaes-8.json: on 2 workers a
 # generation of 7 splits 4/3, so one worker idles an episode in every four, a ceiling of 1.75x
-# that no transport removes; 8 splits evenly).
+# that no transport removes; 8 splits evenly) and of population 96 (the fewest messages per
+# episode).
 # The embedded run goes first and last; ratios are against the mean of the two, and the drift
 # between them is printed (this machine's speed moves by up to 25 % within an hour).
 # Each services row shows the whole run and the rate and CPU from the learner's first request
@@ -25,15 +28,16 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 budget=1500 bin="$here/build" domain=44
-experiments=("$here/deploy/experiments/config1-kp.json" "$here/deploy/experiments/config1-kp-cmaes.json"
-             "$here/tests/bench/experiments/config1-kp-cmaes-8.json")
+experiments=("$here/deploy/experiments/config1-kp.json" "$here/tests/bench/experiments/config1-kp-dhc-32runs.json"
+             "$here/deploy/experiments/config1-kp-cmaes.json" "$here/tests/bench/experiments/config1-kp-cmaes-8.json"
+             "$here/tests/bench/experiments/config1-kp-cmaes-96.json")
 while [ $# -gt 0 ]; do
   case "$1" in
     --budget) budget=${2:?}; shift ;;
     --experiment) experiments=("${2:?}"); shift ;;
     --bin) bin=${2:?}; shift ;;
     --domain) domain=${2:?}; shift ;;
-    -h|--help) sed -n '2,24p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,27p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "dds_throughput.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
