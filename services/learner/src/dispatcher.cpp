@@ -322,7 +322,8 @@ std::uint32_t Dispatcher::refill_batch(const Worker& w) const {
   const bool short_episodes =
       !w.hardware && episode_s_ > 0.0 && episode_s_ < options_.refill_below_episode_s;
   if (!short_episodes) return 1;
-  // Independent runs (one stream each) have a candidate each to give at any time: a refill
+  // Independent speculative runs (a stream each, counted by their chains) have a candidate
+  // each to give at any time: a refill
   // can wait for the worker's share of them. With 32 runs on one worker a batch of 32 instead
   // of 4 took the learner from 84 to 36 us of CPU per episode at the same rate; with one
   // sequential run a larger batch only delayed refills (2 workers: 7 % fewer episodes/s).

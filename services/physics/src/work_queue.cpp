@@ -218,11 +218,10 @@ inline void cpu_relax() {
 }
 }  // namespace
 
-bool WorkQueue::poll_for_item() {
-  if (limits_.idle_spin.count() <= 0) return false;
-  if (queued_.load(std::memory_order_relaxed) > 0) return true;
+void WorkQueue::poll_for_item() {
+  if (limits_.idle_spin.count() <= 0 || queued_.load(std::memory_order_relaxed) > 0) return;
   bool expected = false;
-  if (!polling_.compare_exchange_strong(expected, true, std::memory_order_acquire)) return false;
+  if (!polling_.compare_exchange_strong(expected, true, std::memory_order_acquire)) return;
   const bool pays = idle_spin_success_ >= limits_.idle_spin_useful ||
                     limits_.idle_spin_probe_every <= 1 || ++idle_pops_ % limits_.idle_spin_probe_every == 0;
   bool found = false;
@@ -234,7 +233,6 @@ bool WorkQueue::poll_for_item() {
     if (found) polls_found_.fetch_add(1, std::memory_order_relaxed);
   }
   polling_.store(false, std::memory_order_release);
-  return found;
 }
 
 IdleSpinCounts WorkQueue::idle_spin_counts() const {

@@ -3,8 +3,9 @@
 // distributed evaluator without DDS (dds/dds_evaluator.cpp only moves messages), so that
 // every rule here has a unit test.
 //
-// - Handshake: a worker is used only once its status lists this learner's request writer
-//   (its reader has matched it; a request written before that would be lost).
+// - Handshake: a worker is used only once it is confirmed (WorkerAnnouncement::confirmed:
+//   its reader and our request writer have matched each other; a request written before that
+//   would be lost).
 // - Pipelining: a worker holds up to slots + ahead candidates, `ahead` following the
 //   measured round trip and episode time (the bandwidth-delay product, times
 //   `pipeline_margin`, divided by the share of places that moot answers held), at least
@@ -105,7 +106,9 @@ struct WorkerAnnouncement {
   std::string kind;   ///< "physics" | "hardware" | "logger" | ...
   std::string state;  ///< "stopping" hands work back at once
   std::uint32_t slots = 0;
-  bool confirmed = false;  ///< its status lists this learner's request writer
+  /// Its status lists this learner's request writer, and that writer has matched a reader of
+  /// its participant (matching is one-sided; dds_evaluator.cpp checks both).
+  bool confirmed = false;
   /// Episodes it holds now, queued or running, for every learner (ServiceStatus.in_flight).
   std::uint32_t in_flight = 0;
 };

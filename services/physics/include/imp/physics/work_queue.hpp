@@ -170,8 +170,8 @@ class WorkQueue {
   bool light_source_back() const;
 
   // Polls for an item without the lock (idle_spin), if no other slot is polling and polls
-  // pay; true if one arrived.
-  bool poll_for_item();
+  // pay; pop() then takes the lock and the item as before.
+  void poll_for_item();
 
   std::string last_source_;
   // Written with mutex_ held; read without it only by poll_for_item(), as a hint.
