@@ -4,6 +4,7 @@ add_library(imp_common
   src/regular_file.cpp
   src/printable.cpp
   src/teardown_watchdog.cpp
+  src/cpu_scheduling.cpp
 )
 add_library(imp::common ALIAS imp_common)
 target_include_directories(imp_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -21,6 +21,7 @@ imp_add_test(common_test
           unit/common/json_limits_test.cpp
           unit/common/printable_test.cpp
           unit/common/teardown_watchdog_test.cpp
+          unit/common/cpu_scheduling_test.cpp
   LIBS imp::common)
 
 # Mutated project files through every JSON reader: only ConfigError, never a crash.

@@ -64,7 +64,7 @@ embedded_before=$(embedded_rate embedded-before)
 run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET [LEARNER_FLAG]]] -> "rate cpu_us resent rows rate_after cpu_after start_s"
   local n=$1 worker=${2:-$bin/services/physics/imp-physics} b=${3:-$budget} flag=${4:-}
   local d=$((domain + n + ${#worker} % 7 + ${#flag} % 5))
-  local tag=dist$n-$(basename "$worker")${flag:+-nocheck}
+  local tag=dist$n-$(basename "$worker")${flag:+-$(echo "$flag" | tr -dc 'a-z-')}
   pids=()
   timeout -k 5 300 "$bin/services/generator/imp-generator" --domain $d --log-level warn 2>/dev/null & pids+=($!)
   for i in $(seq 1 "$n"); do
@@ -72,7 +72,7 @@ run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET [LEARNER_FLAG]]] -> "r
   done
   sleep 1
   timeout -k 5 300 "$bin/services/learner/imp-learner" "$experiment" --budget "$b" --domain $d \
-    --out "$out/$tag" --log-level warn ${flag:+"$flag"} > "$out/$tag.json" 2>"$out/$tag.log"
+    --out "$out/$tag" --log-level warn ${flag:+$flag} > "$out/$tag.json" 2>"$out/$tag.log"
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
   local rows
@@ -87,6 +87,9 @@ read -r two cpu2 resent2 rows2 two_a cpu2_a start2 sw2 <<<"$(run_stack 2)"
 # The same without the learner's best checks (docs/services.md rule 8: every new best is run
 # again on the other worker before the optimizer may use it): what they cost.
 read -r twon cpu2n resent2n rows2n twon_a cpu2n_a start2n sw2n <<<"$(run_stack 2 "$bin/services/physics/imp-physics" "$budget" --no-verify-best)"
+# The same with the learner in Linux's default scheduling class instead of its default 'batch'
+# (docs/services.md): what not preempting on every wake-up saves.
+read -r twos cpu2s resent2s rows2s twos_a cpu2s_a start2s sw2s <<<"$(run_stack 2 "$bin/services/physics/imp-physics" "$budget" "--cpu-scheduling normal")"
 stub_budget=$((budget * 10))
 read -r stub cpus resents rowss stub_a cpus_a starts sws <<<"$(run_stack 1 "$bin/tests/bench/stub_worker" "$stub_budget")"
 
@@ -105,6 +108,7 @@ row() {  # row LABEL RATE CPU ROWS BUDGET RATE_AFTER CPU_AFTER START SWITCHES_AF
 row "services, 1 worker (target >= 0.95)" "$one" "$cpu1" "$rows1" "$budget" "$one_a" "$cpu1_a" "$start1" "$sw1"
 row "services, 2 workers (target >= 1.7)" "$two" "$cpu2" "$rows2" "$budget" "$two_a" "$cpu2_a" "$start2" "$sw2"
 row "services, 2 workers, best checks off (--no-verify-best)" "$twon" "$cpu2n" "$rows2n" "$budget" "$twon_a" "$cpu2n_a" "$start2n" "$sw2n"
+row "services, 2 workers, learner --cpu-scheduling normal" "$twos" "$cpu2s" "$rows2s" "$budget" "$twos_a" "$cpu2s_a" "$start2s" "$sw2s"
 # No ratio to the embedded run for instant episodes.
 row "learner + stub worker, budget $stub_budget (target >= 20000/s, 10 us)" "$stub" "$cpus" "$rowss" "$stub_budget" "$stub_a" "$cpus_a" "$starts" "$sws" stub
 awk -v ep="$episode_us" -v c="$cpu2_a" 'BEGIN { printf "\nan episode takes about %d us here; one learner could keep about %.0f workers busy (episode time / learner CPU per episode)\n", ep, ep / c }'

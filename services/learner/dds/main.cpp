@@ -2,6 +2,7 @@
 // `imp learn`, with the episodes run by imp-physics workers found over DDS. Publishes
 // LearnerProgress; SIGINT/SIGTERM write a checkpoint and stop cleanly.
 #include "dds_evaluator.hpp"
+#include "imp/common/cpu_scheduling.hpp"
 #include "imp/common/teardown_watchdog.hpp"
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
@@ -58,6 +59,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--checkpoint-interval", checkpoint_interval, "Seconds between checkpoints")
       ->check(CLI::PositiveNumber);
+  std::string cpu_scheduling = "batch";
+  app.add_option("--cpu-scheduling", cpu_scheduling,
+                 "CPU scheduling class of the learner's threads: 'batch' (default: a middleware "
+                 "thread it wakes, or that wakes it, does not preempt the running one, which "
+                 "cut its context switches per episode by a third to two fifths, docs/services.md) "
+                 "or 'normal' (the Linux default)")
+      ->check(CLI::IsMember({"batch", "normal"}));
   bool no_verify_best = false;
   app.add_flag("--no-verify-best", no_verify_best,
                "Commit a new best without having a second worker reproduce it first (by default "
@@ -79,6 +87,12 @@ int main(int argc, char** argv) {
   } catch (const config::ConfigError& e) {
     std::cerr << "imp-learner: " << e.what() << "\n";
     return 2;
+  }
+
+  // Before the middleware starts its threads, which inherit the class.
+  if (auto refused = imp::set_process_cpu_scheduling(*imp::parse_cpu_scheduling(cpu_scheduling))) {
+    std::cerr << "imp-learner: warning: " << *refused << "; running as '"
+              << imp::current_cpu_scheduling() << "'\n";
   }
 
   std::unique_ptr<learn::ExperimentSetup> setup_ptr;
@@ -170,6 +184,7 @@ int main(int argc, char** argv) {
     nlohmann::json summary = nlohmann::json::parse(in);
     summary["learner_cpu_s"] = cpu_s;
     summary["learner_context_switches"] = used.context_switches;
+    summary["learner_cpu_scheduling"] = imp::current_cpu_scheduling();
     summary["learner_cpu_us_per_evaluation"] =
         result.evaluations ? 1e6 * cpu_s / static_cast<double>(result.evaluations) : 0.0;
     // The same from the first request on: without the fixed start-up (participant, discovery
