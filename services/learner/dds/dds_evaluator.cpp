@@ -223,11 +223,16 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
                   io_->request.matched_participant(prefix);
     for (const auto& line : dispatcher_.on_status(a, now)) rt_.log().info("{}", text::printable(line));
   }
-  for (const auto& line : dispatcher_.check(now)) rt_.log().warn("{}", text::printable(line));
-  for (std::uint64_t id : dispatcher_.take_unplaceable(now, options_.dispatch.deadline_s)) {
-    BestVerifier::Step step = verifier_.on_check_abandoned(id);
-    for (const std::string& line : step.log) rt_.log().warn("{}", text::printable(line));
-    for (EvaluationResult& d : step.deliver) ready_.push_back(std::move(d));
+  // Losses and deadlines are seconds long; each check walks every pending candidate, and the
+  // pump runs for every result sample (hundreds a second): every 10 ms is soon enough.
+  if (now - last_check_ >= std::chrono::milliseconds(10)) {
+    last_check_ = now;
+    for (const auto& line : dispatcher_.check(now)) rt_.log().warn("{}", text::printable(line));
+    for (std::uint64_t id : dispatcher_.take_unplaceable(now, options_.dispatch.deadline_s)) {
+      BestVerifier::Step step = verifier_.on_check_abandoned(id);
+      for (const std::string& line : step.log) rt_.log().warn("{}", text::printable(line));
+      for (EvaluationResult& d : step.deliver) ready_.push_back(std::move(d));
+    }
   }
   send_batches();
 
@@ -310,7 +315,12 @@ std::optional<EvaluationResult> DdsEvaluator::next_result(std::chrono::milliseco
   const auto until = Clock::now() + timeout;
   while (ready_.empty()) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now());
-    pump(std::max(std::chrono::milliseconds(1), std::min(left, std::chrono::milliseconds(20))));
+    // A result wakes the pump at once; the cap bounds only what has no sample of its own to
+    // wake it: a new or stopping worker's status, deadlines, a worker back from its rest. Short
+    // while the run starts (discovery settling, the first dispatch), longer after: every
+    // timeout is a wake-up, and at 20 ms those were half of an idle learner's (docs/services.md).
+    const auto cap = first_request_.sent ? std::chrono::milliseconds(100) : std::chrono::milliseconds(20);
+    pump(std::max(std::chrono::milliseconds(1), std::min(left, cap)));
     if (Clock::now() >= until || rt_.stopping()) break;
   }
   if (ready_.empty()) return std::nullopt;

@@ -111,6 +111,7 @@ class DdsEvaluator final : public Evaluator {
   std::string request_writer_;  ///< our request writer's GUID, for the handshake
   std::string own_prefix_;      ///< our participant's GUID prefix (24 hex digits)
   std::uint64_t discoveries_ = 0;  ///< Node::discoveries() when last looked at
+  Clock::time_point last_check_{};  ///< when the pump last looked for losses and deadlines
   Dispatcher dispatcher_;
   BestVerifier verifier_;
   WorkerSenders senders_;

@@ -172,11 +172,15 @@ std::vector<std::uint64_t> Dispatcher::take_unplaceable(Clock::time_point now, d
   std::vector<std::uint64_t> out;
   for (auto it = pending_.begin(); it != pending_.end();) {
     Pending& p = it->second;
-    bool placeable = false;
-    for (const auto& [id, w] : workers_) {
-      placeable = placeable || (usable(w, now) && !w.hardware && !p.avoid.count(id));
-    }
-    if (p.avoid.empty() || !p.worker.empty() || placeable) {
+    // Only a candidate that must avoid some worker (a best's check) and sits unsent can be
+    // unplaceable: the others are passed without looking at the workers.
+    auto placeable = [&] {
+      for (const auto& [id, w] : workers_) {
+        if (usable(w, now) && !w.hardware && !p.avoid.count(id)) return true;
+      }
+      return false;
+    };
+    if (p.avoid.empty() || !p.worker.empty() || placeable()) {
       p.unplaceable_since = {};
       ++it;
       continue;

@@ -18,21 +18,12 @@
 #include <map>
 #include <set>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace imp::learn {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// The shortest text that reads back as the same double (std::to_chars): exact like "%.17g",
-// and several times cheaper (the CSV row was ~15% of the learner's CPU against a stub worker).
-std::string exact(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
 
 // errno after a failed fwrite/fflush names the cause (e.g. "No space left on device").
 std::runtime_error cannot_write(const std::string& path) {
@@ -89,27 +80,52 @@ class EvaluationLog {
     double rmse = 0.0;
     for (double e : s.tracking_rmse) rmse += e;
     if (!s.tracking_rmse.empty()) rmse /= static_cast<double>(s.tracking_rmse.size());
-    std::ostringstream row;
-    row << evaluation << ',' << r.id << ',' << exact(r.value) << ',' << to_string(s.status)
-        << ',' << exact(s.mean_elastic_energy) << ',' << exact(s.mean_spring_energy) << ','
-        << exact(s.mean_joint_spring_energy) << ',' << exact(s.energy_transferred) << ','
-        << exact(rmse) << ',' << exact(s.peak_torque) << ',' << s.limit_hits << ','
-        << exact(best) << ',' << (committed ? 1 : 0);
+    // Built in one buffer kept between rows: a string stream and a string per number were
+    // most of a row's cost (and a row is written per episode).
+    row_.clear();
+    add(evaluation);
+    add(r.id);
+    add(r.value);
+    row_ += to_string(s.status);
+    row_ += ',';
+    add(s.mean_elastic_energy);
+    add(s.mean_spring_energy);
+    add(s.mean_joint_spring_energy);
+    add(s.energy_transferred);
+    add(rmse);
+    add(s.peak_torque);
+    add(s.limit_hits);
+    add(best);
+    row_ += committed ? '1' : '0';
     for (const OutputMapping& o : policy.spec().outputs) {
       const physics::JointImpedance& j = imp.joints[o.joint];
       const double v = o.param == ImpedanceParam::kp   ? j.kp
                        : o.param == ImpedanceParam::ki ? j.ki
                        : o.param == ImpedanceParam::kd ? j.kd
                                                        : j.max_impulse;
-      row << ',' << exact(v);
+      row_ += ',';
+      add(v, false);
     }
-    for (double w : r.weights) row << ',' << exact(w);
-    row << '\n';
-    const std::string text = row.str();
-    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
+    for (double w : r.weights) {
+      row_ += ',';
+      add(w, false);
+    }
+    row_ += '\n';
+    if (std::fwrite(row_.data(), 1, row_.size(), file_) != row_.size()) {
       throw cannot_write(path_);
     }
     if (Clock::now() - last_flush_ >= flush_interval) flush();
+  }
+
+  /// Appends `v`, then a comma unless told not to. A double is written as the shortest text
+  /// that reads back as the same double (std::to_chars: exact like "%.17g", and several times
+  /// cheaper); an integer as it is.
+  template <class Number>
+  void add(Number v, bool comma = true) {
+    char buf[32];
+    const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+    row_.append(buf, end);
+    if (comma) row_ += ',';
   }
 
   void flush() {
@@ -143,6 +159,7 @@ class EvaluationLog {
 
   static constexpr std::chrono::milliseconds flush_interval{200};
   std::string path_;
+  std::string row_;  ///< the row being built (its capacity kept between rows)
   std::FILE* file_ = nullptr;
   Clock::time_point last_flush_ = Clock::now();
 };
