@@ -224,8 +224,8 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     for (const auto& line : dispatcher_.on_status(a, now)) rt_.log().info("{}", text::printable(line));
   }
   // Losses and deadlines are seconds long; each check walks every pending candidate, and the
-  // pump runs for every result sample (hundreds a second): every 10 ms is soon enough.
-  if (now - last_check_ >= std::chrono::milliseconds(10)) {
+  // pump runs for every result sample (hundreds a second): every 50 ms is soon enough.
+  if (now - last_check_ >= std::chrono::milliseconds(50)) {
     last_check_ = now;
     for (const auto& line : dispatcher_.check(now)) rt_.log().warn("{}", text::printable(line));
     for (std::uint64_t id : dispatcher_.take_unplaceable(now, options_.dispatch.deadline_s)) {

@@ -297,13 +297,22 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   };
   const std::size_t budget = setup.spec().budget;
 
+  nlohmann::json written_best;  // what best.json holds (null: not written by this process)
   auto checkpoint = [&] {
     write_json_atomically(checkpoint_path,
                           {{"optimizer", optimizer->save()},
                            {"best", best.to_json(setup)},
                            {"evaluations_csv_bytes", log.bytes()},
                            {"elapsed_s", elapsed_before + seconds_since(start)}});
-    if (best.known) write_json_atomically(dir + "/best.json", best.to_json(setup));
+    // best.json changes only with the best; rewritten (and fsync'd) every second it was a
+    // tenth of a busy learner's main-thread CPU.
+    if (best.known) {
+      nlohmann::json now_best = best.to_json(setup);
+      if (now_best != written_best) {
+        write_json_atomically(dir + "/best.json", now_best);
+        written_best = std::move(now_best);
+      }
+    }
     last_checkpoint = Clock::now();
   };
   std::size_t in_flight = 0;
