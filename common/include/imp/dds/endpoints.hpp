@@ -392,9 +392,10 @@ class Reader {
           }
           {
             std::lock_guard<std::mutex> lock(owner_->mutex_);
-            owner_->queue_.push_back(sample);
+            owner_->queue_.push_back(std::move(sample));
             owner_->writers_.push_back(info.publication_handle);
           }
+          sample = Data();  // moved from: the next take starts from a fresh one
           owner_->cv_.notify_one();
         }
       } catch (...) {
