@@ -319,7 +319,8 @@ std::optional<EvaluationResult> DdsEvaluator::next_result(std::chrono::milliseco
     // wake it: a new or stopping worker's status, deadlines, a worker back from its rest. Short
     // while the run starts (discovery settling, the first dispatch), longer after: every
     // timeout is a wake-up, and at 20 ms those were half of an idle learner's (docs/services.md).
-    const auto cap = first_request_.sent ? std::chrono::milliseconds(100) : std::chrono::milliseconds(20);
+    const auto cap =
+        first_request_.sent ? std::chrono::milliseconds(100) : std::chrono::milliseconds(20);
     pump(std::max(std::chrono::milliseconds(1), std::min(left, cap)));
     if (Clock::now() >= until || rt_.stopping()) break;
   }

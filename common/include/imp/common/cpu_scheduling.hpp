@@ -17,8 +17,8 @@ std::optional<CpuScheduling> parse_cpu_scheduling(std::string_view text);
 const char* to_string(CpuScheduling s);
 
 /// Puts every thread of this process, and so every thread it creates later (they inherit it),
-/// in class `s` at nice level 0's priority. Returns the reason where the kernel refused it
-/// (the process is then unchanged, or changed for some threads only: the message says so).
+/// in class `s` (their nice values unchanged). Returns the reason where the kernel refused it
+/// for some thread (those threads keep their class; the message counts them).
 std::optional<std::string> set_process_cpu_scheduling(CpuScheduling s);
 
 /// The class of the calling thread, as the kernel reports it ("normal", "batch", or the
