@@ -145,17 +145,16 @@ class Cmaes final : public Optimizer {
 
   std::optional<Candidate> ask() override {
     if (done()) return std::nullopt;
-    std::size_t in_flight = 0;
-    for (const Sample& p : population_) in_flight += p.asked && !p.told ? 1 : 0;
-    if (evaluations_ + in_flight >= settings_.budget) return std::nullopt;
-    for (std::size_t k = 0; k < population_.size(); ++k) {
-      Sample& p = population_[k];
-      if (p.asked || p.told) continue;
-      p.asked = true;
-      ++asked_;
-      return Candidate{first_id_ + k, to_real(p.u)};
-    }
-    return std::nullopt;  // the generation is out; its update waits for the values
+    if (evaluations_ + in_flight_ >= settings_.budget) return std::nullopt;
+    // Samples are asked in order; one told before a restore was asked then (restore()).
+    while (next_unasked_ < population_.size() && population_[next_unasked_].asked) ++next_unasked_;
+    if (next_unasked_ == population_.size()) return std::nullopt;  // out; the update waits for the values
+    const std::size_t k = next_unasked_++;
+    Sample& p = population_[k];
+    p.asked = true;
+    ++asked_;
+    ++in_flight_;
+    return Candidate{first_id_ + k, to_real(p.u)};
   }
 
   void tell(std::uint64_t id, double value) override {
@@ -168,6 +167,8 @@ class Cmaes final : public Optimizer {
     Sample& p = population_[k];
     if (p.told) return;
     p.told = true;
+    --in_flight_;
+    ++told_;
     p.cost = to_cost(value);
     ++evaluations_;
     if (!have_best_ || p.cost < best_cost_ || (p.cost == best_cost_ && id < best_id_)) {
@@ -176,7 +177,7 @@ class Cmaes final : public Optimizer {
       best_id_ = id;
       have_best_ = true;
     }
-    if (std::all_of(population_.begin(), population_.end(), [](const Sample& s) { return s.told; })) {
+    if (told_ == population_.size()) {
       update();
       sample_generation();
     }
@@ -291,6 +292,10 @@ class Cmaes final : public Optimizer {
       population_[k].told = told.at(k).get<bool>();
       population_[k].asked = population_[k].told;  // in flight at save: asked again
     }
+    in_flight_ = 0;
+    told_ = static_cast<std::size_t>(
+        std::count_if(population_.begin(), population_.end(), [](const Sample& x) { return x.told; }));
+    next_unasked_ = 0;
     first_id_ = saved::integer<std::uint64_t>(j, "first_id");
     rng_ = saved::rng(j);
     evaluations_ = saved::integer<std::size_t>(j, "evaluations");
@@ -366,6 +371,9 @@ class Cmaes final : public Optimizer {
     };
     first_id_ = next_id_base();
     population_.assign(lambda_, Sample{});
+    in_flight_ = 0;
+    told_ = 0;
+    next_unasked_ = 0;
     const auto n = static_cast<Eigen::Index>(n_);
     for (Sample& p : population_) {
       Vec z(n);
@@ -460,6 +468,11 @@ class Cmaes final : public Optimizer {
   Xoshiro256::State rng_{};
   std::size_t evaluations_ = 0;
   std::size_t asked_ = 0;
+  // The generation's counts, kept as samples are asked and told: a scan of the population per
+  // ask and per tell was a fifth of a learner's CPU against a stub worker (population 96).
+  std::size_t in_flight_ = 0;     // asked, not told
+  std::size_t told_ = 0;          // told
+  std::size_t next_unasked_ = 0;  // no sample before it is still to ask
   std::size_t restarts_ = 0;
   Vec best_u_;
   double best_cost_ = kInf;
