@@ -65,6 +65,9 @@ class EvaluationLog {
       file_ = std::fopen(path.c_str(), "wb");
     }
     if (!file_) throw std::runtime_error("cannot open " + path);
+    // Rows leave at flush() anyway (every flush_interval): a larger buffer only saves the
+    // write system calls a 4 KiB one made every ~16 rows in between.
+    std::setvbuf(file_, nullptr, _IOFBF, 1 << 16);
     if (!resume) write_header(setup);
   }
   ~EvaluationLog() {
