@@ -301,6 +301,8 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   const std::size_t budget = setup.spec().budget;
 
   nlohmann::json written_best;  // what best.json holds (null: not written by this process)
+  std::size_t results_seen = 0;           // values told so far
+  std::size_t results_at_checkpoint = 0;  // results_seen when the last checkpoint was written
   auto checkpoint = [&] {
     write_json_atomically(checkpoint_path,
                           {{"optimizer", optimizer->save()},
@@ -317,6 +319,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       }
     }
     last_checkpoint = Clock::now();
+    results_at_checkpoint = results_seen;
   };
   std::size_t in_flight = 0;
   auto report = [&] {
@@ -337,7 +340,6 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
 
   bool interrupted = false;
   const bool valid_before = best.known;  // a resumed run that had a valid result
-  std::size_t results_seen = 0;
   std::size_t valid_results = 0;
   std::string first_failure;
   bool gave_up = false;
@@ -494,7 +496,12 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       gave_up = true;
       break;
     }
-    if (seconds_since(last_checkpoint) >= options.checkpoint_interval_s) checkpoint();
+    // Nothing told since the last checkpoint (no worker yet, or all of them busy with long
+    // episodes): nothing new to save, and an idle learner does not write its disk every second.
+    if (seconds_since(last_checkpoint) >= options.checkpoint_interval_s &&
+        results_seen != results_at_checkpoint) {
+      checkpoint();
+    }
     if (seconds_since(last_progress) >= options.progress_interval_s) report();
   }
   // Told values the run ended without using: speculations past the end of the budget (and
