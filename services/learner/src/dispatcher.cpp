@@ -327,10 +327,10 @@ std::uint32_t Dispatcher::refill_batch(const Worker& w) const {
       !w.hardware && episode_s_ > 0.0 && episode_s_ < options_.refill_below_episode_s;
   if (!short_episodes) return 1;
   // Independent speculative runs (a stream each, counted by their chains) have a candidate
-  // each to give at any time: a refill
-  // can wait for the worker's share of them. With 32 runs on one worker a batch of 32 instead
-  // of 4 took the learner from 84 to 36 us of CPU per episode at the same rate; with one
-  // sequential run a larger batch only delayed refills (2 workers: 7 % fewer episodes/s).
+  // each to give at any time: a refill can wait for the worker's share of them. With 32 runs
+  // on one worker a batch of 32 instead of 4 took the learner from 84 to 36 us of CPU per
+  // episode at the same rate; with one sequential run a larger batch only delayed refills
+  // (2 workers: 7 % fewer episodes/s).
   const std::size_t share = chains_.size() / std::max<std::size_t>(workers_.size(), 1);
   const std::size_t batch = std::max<std::size_t>(
       options_.refill_batch, std::min<std::size_t>(share, options_.max_refill_batch));

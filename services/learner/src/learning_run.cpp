@@ -304,19 +304,17 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   std::size_t results_seen = 0;           // values told so far
   std::size_t results_at_checkpoint = 0;  // results_seen when the last checkpoint was written
   auto checkpoint = [&] {
+    nlohmann::json best_json = best.to_json(setup);  // null while no best is known
     write_json_atomically(checkpoint_path,
                           {{"optimizer", optimizer->save()},
-                           {"best", best.to_json(setup)},
+                           {"best", best_json},
                            {"evaluations_csv_bytes", log.bytes()},
                            {"elapsed_s", elapsed_before + seconds_since(start)}});
     // best.json changes only with the best; rewritten (and fsync'd) every second it was a
     // tenth of a busy learner's main-thread CPU.
-    if (best.known) {
-      nlohmann::json now_best = best.to_json(setup);
-      if (now_best != written_best) {
-        write_json_atomically(dir + "/best.json", now_best);
-        written_best = std::move(now_best);
-      }
+    if (best.known && best_json != written_best) {
+      write_json_atomically(dir + "/best.json", best_json);
+      written_best = std::move(best_json);
     }
     last_checkpoint = Clock::now();
     results_at_checkpoint = results_seen;

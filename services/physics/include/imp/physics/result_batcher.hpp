@@ -8,8 +8,9 @@
 // reports what it has, answers held longer than `max_hold` leave without the rest, which
 // follow in a later sample of the same batch. A request the learner asked to be answered whole
 // (a population's share, of no use to it in part) is held up to `max_hold_whole`: flushed every
-// 20 ms, a share of 48 two-millisecond episodes left in 4-5 samples instead of one. No DDS here: imp::physics::WorkerNode writes
-// what this class hands out. Thread-safe (slot threads add, the poll thread flushes).
+// 20 ms, a share of 48 two-millisecond episodes left in 4-5 samples instead of one.
+// No DDS here: imp::physics::WorkerNode writes what this class hands out. Thread-safe (slot
+// threads add, the poll thread flushes).
 
 #include "imp/physics/episode_worker.hpp"
 
