@@ -108,18 +108,22 @@ DataWriterQos writer_qos(TopicKind kind) {
   // of a burst (a request, a result) waited seconds. A short period makes a loss cost tens
   // of milliseconds; the heartbeat is a few dozen bytes per matched reader.
   auto& times = q.reliable_writer_qos().times;
-  times.heartbeatPeriod = kind == TopicKind::stream ? eprosima::fastrtps::Duration_t(0, 25000000)
-                                                    : eprosima::fastrtps::Duration_t(0, 100000000);
+  const eprosima::fastrtps::Duration_t heartbeat =
+      kind == TopicKind::stream ? eprosima::fastrtps::Duration_t(0, 25000000)
+                                : eprosima::fastrtps::Duration_t(0, 100000000);
+  times.heartbeatPeriod = heartbeat;
   times.nackResponseDelay = eprosima::fastrtps::Duration_t(0, 1000000);
   // After each sample sent, the writer arms a NACK-suppression timer per reader; at Fast DDS's
   // default of 0 it fires at once, a wake-up of the event thread (and a lock on the writer)
-  // for every request and result. 5 ms, shorter than the heartbeat period, lets one firing
-  // cover the samples of a burst. Measured (docs/services.md): DHC on 2 real workers, learner
-  // context switches 15.3k -> 11.6-12.7k per 3000 episodes, its CPU per committed episode
-  // 129 -> 108-110 us, the rate +1-2 %; DHC against the stub 19.5k -> 24.0k episodes/s; on
-  // lossy links (2.2 ms and 40 ms round trip, 2 % loss) no change in rate. The price: a NACK
-  // for a sample sent less than 5 ms before is answered after the next heartbeat instead.
-  times.nackSupressionDuration = eprosima::fastrtps::Duration_t(0, 5000000);
+  // for every request and result (measured, docs/services.md: DHC on 2 real workers, 5 ms
+  // instead of 0 took the learner's context switches from 15.3k to 11.6-12.7k per 3000
+  // episodes). As long as the heartbeat period, it expires together with the heartbeat the
+  // same sample armed, and one wake-up of the event thread serves both: learner context
+  // switches per committed episode 1.69 -> 1.48 (DHC, 2 workers) and 0.234 -> 0.21 (CMA-ES of
+  // population 96), the same rate. The price: a NACK that comes within a heartbeat period of
+  // its sample's sending (after a heartbeat armed by an earlier sample) is answered after the
+  // next heartbeat instead, at most one period (25 ms) later.
+  times.nackSupressionDuration = heartbeat;
   // No filtering for readers at the writer: readers filter on arrival (Node::filtered_topic).
   // Fast DDS 2.9 cannot send a fragmented sample to a reader it filters for: every such
   // sample failed with "Cannot add RTPS submesage to the CDRMessage. Buffer too small" and

@@ -242,16 +242,17 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
       ++others_results_;
       continue;
     }
-    if (!senders_.result_from(r.worker_id().to_string(), from.writer.substr(0, 24))) {
+    const std::string worker = r.worker_id().to_string();
+    if (!senders_.result_from(worker, from.writer.substr(0, 24))) {
       if (senders_.refused_results() <= 10) {
         rt_.log().warn("{} result(s) of request {} naming worker '{}' refused: not sent by that "
                        "worker's participant", r.results().size(), r.batch(),
-                       text::printable(r.worker_id().to_string(), 256));
+                       text::printable(worker, 256));
       }
       continue;
     }
     ++result_samples_;
-    for (const msg::CandidateResult& c : r.results()) on_result(r.worker_id().to_string(), c);
+    for (const msg::CandidateResult& c : r.results()) on_result(worker, c);
   }
   send_batches();
 }

@@ -428,7 +428,7 @@ ResultAction Dispatcher::on_result(const std::string& worker, std::uint64_t cand
                                    std::vector<double>* weights, double queue_s) {
   auto p = pending_.find(candidate);
   if (p == pending_.end()) {
-    if (delivered_.count(candidate)) {
+    if (delivered_.count(candidate) || (candidate != 0 && candidate <= forgotten_delivered_)) {
       ++counters_.dropped_duplicate;
     } else {
       ++counters_.dropped_unknown;
@@ -492,6 +492,10 @@ ResultAction Dispatcher::on_result(const std::string& worker, std::uint64_t cand
   if (weights) *weights = std::move(pending.weights);
   forget(p);
   delivered_.insert(candidate);
+  if (delivered_.size() > kDeliveredKept) {
+    forgotten_delivered_ = std::max(forgotten_delivered_, *delivered_.begin());
+    delivered_.erase(delivered_.begin());
+  }
   return gave_up ? ResultAction::give_up : ResultAction::deliver;
 }
 

@@ -30,9 +30,11 @@ std::runtime_error cannot_write(const std::string& path) {
   return std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
 }
 
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
+double seconds_between(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double>(to - from).count();
 }
+
+double seconds_since(Clock::time_point t) { return seconds_between(t, Clock::now()); }
 
 nlohmann::json impedance_json(const physics::Impedance& imp) {
   nlohmann::json j = {{"kp", nlohmann::json::array()}, {"ki", nlohmann::json::array()},
@@ -117,7 +119,13 @@ class EvaluationLog {
     if (std::fwrite(row_.data(), 1, row_.size(), file_) != row_.size()) {
       throw cannot_write(path_);
     }
-    if (Clock::now() - last_flush_ >= flush_interval) flush();
+  }
+
+  /// Flushes if the last flush is `flush_interval` old. Asked once per turn of the learning
+  /// loop (at least every 100 ms), not per row: a clock read per row was a measurable part of
+  /// a row's cost.
+  void flush_if_due(Clock::time_point now) {
+    if (now - last_flush_ >= flush_interval) flush();
   }
 
   /// Appends `v`, then a comma unless told not to. A double is written as the shortest text
@@ -298,6 +306,10 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
                setup.policy().impedance(row.result.weights, setup.base_impedance()),
                setup.policy(), committed);
   };
+  auto write_row_of = [&](std::size_t evaluation, const EvaluationResult& r, double best_value) {
+    log.append(evaluation, r, best_value, setup.policy().impedance(r.weights, setup.base_impedance()),
+               setup.policy(), true);
+  };
   const std::size_t budget = setup.spec().budget;
 
   nlohmann::json written_best;  // what best.json holds (null: not written by this process)
@@ -364,13 +376,13 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
     }
     optimizer->tell(told.id, told.value);
     const OptimizerProgress p = optimizer->progress();
-    // A row is written once the optimizer says whether it used the value (a speculative
-    // optimizer may decide only when an earlier candidate's value arrives).
-    unresolved.emplace(told.id, Row{p.evaluations, told, p.best_value});
     // Where the best changed, for an optimizer that reports commits after later tells
     // (Resolution::evaluation, independent runs); otherwise the count after this tell.
     std::size_t best_evaluation = p.evaluations;
     if (auto settled = optimizer->take_resolved()) {
+      // A row is written once the optimizer says whether it used the value (a speculative
+      // optimizer may decide only when an earlier candidate's value arrives).
+      unresolved.emplace(told.id, Row{p.evaluations, told, p.best_value});
       double reported_best = best.known ? best.value : std::numeric_limits<double>::quiet_NaN();
       for (const Resolution& r : *settled) {
         auto row = unresolved.find(r.id);
@@ -394,8 +406,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
         unresolved.erase(told.id);
       }
     } else {
-      write_row(unresolved.at(told.id), true);
-      unresolved.erase(told.id);
+      write_row_of(p.evaluations, told, p.best_value);  // used at once: no need to hold it
     }
     recent.push_back(std::move(told));
     if (recent.size() > recent_limit) recent.pop_front();
@@ -440,7 +451,11 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
     // the same chain and would be moot too: asking waits for the commit that ends the chain.
     bool nothing_to_ask = !moot.empty();
     evaluator.set_generation(optimizer->generation_size());
-    while (!nothing_to_ask && evaluator.free_slots() > 0) {
+    // free_slots() falls by at most one per submit (Evaluator), so what it says once can all
+    // be asked before it is asked again (asked before every candidate, it cost a clock read
+    // and a walk of the workers each).
+    std::size_t free = nothing_to_ask ? 0 : evaluator.free_slots();
+    while (free > 0) {
       auto candidate = optimizer->ask();
       if (!candidate) {
         nothing_to_ask = true;
@@ -453,6 +468,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       }
       if (!tell_on_arrival) tell_order.push_back(candidate->id);
       ++in_flight;
+      if (--free == 0) free = evaluator.free_slots();
     }
     if (in_flight == 0 && nothing_to_ask && !moot.empty()) {
       // The optimizer waits for a value a worker called moot: the earlier candidate that made
@@ -496,11 +512,13 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
     }
     // Nothing told since the last checkpoint (no worker yet, or all of them busy with long
     // episodes): nothing new to save, and an idle learner does not write its disk every second.
-    if (seconds_since(last_checkpoint) >= options.checkpoint_interval_s &&
+    const auto now = Clock::now();
+    log.flush_if_due(now);
+    if (seconds_between(last_checkpoint, now) >= options.checkpoint_interval_s &&
         results_seen != results_at_checkpoint) {
       checkpoint();
     }
-    if (seconds_since(last_progress) >= options.progress_interval_s) report();
+    if (seconds_between(last_progress, now) >= options.progress_interval_s) report();
   }
   // Told values the run ended without using: speculations past the end of the budget (and
   // answers still waiting for an earlier candidate's).

@@ -419,6 +419,31 @@ TEST_F(DispatcherTest, AResultForACandidateRequeuedButNotYetResentIsDeliveredOnc
   EXPECT_EQ(d.counters().dropped_duplicate, 1u);
 }
 
+TEST_F(DispatcherTest, LateDuplicatesAreRecognisedLongAfterTheirDeliveryWithBoundedMemory) {
+  // 70000 delivered candidates: more than the delivered ids it keeps one by one. A late copy
+  // of the first still counts as a duplicate, an id above every one sent as unknown.
+  d.on_status(worker("a", 64), t0);
+  std::uint64_t next = 1;
+  auto t = t0;
+  while (next <= 70000) {
+    for (int i = 0; i < 64; ++i, ++next) d.submit(next, {double(next)});
+    for (const Batch& b : d.dispatch(t)) {
+      for (const Send& s : b.sends) {
+        ASSERT_EQ(d.on_result("a", s.candidate, false, 0.001, t), ResultAction::deliver);
+      }
+    }
+    t += microseconds(100);
+    d.on_status(worker("a", 64), t);
+  }
+  EXPECT_EQ(d.in_flight(), 0u);
+  EXPECT_LT(d.remembered_deliveries(), 70000u);
+  EXPECT_EQ(d.on_result("a", 1, false, 0.001, t), ResultAction::drop);
+  EXPECT_EQ(d.on_result("a", 69999, false, 0.001, t), ResultAction::drop);
+  EXPECT_EQ(d.counters().dropped_duplicate, 2u);
+  EXPECT_EQ(d.on_result("a", next + 1000, false, 0.001, t), ResultAction::drop);
+  EXPECT_EQ(d.counters().dropped_unknown, 1u);
+}
+
 TEST_F(DispatcherTest, ResultsFromWorkersNeverAddressedAndUnknownIdsAreDropped) {
   d.on_status(worker("a", 1), t0);
   submit(1);

@@ -209,6 +209,8 @@ class Dispatcher {
   /// above `after`: those to tell that `after` did better (their copies are moot).
   std::set<std::string> chain_holders(std::uint64_t chain, std::uint64_t after,
                                       const std::string& except) const;
+  /// Delivered ids kept one by one to recognise late duplicates (bounded; for tests).
+  std::size_t remembered_deliveries() const { return delivered_.size(); }
   /// Workers a candidate was sent to (for tests and logs).
   const std::set<std::string>* sent_to(std::uint64_t candidate) const;
 
@@ -284,7 +286,13 @@ class Dispatcher {
   std::map<std::uint64_t, Pending> pending_;
   std::deque<std::uint64_t> unassigned_;
   std::size_t unsent_ = 0;  ///< pending_ entries with no worker (each is in unassigned_)
+  // Delivered ids, to tell a late duplicate from an id never sent (only counters differ):
+  // the latest kDeliveredKept of them; below those, an id at most the highest one forgotten
+  // counts as a duplicate too. Unbounded, the set grew by a node per episode for the whole
+  // run (~50 MB per million episodes).
+  static constexpr std::size_t kDeliveredKept = 1u << 16;
   std::set<std::uint64_t> delivered_;
+  std::uint64_t forgotten_delivered_ = 0;  ///< highest id dropped from delivered_ (0: none)
   double rtt_s_ = 0.0;      ///< EWMA of (result time - send time - queue time - run time)
   double episode_s_ = 0.0;  ///< EWMA of the workers' run time per episode
   /// EWMA of the share of answers that were moot (skipped, no episode): those places at a

@@ -28,7 +28,8 @@ struct EvaluationResult {
 class Evaluator {
  public:
   virtual ~Evaluator() = default;
-  /// How many more candidates it takes now.
+  /// How many more candidates it takes now. A submit lowers it by one at most: the learning
+  /// loop submits that many before it asks again.
   virtual std::size_t free_slots() const = 0;
   virtual void submit(std::uint64_t id, const std::vector<double>& weights) = 0;
   /// The same for a speculative ask: an evaluator that runs a chain's candidates in order may
