@@ -3,9 +3,8 @@
 # services with 1 and 2 imp-physics workers, against the embedded run (imp learn, one
 # process), same experiment and budget, side by side; the learner's dispatch cost (its CPU
 # time and its threads' context switches per committed episode); and the learner alone against
-# a stub worker that answers at once (tests/bench/stub_worker.cpp), and against two stub
-# workers that sleep an episode's time per candidate (the real rate, no CPU used beside the
-# learner). Every rate counts committed evaluations only.
+# a stub worker that answers at once (tests/bench/stub_worker.cpp). Every rate counts
+# committed evaluations only.
 # Targets (issue 7): 1 worker >= 0.95x embedded, 2 workers >= 1.7x, learner CPU <= 10 us per
 # committed episode, stub >= 20k episodes/s. By default it runs five experiments: configuration
 # 1 with DHC (a sequential method: its speculative asks are partly discarded), with DHC as 32
@@ -62,15 +61,14 @@ embedded_rate() {  # embedded_rate TAG: one embedded run's committed episodes/s
 # between them is printed (a ratio is no more exact than that drift).
 embedded_before=$(embedded_rate embedded-before)
 
-run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET [LEARNER_FLAG [WORKER_FLAGS]]]] -> "rate cpu_us resent rows rate_after cpu_after start_s"
-  local n=$1 worker=${2:-$bin/services/physics/imp-physics} b=${3:-$budget} flag=${4:-} wflags=${5:-}
-  local d=$((domain + n + ${#worker} % 7 + ${#flag} % 5 + ${#wflags} % 3))
-  local tag=dist$n-$(basename "$worker")${flag:+-$(echo "$flag" | tr -dc 'a-z-')}${wflags:+-w$(echo "$wflags" | tr -dc 'a-z-')}
+run_stack() {  # run_stack WORKERS [WORKER_BINARY [BUDGET [LEARNER_FLAG]]] -> "rate cpu_us resent rows rate_after cpu_after start_s"
+  local n=$1 worker=${2:-$bin/services/physics/imp-physics} b=${3:-$budget} flag=${4:-}
+  local d=$((domain + n + ${#worker} % 7 + ${#flag} % 5))
+  local tag=dist$n-$(basename "$worker")${flag:+-$(echo "$flag" | tr -dc 'a-z-')}
   pids=()
   timeout -k 5 300 "$bin/services/generator/imp-generator" --domain $d --log-level warn 2>/dev/null & pids+=($!)
   for i in $(seq 1 "$n"); do
-    # shellcheck disable=SC2086  # the worker's flags are words
-    timeout -k 5 300 "$worker" --domain $d --id "w$i" --log-level warn $wflags 2>/dev/null & pids+=($!)
+    timeout -k 5 300 "$worker" --domain $d --id "w$i" --log-level warn 2>/dev/null & pids+=($!)
   done
   sleep 1
   timeout -k 5 300 "$bin/services/learner/imp-learner" "$experiment" --budget "$b" --domain $d \
@@ -94,12 +92,6 @@ read -r twon cpu2n resent2n rows2n twon_a cpu2n_a start2n sw2n <<<"$(run_stack 2
 read -r twos cpu2s resent2s rows2s twos_a cpu2s_a start2s sw2s <<<"$(run_stack 2 "$bin/services/physics/imp-physics" "$budget" "--cpu-scheduling normal")"
 stub_budget=$((budget * 10))
 read -r stub cpus resents rowss stub_a cpus_a starts sws <<<"$(run_stack 1 "$bin/tests/bench/stub_worker" "$stub_budget")"
-# Two stub workers of one slot that sleep an embedded episode's time per candidate: the real
-# workers' rate with both cores left to the learner. Its CPU per episode here against the row
-# with real workers tells what the physics beside it costs the learner (cache, preemption) and
-# what it pays anyway (its thread wake-ups per message; docs/services.md).
-sleep_ms=$(awk -v r="$embedded_before" 'BEGIN { printf "%.3f", 1000 / r }')
-read -r slp cpusl resentsl rowssl slp_a cpusl_a startsl swsl <<<"$(run_stack 2 "$bin/tests/bench/stub_worker" "$budget" "" "--slots 1 --episode-ms $sleep_ms")"
 
 embedded_after=$(embedded_rate embedded-after)
 embedded=$(awk -v a="$embedded_before" -v b="$embedded_after" 'BEGIN { printf "%.3f", (a + b) / 2 }')
@@ -119,8 +111,7 @@ row "services, 2 workers, best checks off (--no-verify-best)" "$twon" "$cpu2n" "
 row "services, 2 workers, learner --cpu-scheduling normal" "$twos" "$cpu2s" "$rows2s" "$budget" "$twos_a" "$cpu2s_a" "$start2s" "$sw2s"
 # No ratio to the embedded run for instant episodes.
 row "learner + stub worker, budget $stub_budget (target >= 20000/s, 10 us)" "$stub" "$cpus" "$rowss" "$stub_budget" "$stub_a" "$cpus_a" "$starts" "$sws" stub
-row "learner + 2 sleeping stub workers (--episode-ms $sleep_ms: the embedded episode, no CPU used)" "$slp" "$cpusl" "$rowssl" "$budget" "$slp_a" "$cpusl_a" "$startsl" "$swsl"
-awk -v ep="$episode_us" -v c="$cpu2_a" 'BEGIN { printf "\nan episode takes about %d us here; one learner could keep about %.0f workers busy (episode time / learner CPU per episode)\n", ep, ep / c }'
+awk -v ep="$episode_us" -v c="$cpu2_a" 'BEGIN { printf "\nan episode takes about %d us here; one learner could keep about %.0f workers busy (episode time / learner CPU per episode with 2 workers; fewer in fact: a request reaches every worker, so its cost grows with them, docs/services.md)\n", ep, ep / c }'
 echo "requests sent again: $resent1 (1 worker), $resent2 (2 workers)"
 awk -v a="$embedded_before" -v b="$embedded_after" \
   'BEGIN { d = (b - a) / a * 100; printf "the machine drifted %+.1f %% between the embedded runs (before -> after)%s\n", d, (d > 5 || d < -5) ? ": ratios uncertain by that much, run again" : "" }'

@@ -7,11 +7,8 @@
 // moot, as imp-physics answers it, once an earlier one of its chain did better
 // (physics::SpeculationChains). With --forge VALUE it is the rogue of
 // tests/integration/scripts/forged_results.sh: every answer carries VALUE (and, since VALUE
-// beats every chain, the rest of each chain is answered moot: forged too). With
-// --episode-ms MS it sleeps MS per candidate and slot before it answers: a worker as fast as
-// a real one that leaves both cores to the learner (dds_throughput.sh, "sleeping stub" row:
-// what the learner's CPU per episode is at a real worker's rate without physics beside it).
-//   stub_worker [--domain D] [--id NAME] [--slots K] [--forge VALUE] [--episode-ms MS]
+// beats every chain, the rest of each chain is answered moot: forged too).
+//   stub_worker [--domain D] [--id NAME] [--slots K] [--forge VALUE]
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
@@ -36,11 +33,6 @@ int main(int argc, char** argv) {
   app.add_option("--slots", slots, "Slots to announce")->check(CLI::Range(1, 64));
   double forge = 0.0;
   auto* forge_option = app.add_option("--forge", forge, "Answer every candidate with this value");
-  double episode_ms = 0.0;
-  app.add_option("--episode-ms", episode_ms,
-                 "Before answering a request, sleep this long per candidate and slot: a worker "
-                 "of that speed that leaves the CPU to the learner (0: answer at once)")
-      ->check(CLI::Range(0.0, 1000.0));
   if (auto code = imp::dds::parse_service_command_line(app, argc, argv)) return *code;
   try {
     imp::dds::ServiceRuntime rt("physics", options);
@@ -91,12 +83,6 @@ int main(int argc, char** argv) {
         }
         out.results().push_back(std::move(a));
         ++completed;
-      }
-      if (episode_ms > 0) {
-        // In the receive thread, like the answers: a later request waits behind this one, as
-        // it would queue at a real worker.
-        std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(
-            1000.0 * episode_ms * static_cast<double>(r.candidates().size()) / slots)));
       }
       results.write(out);
     });
