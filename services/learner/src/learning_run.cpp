@@ -301,14 +301,13 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   std::map<std::uint64_t, Row> unresolved;        // told, fate not known yet
   std::set<std::uint64_t> discarded_untold;        // discarded before their value came
   std::map<std::uint64_t, std::vector<double>> moot;  // answered moot, not yet discarded
-  auto write_row = [&](const Row& row, bool committed) {
-    log.append(row.evaluation, row.result, row.best,
-               setup.policy().impedance(row.result.weights, setup.base_impedance()),
+  auto append_row = [&](std::size_t evaluation, const EvaluationResult& r, double best_value,
+                        bool committed) {
+    log.append(evaluation, r, best_value, setup.policy().impedance(r.weights, setup.base_impedance()),
                setup.policy(), committed);
   };
-  auto write_row_of = [&](std::size_t evaluation, const EvaluationResult& r, double best_value) {
-    log.append(evaluation, r, best_value, setup.policy().impedance(r.weights, setup.base_impedance()),
-               setup.policy(), true);
+  auto write_row = [&](const Row& row, bool committed) {
+    append_row(row.evaluation, row.result, row.best, committed);
   };
   const std::size_t budget = setup.spec().budget;
 
@@ -406,7 +405,7 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
         unresolved.erase(told.id);
       }
     } else {
-      write_row_of(p.evaluations, told, p.best_value);  // used at once: no need to hold it
+      append_row(p.evaluations, told, p.best_value, true);  // used at once: nothing to hold
     }
     recent.push_back(std::move(told));
     if (recent.size() > recent_limit) recent.pop_front();
@@ -451,9 +450,8 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
     // the same chain and would be moot too: asking waits for the commit that ends the chain.
     bool nothing_to_ask = !moot.empty();
     evaluator.set_generation(optimizer->generation_size());
-    // free_slots() falls by at most one per submit (Evaluator), so what it says once can all
-    // be asked before it is asked again (asked before every candidate, it cost a clock read
-    // and a walk of the workers each).
+    // What free_slots() says can all be asked before it is asked again (Evaluator): asked
+    // before every candidate, it cost a clock read and a walk of the workers each.
     std::size_t free = nothing_to_ask ? 0 : evaluator.free_slots();
     while (free > 0) {
       auto candidate = optimizer->ask();
@@ -510,10 +508,10 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
       gave_up = true;
       break;
     }
-    // Nothing told since the last checkpoint (no worker yet, or all of them busy with long
-    // episodes): nothing new to save, and an idle learner does not write its disk every second.
     const auto now = Clock::now();
     log.flush_if_due(now);
+    // Nothing told since the last checkpoint (no worker yet, or all of them busy with long
+    // episodes): nothing new to save, and an idle learner does not write its disk every second.
     if (seconds_between(last_checkpoint, now) >= options.checkpoint_interval_s &&
         results_seen != results_at_checkpoint) {
       checkpoint();
