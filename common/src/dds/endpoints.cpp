@@ -119,10 +119,11 @@ DataWriterQos writer_qos(TopicKind kind) {
   // instead of 0 took the learner's context switches from 15.3k to 11.6-12.7k per 3000
   // episodes). As long as the heartbeat period, it expires together with the heartbeat the
   // same sample armed, and one wake-up of the event thread serves both: learner context
-  // switches per committed episode 1.69 -> 1.48 (DHC, 2 workers) and 0.234 -> 0.21 (CMA-ES of
-  // population 96), the same rate. The price: a NACK that comes within a heartbeat period of
-  // its sample's sending (after a heartbeat armed by an earlier sample) is answered after the
-  // next heartbeat instead, at most one period (25 ms) later.
+  // switches per committed episode 1.69 -> 1.48 (DHC, 2 workers; CMA-ES of population 96,
+  // with a few messages per generation, within the noise), the same rate. The price: a NACK
+  // that comes within a heartbeat period of its sample's sending (after a heartbeat armed by
+  // an earlier sample) is answered after the next heartbeat instead, at most one period
+  // (25 ms) later.
   times.nackSupressionDuration = heartbeat;
   // No filtering for readers at the writer: readers filter on arrival (Node::filtered_topic).
   // Fast DDS 2.9 cannot send a fragmented sample to a reader it filters for: every such
