@@ -214,6 +214,7 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
     a.state = s.state();
     a.slots = s.slots();
     a.in_flight = s.in_flight();
+    a.completed = s.completed();
     // The handshake needs both sides: the worker's reader has matched our request writer (it
     // lists it), and our writer has matched a reader of the worker's participant. Matching is
     // one-sided, and under packet loss the second can lag a discovery round: a request written

@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
   app.add_option("--budget", budget, "Episodes (overrides the experiment)");
   app.add_option("--seed", seed, "Optimizer seed (overrides the experiment)");
   app.add_option("--deadline", eval_options.dispatch.deadline_s,
-                 "Seconds before a request is sent to another worker")
+                 "Seconds a candidate may go unanswered, beyond its wait behind the episodes "
+                 "queued before it, before it is sent to another worker")
       ->check(CLI::PositiveNumber);
   app.add_option("--lost-after", eval_options.dispatch.lost_after_s,
                  "Seconds without status before a worker counts as lost")
@@ -223,7 +224,8 @@ int main(int argc, char** argv) {
     summary["moot_notices"] = evaluator.moot_notices();
     summary["sent_again"] = c.resent_lost + c.resent_deadline;
     summary["handed_over"] = c.handed_over;
-    // Past the deadline on the only worker, which still held work: waited for, not sent again.
+    // Past the deadline on a worker that still held work and finished episodes meanwhile, or
+    // was the only one: waited for, not sent again.
     summary["deadline_kept"] = c.deadline_kept;
     summary["results_dropped"] = {{"duplicate", c.dropped_duplicate},
                                   {"unknown", c.dropped_unknown},

@@ -62,6 +62,7 @@ std::vector<std::string> Dispatcher::on_status(const WorkerAnnouncement& a, Cloc
   if (a.confirmed && !w.confirmed) log.push_back("worker " + a.id + " confirmed the handshake");
   w.confirmed = a.confirmed;
   w.in_flight = a.in_flight;
+  w.completed = a.completed;
   w.last_seen = now;
   if (usable(w, now)) w.waited_in_vain = false;  // checks may wait for it again
   return log;
@@ -224,39 +225,55 @@ std::vector<std::string> Dispatcher::check(Clock::time_point now) {
     }
   }
   std::vector<std::uint64_t> expired;
-  std::map<std::string, std::size_t> kept;  // by worker: logged once per check
+  // By worker, logged once per check: how many, and whether it was making progress.
+  std::map<std::string, std::pair<std::size_t, bool>> kept;
   for (auto& [id, p] : pending_) {
     if (p.worker.empty()) continue;
     auto w = workers_.find(p.worker);
-    const double deadline = options_.deadline_s +
-                            (w != workers_.end() && w->second.hardware ? options_.hardware_extra_s : 0.0);
+    double deadline = options_.deadline_s +
+                      (w != workers_.end() && w->second.hardware ? options_.hardware_extra_s : 0.0);
+    // Waiting behind the episodes queued before it is no sign of a loss.
+    if (w != workers_.end() && w->second.slots > 0 && episode_s_ > 0.0) {
+      deadline += std::ceil(static_cast<double>(p.queued_at_send) / w->second.slots) * episode_s_;
+    }
     if (now - p.deadline_from <= seconds(deadline)) continue;
-    if (w != workers_.end() && !w->second.answered && ++w->second.missed >= options_.demote_after) {
+    // This worker said after the request left that it holds work, and it finished episodes
+    // since the deadline started (it works through its queue) or there is no other worker
+    // to try: the copy there is the one to wait for.
+    bool holds_work = w != workers_.end() && usable(w->second, now) &&
+                      w->second.last_seen > p.sent && w->second.in_flight > 0 &&
+                      p.kept < options_.max_deadline_keeps;
+    const bool progressing = holds_work && w->second.completed > p.completed_mark;
+    // One that finishes episodes is not mute, though it answered nothing yet (its share of a
+    // generation comes whole).
+    if (!progressing && w != workers_.end() && !w->second.answered &&
+        ++w->second.missed >= options_.demote_after) {
       w->second.demoted_until = now + seconds(options_.demotion_s);
       w->second.missed = 0;
       ++counters_.demotions;
+      holds_work = false;
       log.push_back("worker " + w->first + " demoted for " + std::to_string(options_.demotion_s) +
                     " s: it never answered");
     }
-    // No other worker to try, and this one said after the request left that it holds work:
-    // the copy there is the one to wait for.
-    if (w != workers_.end() && usable(w->second, now) && w->second.last_seen > p.sent &&
-        w->second.in_flight > 0 && p.kept < options_.max_deadline_keeps &&
-        !usable_outside(p, {w->first}, now)) {
+    if (holds_work && (progressing || !usable_outside(p, {w->first}, now))) {
       p.deadline_from = now;
+      p.completed_mark = w->second.completed;
       ++p.kept;
       ++counters_.deadline_kept;
-      ++kept[w->first];
+      auto& k = kept[w->first];
+      ++k.first;
+      k.second = k.second || progressing;
       continue;
     }
     log.push_back("candidate " + std::to_string(id) + " sent again (deadline passed on " +
                   p.worker + ")");
     expired.push_back(id);
   }
-  for (const auto& [worker, n] : kept) {
-    log.push_back(std::to_string(n) + " candidate(s) past the deadline kept on " + worker +
-                  ": no other worker, and it holds " + std::to_string(workers_.at(worker).in_flight) +
-                  " episode(s)");
+  for (const auto& [worker, k] : kept) {
+    const std::string holds = std::to_string(workers_.at(worker).in_flight) + " episode(s)";
+    log.push_back(std::to_string(k.first) + " candidate(s) past the deadline kept on " + worker +
+                  (k.second ? ": it holds " + holds + " and finished episodes since (a queue, not a loss)"
+                            : ": no other worker, and it holds " + holds));
   }
   for (auto id = expired.rbegin(); id != expired.rend(); ++id) {  // oldest first, at the front
     Pending& p = pending_.at(*id);
@@ -406,7 +423,10 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     pending.kept = 0;
     pending.elsewhere = false;
     pending.sent_to.insert(best);
-    workers_[best].outstanding.insert(id);
+    Worker& to = workers_[best];
+    to.outstanding.insert(id);
+    pending.queued_at_send = static_cast<std::uint32_t>(to.outstanding.size());
+    pending.completed_mark = to.completed;
     auto [slot, added] = batch_of.try_emplace(best, out.size());
     if (!added && out[slot->second].sends.size() >= options_.max_batch) {
       slot->second = out.size();  // this worker's batch is full: a second request
@@ -420,6 +440,13 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     started_ = true;
   }
   unassigned_.insert(unassigned_.begin(), skipped.begin(), skipped.end());
+  // A batch answered whole comes back when its last episode is done: each of its candidates
+  // waits for all of them.
+  for (const Batch& b : out) {
+    if (!b.whole_share) continue;
+    const auto queued = static_cast<std::uint32_t>(workers_.at(b.worker).outstanding.size());
+    for (const Send& s : b.sends) pending_.at(s.candidate).queued_at_send = queued;
+  }
   return out;
 }
 

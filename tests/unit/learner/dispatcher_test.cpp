@@ -401,6 +401,99 @@ TEST_F(DispatcherTest, PastTheDeadlineACandidateGoesToAnotherWorkerNotBackToItsH
   EXPECT_EQ(d.on_result("b", 1, false, 0.001, t + milliseconds(6)), ResultAction::drop);
 }
 
+// A population of 96 on two 1-slot workers with 65 ms episodes: each worker's share of 48 is
+// answered whole after 3.1 s. With the deadline counted from the send alone, half of every
+// generation was sent twice (147 of 288 candidates) and the run went slower than on one
+// process. The episodes queued before a candidate (its whole batch, answered whole) times
+// the measured episode time are added to its deadline.
+WorkerAnnouncement busy(const std::string& id, std::uint32_t in_flight, std::uint64_t completed) {
+  WorkerAnnouncement a = holding(id, 1, in_flight);
+  a.completed = completed;
+  return a;
+}
+
+// Sends a generation of 96 (ids first..first+95) to "a" and "b" at `t`: 48 each, answered
+// whole.
+void send_generation(Dispatcher& d, std::uint64_t first, Clock::time_point t) {
+  d.set_generation(96);
+  for (std::uint64_t i = first; i < first + 96; ++i) d.submit(i, {double(i)});
+  const auto batches = d.dispatch(t);
+  ASSERT_EQ(batches.size(), 2u);
+  for (const auto& b : batches) {
+    ASSERT_EQ(b.sends.size(), 48u);
+    ASSERT_TRUE(b.whole_share);
+  }
+}
+
+TEST_F(DispatcherTest, ADeepQueueOfLongEpisodesIsNotADeadlinePassed) {
+  d.on_status(busy("a", 0, 0), t0);
+  d.on_status(busy("b", 0, 0), t0);
+  send_generation(d, 1, t0);
+  // The first generation comes back: episodes of 65 ms are measured.
+  auto t = t0 + milliseconds(3150);
+  for (std::uint64_t i = 1; i <= 96; ++i) {
+    ASSERT_EQ(d.on_result(i % 2 ? "a" : "b", i, false, 0.065, t, nullptr, 0.065 * 47),
+              ResultAction::deliver);
+  }
+  d.on_status(busy("a", 0, 48), t);
+  d.on_status(busy("b", 0, 48), t);
+  const auto sent = t + milliseconds(10);
+  send_generation(d, 97, sent);
+  // 3.5 s later neither worker has answered (a share comes whole, after 48 x 65 ms = 3.1 s),
+  // and their statuses show no progress yet: still within 3 s + 3.1 s.
+  t = sent + milliseconds(3500);
+  d.on_status(busy("a", 48, 48), t);
+  d.on_status(busy("b", 48, 48), t);
+  d.check(t);
+  EXPECT_EQ(d.counters().resent_deadline, 0u);
+  EXPECT_EQ(d.counters().deadline_kept, 0u);
+  EXPECT_TRUE(d.dispatch(t).empty());
+  // Past 3 s + 3.1 s with nothing finished: a stall, and each share goes to the other worker.
+  t = sent + milliseconds(6300);
+  d.on_status(busy("a", 48, 48), t);
+  d.on_status(busy("b", 48, 48), t);
+  d.check(t);
+  EXPECT_EQ(d.counters().resent_deadline, 96u);
+}
+
+TEST_F(DispatcherTest, PastTheDeadlineAWorkerThatFinishesEpisodesKeepsItsQueue) {
+  // The first generation, before any episode time is measured: only the worker's progress
+  // (ServiceStatus.completed) tells a queue from a stall, also with another worker usable.
+  d.on_status(busy("a", 0, 0), t0);
+  d.on_status(busy("b", 0, 0), t0);
+  send_generation(d, 1, t0);
+  auto t = t0 + milliseconds(3100);
+  d.on_status(busy("a", 2, 46), t);  // a works through its share
+  d.on_status(busy("b", 48, 0), t);  // b has finished nothing
+  d.check(t);
+  EXPECT_EQ(d.counters().deadline_kept, 48u);    // a's share stays at a
+  EXPECT_EQ(d.counters().resent_deadline, 48u);  // b's goes to a (b holds copies)
+  for (const auto& batch : d.dispatch(t)) EXPECT_EQ(batch.worker, "a");
+}
+
+TEST_F(DispatcherTest, KeepsForProgressAreBoundedAsWell) {
+  // A worker whose count rises while one slot is stuck (or a rogue that only says so) holds
+  // a candidate through max_deadline_keeps deadlines at most; then a copy goes elsewhere.
+  d.on_status(busy("a", 0, 0), t0);
+  d.on_status(busy("b", 0, 0), t0);
+  d.submit(1, {1.0});
+  const auto first = d.dispatch(t0);
+  ASSERT_EQ(first.size(), 1u);
+  ASSERT_EQ(first[0].worker, "a");
+  auto t = t0;
+  for (int deadline = 1; deadline <= 3; ++deadline) {
+    t += milliseconds(3100);
+    d.on_status(busy("a", 1, 10u * deadline), t);
+    d.on_status(busy("b", 0, 0), t);
+    d.check(t);
+  }
+  EXPECT_EQ(d.counters().deadline_kept, 2u);
+  EXPECT_EQ(d.counters().resent_deadline, 1u);
+  const auto batches = d.dispatch(t);
+  ASSERT_EQ(batches.size(), 1u);
+  EXPECT_EQ(batches[0].worker, "b");
+}
+
 TEST_F(DispatcherTest, AResultForACandidateRequeuedButNotYetResentIsDeliveredOnce) {
   // The defect: a worker paused past the loss deadline answers after its work was queued
   // again but before it went out; the candidate must be delivered once and never sent.

@@ -15,10 +15,16 @@
 //   `refill_batch` candidates fit (fewer, larger requests and result samples).
 // - Nothing is lost: a candidate whose worker is lost (no status for lost_after) or passes
 //   its deadline is sent again to another worker, never to one that holds a copy while
-//   another can take it. Past its deadline on the only usable worker it stays there (its
-//   deadline starts again, at most max_deadline_keeps times) while that worker's status says
-//   it holds work: the request was delivered (reliable, after the handshake), and a second
-//   copy behind the first only doubled the worker's queue under a stall. A worker that says
+//   another can take it. The deadline is deadline_s plus the episodes queued before it at
+//   its worker (its whole batch when answered whole) times the measured episode time: long
+//   episodes in a deep queue are a queue, not a loss (65 ms episodes, a population of 96 on
+//   2 workers: half the candidates were sent twice, and the run went slower than on one
+//   process). Past its deadline it stays where it is (its deadline starts again, at most
+//   max_deadline_keeps times) while that worker's status says it holds work and either
+//   finished episodes since the deadline started (it works through its queue; before the
+//   first episode time is measured) or no other worker is usable: the request was delivered
+//   (reliable, after the handshake), and a second copy behind the first only doubled the
+//   worker's queue under a stall. A worker that says
 //   it holds nothing has lost it, and after the keeps a copy goes anyway (a slot of the
 //   worker may be stuck while another is free): it is sent again, to that worker if need be.
 //   A worker announcing "stopping" hands its
@@ -111,6 +117,9 @@ struct WorkerAnnouncement {
   bool confirmed = false;
   /// Episodes it holds now, queued or running, for every learner (ServiceStatus.in_flight).
   std::uint32_t in_flight = 0;
+  /// Episodes it finished since it started, for every learner (ServiceStatus.completed): a
+  /// count that rises while it works through its queue.
+  std::uint64_t completed = 0;
 };
 
 struct Send {
@@ -222,6 +231,7 @@ class Dispatcher {
     bool answered = false;
     std::uint32_t missed = 0;  ///< deadlines passed in a row while never having answered
     std::uint32_t in_flight = 0;  ///< as its last status said
+    std::uint64_t completed = 0;  ///< episodes finished, as its last status said
     /// A best check waited for it and was given back: it never became usable. Checks do not
     /// wait for it again until it is (a worker that announces itself but never confirms the
     /// handshake otherwise held every new best for the whole wait).
@@ -236,6 +246,12 @@ class Dispatcher {
     Clock::time_point sent;
     Clock::time_point deadline_from;  ///< sent, or when its deadline passed and it was kept
     std::uint32_t kept = 0;           ///< deadlines it waited through since it was sent
+    /// Candidates its worker held for this learner once it was sent, itself included (its
+    /// whole batch when answered whole): the episodes it may wait behind.
+    std::uint32_t queued_at_send = 0;
+    /// The worker's `completed` when the deadline started: a higher count since means it
+    /// works through its queue.
+    std::uint64_t completed_mark = 0;
     /// Sent again past its deadline: not to a worker in sent_to while another can take it.
     bool elsewhere = false;
     Clock::time_point first_not_ready;
