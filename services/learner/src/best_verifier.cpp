@@ -18,10 +18,11 @@ std::string number(double v) {
 
 }  // namespace
 
-bool BestVerifier::beats_best(double value) const {
-  if (!best_known_) return true;
-  return goal_ == policy::Goal::maximize ? value > best_ : value < best_;
+bool BestVerifier::better(double a, double b) const {
+  return goal_ == policy::Goal::maximize ? a > b : a < b;
 }
+
+bool BestVerifier::beats_best(double value) const { return !best_known_ || better(value, best_); }
 
 void BestVerifier::accept(double value) {
   if (std::isfinite(value) && beats_best(value)) {
@@ -30,7 +31,8 @@ void BestVerifier::accept(double value) {
   }
 }
 
-BestVerifier::Check BestVerifier::next_check(std::uint64_t candidate, const Held& h) {
+BestVerifier::Check BestVerifier::next_check(std::uint64_t candidate, Held& h) {
+  h.checking = true;
   Check c;
   c.id = next_check_id_++;
   c.weights = h.result.weights;
@@ -58,8 +60,8 @@ BestVerifier::Step BestVerifier::on_result(const std::string& worker, Evaluation
     Held h;
     h.opinions.push_back(Opinion{worker, result.value, ok, result.summary});
     h.result = std::move(result);
-    Held& stored = held_[id] = std::move(h);
-    step.check = next_check(id, stored);
+    held_[id] = std::move(h);
+    settle_waiting(step);
     return step;
   }
 
@@ -79,6 +81,7 @@ BestVerifier::Step BestVerifier::on_result(const std::string& worker, Evaluation
     accept(r.value);
     step.deliver.push_back(std::move(r));
     held_.erase(it);
+    settle_waiting(step);
   };
   if (o.size() == 2 && agree(o[0], o[1])) {
     ++counters_.confirmed;
@@ -123,6 +126,7 @@ BestVerifier::Step BestVerifier::on_result(const std::string& worker, Evaluation
   r.summary.reason = why;
   step.deliver.push_back(std::move(r));
   held_.erase(it);
+  settle_waiting(step);
   return step;
 }
 
@@ -149,7 +153,36 @@ BestVerifier::Step BestVerifier::on_check_abandoned(std::uint64_t check_id) {
   }
   step.deliver.push_back(std::move(r));
   held_.erase(it);
+  settle_waiting(step);
   return step;
+}
+
+void BestVerifier::settle_waiting(Step& step) {
+  // Every result waiting here beat the verified best when it came; those that no longer do
+  // (a better one was confirmed since) can never become the best.
+  const Held* best_checking = nullptr;
+  for (auto it = held_.begin(); it != held_.end();) {
+    Held& h = it->second;
+    if (h.checking) {
+      if (!best_checking || better(h.result.value, best_checking->result.value)) best_checking = &h;
+      ++it;
+    } else if (!beats_best(h.result.value)) {
+      step.deliver.push_back(std::move(h.result));
+      it = held_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  // The best of the others needs a check unless one under way is at least as good (if that
+  // one is confirmed, these are no longer bests; if not, this runs again). Ties: lowest id.
+  std::map<std::uint64_t, Held>::iterator next = held_.end();
+  for (auto it = held_.begin(); it != held_.end(); ++it) {
+    if (it->second.checking) continue;
+    if (next == held_.end() || better(it->second.result.value, next->second.result.value)) next = it;
+  }
+  if (next == held_.end() || step.check) return;
+  if (best_checking && !better(next->second.result.value, best_checking->result.value)) return;
+  step.check = next_check(next->first, next->second);
 }
 
 }  // namespace imp::learn

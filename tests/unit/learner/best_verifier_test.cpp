@@ -144,3 +144,72 @@ TEST(BestVerifier, ACheckWithNoWorkerLeftPassesUnverifiedOrFails) {
 
 }  // namespace
 }  // namespace imp::learn
+
+namespace imp::learn {
+namespace {
+
+// A population's share arrives whole: every result of the first generation beat the verified
+// best (none yet), and each was checked (97 extra episodes in a run of 288, population 96 on
+// 2 workers). One that a result under check beats already waits without a check of its own.
+TEST(BestVerifier, AResultBehindABetterCheckWaitsWithoutOneAndIsDeliveredOnceThatIsConfirmed) {
+  BestVerifier v(policy::Goal::maximize);
+  auto s1 = v.on_result("w1", result(1, 5.0), true, anyone);
+  ASSERT_TRUE(s1.check);
+  auto s2 = v.on_result("w1", result(2, 4.0), true, anyone);  // behind 5: waits
+  EXPECT_FALSE(s2.check);
+  EXPECT_TRUE(s2.deliver.empty());
+  auto s3 = v.on_result("w1", result(3, 6.0), true, anyone);  // beats 5: checked
+  ASSERT_TRUE(s3.check);
+  EXPECT_EQ(v.held(), 3u);
+  EXPECT_EQ(v.counters().checks, 2u);
+  auto c3 = v.on_result("w2", result(s3.check->id, 6.0), true, anyone);
+  // 6 is the verified best: 4 can no longer be one, and goes with it, unchecked.
+  ASSERT_EQ(c3.deliver.size(), 2u);
+  EXPECT_EQ(c3.deliver[0].id, 3u);
+  EXPECT_EQ(c3.deliver[1].id, 2u);
+  EXPECT_FALSE(c3.check);
+  auto c1 = v.on_result("w2", result(s1.check->id, 5.0), true, anyone);
+  ASSERT_EQ(c1.deliver.size(), 1u);
+  EXPECT_EQ(c1.deliver[0].id, 1u);
+  EXPECT_EQ(v.held(), 0u);
+  EXPECT_EQ(v.counters().checks, 2u);
+  EXPECT_EQ(v.counters().confirmed, 2u);
+}
+
+TEST(BestVerifier, WhenTheCheckAheadFailsTheBestOfThoseWaitingIsCheckedNext) {
+  BestVerifier v(policy::Goal::maximize);
+  auto s1 = v.on_result("w1", result(1, 10.0), true, anyone);
+  ASSERT_TRUE(s1.check);
+  EXPECT_FALSE(v.on_result("w1", result(2, 7.0), true, anyone).check);
+  EXPECT_FALSE(v.on_result("w1", result(3, 8.0), true, anyone).check);
+  auto second = v.on_result("w2", result(s1.check->id, 9.0), true, anyone);  // disagrees
+  ASSERT_TRUE(second.check);
+  auto third = v.on_result("w3", result(second.check->id, 8.5), true, anyone);  // no majority
+  // Candidate 1 fails; 8 is now the best that could be, and is checked; 7 waits behind it.
+  ASSERT_EQ(third.deliver.size(), 1u);
+  EXPECT_EQ(third.deliver[0].id, 1u);
+  EXPECT_TRUE(std::isnan(third.deliver[0].value));
+  ASSERT_TRUE(third.check);
+  EXPECT_EQ(third.check->weights, std::vector<double>{3.0});
+  EXPECT_EQ(third.check->avoid, std::set<std::string>{"w1"});
+  auto c3 = v.on_result("w2", result(third.check->id, 8.0), true, anyone);
+  ASSERT_EQ(c3.deliver.size(), 2u);
+  EXPECT_EQ(c3.deliver[0].id, 3u);
+  EXPECT_EQ(c3.deliver[1].id, 2u);
+  EXPECT_EQ(v.held(), 0u);
+}
+
+TEST(BestVerifier, AWaitingTieGoesUncheckedWhenTheOneAheadPassesUnverified) {
+  // The check ahead was abandoned (no other worker left) while a result waited behind it
+  // with an equal value: the equal one is no better than the new best and goes unchecked.
+  BestVerifier v(policy::Goal::maximize);
+  auto s1 = v.on_result("w1", result(1, 5.0), true, anyone);
+  EXPECT_FALSE(v.on_result("w1", result(2, 5.0), true, anyone).check);  // a tie waits too
+  auto a = v.on_check_abandoned(s1.check->id);
+  ASSERT_EQ(a.deliver.size(), 2u);
+  EXPECT_FALSE(a.check);
+  EXPECT_EQ(v.held(), 0u);
+}
+
+}  // namespace
+}  // namespace imp::learn

@@ -7,7 +7,12 @@
 // is committed as a failed evaluation ("not reproduced"): a forged best is never reported.
 //
 // Cost: one extra episode each time the best improves (plus one per disagreement); with a
-// single worker nothing can be cross-checked and results pass unverified (counted).
+// single worker nothing can be cross-checked and results pass unverified (counted). A result
+// that beats the verified best but not a result whose check is under way waits without a
+// check of its own: once that one is confirmed it is no longer a best, and is delivered; if
+// that one fails, the best of those waiting is checked next. A population's share arrives
+// whole, and every result of it beat the verified best of the first generation: each was
+// checked (97 extra episodes in a run of 288, population 96 on 2 workers; 2 now).
 // No DDS here: the distributed evaluator (dds/dds_evaluator.cpp) sends what `Step::check`
 // asks for through the Dispatcher, avoiding the workers named.
 
@@ -75,10 +80,15 @@ class BestVerifier {
   struct Held {
     EvaluationResult result;       ///< as the optimizer will receive it
     std::vector<Opinion> opinions;  ///< first: the worker that ran the candidate
+    bool checking = false;          ///< a check is under way (else: waits behind one)
   };
   bool beats_best(double value) const;
+  bool better(double a, double b) const;
   void accept(double value);
-  Check next_check(std::uint64_t candidate, const Held& h);
+  Check next_check(std::uint64_t candidate, Held& h);
+  /// Delivers the waiting results that no longer beat the verified best, and starts a check
+  /// for the best of the others once no check under way covers it.
+  void settle_waiting(Step& step);
 
   policy::Goal goal_;
   bool enabled_;
