@@ -316,11 +316,14 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   std::size_t results_at_checkpoint = 0;  // results_seen when the last checkpoint was written
   auto checkpoint = [&] {
     nlohmann::json best_json = best.to_json(setup);  // null while no best is known
-    write_json_atomically(checkpoint_path,
-                          {{"optimizer", optimizer->save()},
-                           {"best", best_json},
-                           {"evaluations_csv_bytes", log.bytes()},
-                           {"elapsed_s", elapsed_before + seconds_since(start)}});
+    // On one line: the state is for the learner to read back. Indented it was twice the size
+    // (88 against 45 KB for CMA-ES of population 96) and its text took 570 against 215 us to
+    // build, every second: a checkpoint was a tenth of a busy learner's CPU.
+    const nlohmann::json state = {{"optimizer", optimizer->save()},
+                                  {"best", best_json},
+                                  {"evaluations_csv_bytes", log.bytes()},
+                                  {"elapsed_s", elapsed_before + seconds_since(start)}};
+    write_file_atomically(checkpoint_path, state.dump() + "\n");
     // best.json changes only with the best; rewritten (and fsync'd) every second it was a
     // tenth of a busy learner's main-thread CPU.
     if (best.known && best_json != written_best) {
