@@ -237,16 +237,20 @@ std::vector<std::string> Dispatcher::check(Clock::time_point now) {
       deadline += std::ceil(static_cast<double>(p.queued_at_send) / w->second.slots) * episode_s_;
     }
     if (now - p.deadline_from <= seconds(deadline)) continue;
-    // This worker said after the request left that it holds work, and it finished episodes
-    // since the deadline started (it works through its queue) or there is no other worker
-    // to try: the copy there is the one to wait for.
+    // This worker said after the request left that it holds work, and either it finished
+    // episodes since the deadline started, but fewer since the candidate left than could
+    // have run ahead of it (its queue then, twice over for other learners' work, and its
+    // slots: a stuck slot, or a rogue's rising count, is found out), or there is no other
+    // worker to try: the copy there is the one to wait for.
     bool holds_work = w != workers_.end() && usable(w->second, now) &&
-                      w->second.last_seen > p.sent && w->second.in_flight > 0 &&
-                      p.kept < options_.max_deadline_keeps;
-    const bool progressing = holds_work && w->second.completed > p.completed_mark;
+                      w->second.last_seen > p.sent && w->second.in_flight > 0;
+    const bool finished_some = w != workers_.end() && w->second.completed > p.completed_mark;
+    const bool progressing =
+        holds_work && finished_some &&
+        w->second.completed - p.completed_at_send < 2ull * p.queued_at_send + w->second.slots;
     // One that finishes episodes is not mute, though it answered nothing yet (its share of a
-    // generation comes whole).
-    if (!progressing && w != workers_.end() && !w->second.answered &&
+    // generation may come whole).
+    if (!finished_some && w != workers_.end() && !w->second.answered &&
         ++w->second.missed >= options_.demote_after) {
       w->second.demoted_until = now + seconds(options_.demotion_s);
       w->second.missed = 0;
@@ -255,7 +259,8 @@ std::vector<std::string> Dispatcher::check(Clock::time_point now) {
       log.push_back("worker " + w->first + " demoted for " + std::to_string(options_.demotion_s) +
                     " s: it never answered");
     }
-    if (holds_work && (progressing || !usable_outside(p, {w->first}, now))) {
+    if (progressing ||
+        (holds_work && p.kept < options_.max_deadline_keeps && !usable_outside(p, {w->first}, now))) {
       p.deadline_from = now;
       p.completed_mark = w->second.completed;
       ++p.kept;
@@ -427,6 +432,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     to.outstanding.insert(id);
     pending.queued_at_send = static_cast<std::uint32_t>(to.outstanding.size());
     pending.completed_mark = to.completed;
+    pending.completed_at_send = to.completed;
     auto [slot, added] = batch_of.try_emplace(best, out.size());
     if (!added && out[slot->second].sends.size() >= options_.max_batch) {
       slot->second = out.size();  // this worker's batch is full: a second request

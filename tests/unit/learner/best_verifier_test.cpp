@@ -148,9 +148,10 @@ TEST(BestVerifier, ACheckWithNoWorkerLeftPassesUnverifiedOrFails) {
 namespace imp::learn {
 namespace {
 
-// A population's share arrives whole: every result of the first generation beat the verified
-// best (none yet), and each was checked (97 extra episodes in a run of 288, population 96 on
-// 2 workers). One that a result under check beats already waits without a check of its own.
+// A population's results arrive many at a time: in the first generation each beat the
+// verified best before any check came back, and each was checked (97 extra episodes in a run
+// of 288, population 96 on 2 workers). One that a result under check beats already waits
+// without a check of its own.
 TEST(BestVerifier, AResultBehindABetterCheckWaitsWithoutOneAndIsDeliveredOnceThatIsConfirmed) {
   BestVerifier v(policy::Goal::maximize);
   auto s1 = v.on_result("w1", result(1, 5.0), true, anyone);

@@ -401,11 +401,11 @@ TEST_F(DispatcherTest, PastTheDeadlineACandidateGoesToAnotherWorkerNotBackToItsH
   EXPECT_EQ(d.on_result("b", 1, false, 0.001, t + milliseconds(6)), ResultAction::drop);
 }
 
-// A population of 96 on two 1-slot workers with 65 ms episodes: each worker's share of 48 is
-// answered whole after 3.1 s. With the deadline counted from the send alone, half of every
-// generation was sent twice (147 of 288 candidates) and the run went slower than on one
-// process. The episodes queued before a candidate (its whole batch, answered whole) times
-// the measured episode time are added to its deadline.
+// A population of 96 on two 1-slot workers with 88 ms episodes: the last candidates of a
+// worker's share of 48 wait 4 s behind the others. With the deadline counted from the send
+// alone, half of every generation was sent twice (147 of 288 candidates) and the run went no
+// faster than on one process. The episodes queued before a candidate (its whole batch when
+// answered whole, as here) times the measured episode time are added to its deadline.
 WorkerAnnouncement busy(const std::string& id, std::uint32_t in_flight, std::uint64_t completed) {
   WorkerAnnouncement a = holding(id, 1, in_flight);
   a.completed = completed;
@@ -439,7 +439,7 @@ TEST_F(DispatcherTest, ADeepQueueOfLongEpisodesIsNotADeadlinePassed) {
   d.on_status(busy("b", 0, 48), t);
   const auto sent = t + milliseconds(10);
   send_generation(d, 97, sent);
-  // 3.5 s later neither worker has answered (a share comes whole, after 48 x 65 ms = 3.1 s),
+  // 3.5 s later neither worker has answered (each answers its share whole, after 48 x 65 ms),
   // and their statuses show no progress yet: still within 3 s + 3.1 s.
   t = sent + milliseconds(3500);
   d.on_status(busy("a", 48, 48), t);
@@ -471,9 +471,10 @@ TEST_F(DispatcherTest, PastTheDeadlineAWorkerThatFinishesEpisodesKeepsItsQueue) 
   for (const auto& batch : d.dispatch(t)) EXPECT_EQ(batch.worker, "a");
 }
 
-TEST_F(DispatcherTest, KeepsForProgressAreBoundedAsWell) {
-  // A worker whose count rises while one slot is stuck (or a rogue that only says so) holds
-  // a candidate through max_deadline_keeps deadlines at most; then a copy goes elsewhere.
+TEST_F(DispatcherTest, KeepsForProgressEndOnceMoreEpisodesFinishedThanCouldRunAhead) {
+  // A worker whose count rises while the candidate's slot is stuck (or a rogue that only
+  // says so) keeps it only while fewer episodes finished since it left than twice those
+  // queued then, plus its slots (here 2 x 1 + 1): then a copy goes elsewhere.
   d.on_status(busy("a", 0, 0), t0);
   d.on_status(busy("b", 0, 0), t0);
   d.submit(1, {1.0});
@@ -483,15 +484,36 @@ TEST_F(DispatcherTest, KeepsForProgressAreBoundedAsWell) {
   auto t = t0;
   for (int deadline = 1; deadline <= 3; ++deadline) {
     t += milliseconds(3100);
-    d.on_status(busy("a", 1, 10u * deadline), t);
+    d.on_status(busy("a", 1, deadline), t);
     d.on_status(busy("b", 0, 0), t);
     d.check(t);
   }
   EXPECT_EQ(d.counters().deadline_kept, 2u);
   EXPECT_EQ(d.counters().resent_deadline, 1u);
+  EXPECT_EQ(d.counters().demotions, 0u);  // it finished episodes: not mute
   const auto batches = d.dispatch(t);
   ASSERT_EQ(batches.size(), 1u);
   EXPECT_EQ(batches[0].worker, "b");
+}
+
+TEST_F(DispatcherTest, AFirstGenerationLongerThanSeveralDeadlinesStaysWhereItRuns) {
+  // Before any episode time is measured, a share of 48 episodes of 0.3 s takes 14 s: four
+  // deadlines pass, each with episodes finished. Nothing is sent twice, and neither worker is
+  // demoted as mute for answering nothing yet.
+  d.on_status(busy("a", 0, 0), t0);
+  d.on_status(busy("b", 0, 0), t0);
+  send_generation(d, 1, t0);
+  auto t = t0;
+  for (std::uint64_t deadline = 1; deadline <= 4; ++deadline) {
+    t += milliseconds(3100);
+    d.on_status(busy("a", static_cast<std::uint32_t>(48 - 10 * deadline), 10 * deadline), t);
+    d.on_status(busy("b", static_cast<std::uint32_t>(48 - 10 * deadline), 10 * deadline), t);
+    d.check(t);
+    EXPECT_TRUE(d.dispatch(t).empty());
+  }
+  EXPECT_EQ(d.counters().resent_deadline, 0u);
+  EXPECT_EQ(d.counters().deadline_kept, 4u * 96u);
+  EXPECT_EQ(d.counters().demotions, 0u);
 }
 
 TEST_F(DispatcherTest, AResultForACandidateRequeuedButNotYetResentIsDeliveredOnce) {

@@ -10,9 +10,10 @@
 // single worker nothing can be cross-checked and results pass unverified (counted). A result
 // that beats the verified best but not a result whose check is under way waits without a
 // check of its own: once that one is confirmed it is no longer a best, and is delivered; if
-// that one fails, the best of those waiting is checked next. A population's share arrives
-// whole, and every result of it beat the verified best of the first generation: each was
-// checked (97 extra episodes in a run of 288, population 96 on 2 workers; 2 now).
+// that one fails, the best of those waiting is checked next. A population's results arrive
+// many at a time (a worker holds a share's answers up to 0.5 s), and in the first generation
+// each beat the verified best before any check came back: each was checked (97 extra
+// episodes in a run of 288, population 96 on 2 workers; 6 now).
 // No DDS here: the distributed evaluator (dds/dds_evaluator.cpp) sends what `Step::check`
 // asks for through the Dispatcher, avoiding the workers named.
 

@@ -19,10 +19,12 @@
 //   its worker (its whole batch when answered whole) times the measured episode time: long
 //   episodes in a deep queue are a queue, not a loss (65 ms episodes, a population of 96 on
 //   2 workers: half the candidates were sent twice, and the run went slower than on one
-//   process). Past its deadline it stays where it is (its deadline starts again, at most
-//   max_deadline_keeps times) while that worker's status says it holds work and either
-//   finished episodes since the deadline started (it works through its queue; before the
-//   first episode time is measured) or no other worker is usable: the request was delivered
+//   process). Past its deadline it stays where it is (its deadline starts again) while that
+//   worker's status says it holds work and it finished episodes since the deadline started,
+//   fewer since the candidate was sent than twice those queued before it and its slots (it
+//   works through its queue; before the first episode time is measured, a share of a
+//   generation may take many deadlines), or, at most max_deadline_keeps times, while no other
+//   worker is usable: the request was delivered
 //   (reliable, after the handshake), and a second copy behind the first only doubled the
 //   worker's queue under a stall. A worker that says
 //   it holds nothing has lost it, and after the keeps a copy goes anyway (a slot of the
@@ -252,6 +254,7 @@ class Dispatcher {
     /// The worker's `completed` when the deadline started: a higher count since means it
     /// works through its queue.
     std::uint64_t completed_mark = 0;
+    std::uint64_t completed_at_send = 0;  ///< the worker's `completed` when it was sent
     /// Sent again past its deadline: not to a worker in sent_to while another can take it.
     bool elsewhere = false;
     Clock::time_point first_not_ready;
