@@ -383,6 +383,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     if (!(recorders_ready && settled) && now - start_ < seconds(options_.recorder_wait_s)) return out;
   }
   std::map<std::string, std::size_t> batch_of;
+  std::map<std::string, std::size_t> sent_in_dispatch;  // by worker
   const std::uint32_t share = generation_share();
   std::deque<std::uint64_t> skipped;  // checks whose only free workers are those to avoid
   while (!unassigned_.empty()) {
@@ -430,7 +431,10 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     pending.sent_to.insert(best);
     Worker& to = workers_[best];
     to.outstanding.insert(id);
-    pending.queued_at_send = static_cast<std::uint32_t>(to.outstanding.size());
+    // Other learners' work at the worker is ahead too (it serves learners in turn).
+    const std::size_t sent_now = ++sent_in_dispatch[best];
+    pending.queued_at_send = static_cast<std::uint32_t>(
+        std::max<std::size_t>(to.outstanding.size(), std::size_t{to.in_flight} + sent_now));
     pending.completed_mark = to.completed;
     pending.completed_at_send = to.completed;
     auto [slot, added] = batch_of.try_emplace(best, out.size());
@@ -450,7 +454,9 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
   // waits for all of them.
   for (const Batch& b : out) {
     if (!b.whole_share) continue;
-    const auto queued = static_cast<std::uint32_t>(workers_.at(b.worker).outstanding.size());
+    const Worker& w = workers_.at(b.worker);
+    const auto queued = static_cast<std::uint32_t>(std::max<std::size_t>(
+        w.outstanding.size(), std::size_t{w.in_flight} + sent_in_dispatch[b.worker]));
     for (const Send& s : b.sends) pending_.at(s.candidate).queued_at_send = queued;
   }
   return out;

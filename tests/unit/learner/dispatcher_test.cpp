@@ -456,6 +456,32 @@ TEST_F(DispatcherTest, ADeepQueueOfLongEpisodesIsNotADeadlinePassed) {
   EXPECT_EQ(d.counters().resent_deadline, 96u);
 }
 
+TEST_F(DispatcherTest, AWorkerSharedWithOtherLearnersCountsTheirQueueAhead) {
+  // The worker holds 100 episodes of other learners (it serves learners in turn): a candidate
+  // sent now waits behind them, which its deadline allows for (3 s + 101 x 88 ms).
+  d.on_status(busy("a", 0, 0), t0);
+  d.on_status(busy("b", 0, 0), t0);
+  d.submit(1, {1.0});
+  ASSERT_EQ(total_sends(d.dispatch(t0)), 1u);
+  ASSERT_EQ(d.on_result("a", 1, false, 0.088, t0 + milliseconds(100)), ResultAction::deliver);
+  auto t = t0 + milliseconds(200);
+  d.on_status(busy("a", 100, 1), t);
+  d.on_status(busy("b", 100, 1), t);
+  d.submit(2, {2.0});
+  const auto batches = d.dispatch(t);
+  ASSERT_EQ(batches.size(), 1u);
+  t += milliseconds(8000);  // past 3 s + its own 88 ms, within 3 s + 101 x 88 ms
+  d.on_status(busy("a", 100, 1), t);
+  d.on_status(busy("b", 100, 1), t);
+  d.check(t);
+  EXPECT_EQ(d.counters().resent_deadline, 0u);
+  t += milliseconds(4000);  // past 3 s + 101 x 88 ms, nothing finished: a stall
+  d.on_status(busy("a", 100, 1), t);
+  d.on_status(busy("b", 100, 1), t);
+  d.check(t);
+  EXPECT_EQ(d.counters().resent_deadline, 1u);
+}
+
 TEST_F(DispatcherTest, PastTheDeadlineAWorkerThatFinishesEpisodesKeepsItsQueue) {
   // The first generation, before any episode time is measured: only the worker's progress
   // (ServiceStatus.completed) tells a queue from a stall, also with another worker usable.

@@ -16,7 +16,8 @@
 // - Nothing is lost: a candidate whose worker is lost (no status for lost_after) or passes
 //   its deadline is sent again to another worker, never to one that holds a copy while
 //   another can take it. The deadline is deadline_s plus the episodes queued before it at
-//   its worker (its whole batch when answered whole) times the measured episode time: long
+//   its worker (its whole batch when answered whole; other learners' as the worker's status
+//   counts them) times the measured episode time: long
 //   episodes in a deep queue are a queue, not a loss (65 ms episodes, a population of 96 on
 //   2 workers: half the candidates were sent twice, and the run went slower than on one
 //   process). Past its deadline it stays where it is (its deadline starts again) while that
@@ -248,8 +249,9 @@ class Dispatcher {
     Clock::time_point sent;
     Clock::time_point deadline_from;  ///< sent, or when its deadline passed and it was kept
     std::uint32_t kept = 0;           ///< deadlines it waited through since it was sent
-    /// Candidates its worker held for this learner once it was sent, itself included (its
-    /// whole batch when answered whole): the episodes it may wait behind.
+    /// Episodes its worker held once it was sent, itself included: this learner's (its whole
+    /// batch when answered whole), or all learners' as the worker's last status said plus
+    /// those sent since, whichever is more: the episodes it may wait behind.
     std::uint32_t queued_at_send = 0;
     /// The worker's `completed` when the deadline started: a higher count since means it
     /// works through its queue.
