@@ -5,6 +5,7 @@
 set(IMP_INTEGRATION_SCRIPTS
   distributed_matches_embedded
   population_batches
+  long_episodes
   kill_worker
   late_worker
   late_worker_after_generator
