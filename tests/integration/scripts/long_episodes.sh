@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# shellcheck disable=SC2034,SC1091  # TEST_NAME, DOMAIN, EXPERIMENT*, EMB are read by common.sh
 # Long episodes in deep queues: CMA-ES with a population of 96 on generator + two 1-slot
 # workers, on the paper's scene with 80 times its steps (~140 ms episodes here), one
 # generation: each worker's share of 48 takes several seconds, longer than the learner's 3 s
@@ -7,7 +8,6 @@
 # candidates (a result behind a better one under check waits for that check). Before: with
 # 50 times the steps, 147 of 288 candidates were sent twice and 97 bests checked.
 set -euo pipefail
-# shellcheck disable=SC2034,SC1091  # TEST_NAME/DOMAIN/EXPERIMENT* are read by common.sh
 TEST_NAME=long_episodes
 DOMAIN=${IMP_TEST_DOMAIN:-52}
 BUDGET=96
