@@ -252,6 +252,18 @@ expect_run_matches_embedded() {
   expect_same_best "$DIST" "$EMB" "$label"
   expect_same_rows "$DIST" "$EMB" "$label"
 }
+# run_two_workers_against_embedded: the embedded reference (EMB), then generator + 2 one-slot
+# workers + learner on DOMAIN, budget BUDGET; the learner's run (DIST) must match EMB.
+run_two_workers_against_embedded() {
+  say "embedded reference: imp learn --budget $BUDGET"
+  EMB=$(run_embedded "$TMP/embedded" --budget "$BUDGET")
+  say "distributed on DDS domain $DOMAIN: generator + 2 workers (1 slot each) + learner"
+  start_generator gen
+  start_worker w1 1
+  start_worker w2 1
+  start_learner learner "$TMP/dist" --budget "$BUDGET"
+  expect_run_matches_embedded learner "$TMP/dist" "distributed"
+}
 # expect_completed RUN_DIR BUDGET LABEL: summary.json says completed with BUDGET evaluations.
 expect_completed() {
   local s=$1/summary.json budget=$2 label=$3

@@ -33,15 +33,7 @@ json.dump(experiment, open(f"{tmp}/long-experiment.json", "w"))
 EOF
 EXPERIMENT=$TMP/long-experiment.json
 
-say "embedded reference: imp learn --budget $BUDGET"
-EMB=$(run_embedded "$TMP/embedded" --budget "$BUDGET")
-
-say "distributed on DDS domain $DOMAIN: generator + 2 workers (1 slot each) + learner"
-start_generator gen
-start_worker w1 1
-start_worker w2 1
-start_learner learner "$TMP/dist" --budget "$BUDGET"
-expect_run_matches_embedded learner "$TMP/dist" "distributed"
+run_two_workers_against_embedded
 
 resent=$(resent_count learner)
 check "nothing sent twice: $resent candidate(s) sent again (lost or past the deadline)"

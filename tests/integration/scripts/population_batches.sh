@@ -15,15 +15,7 @@ IMP_EXPERIMENT="$(cd "$(dirname "$0")/../../assets/experiments" && pwd)/tiny-con
 source "$(dirname "$0")/common.sh"
 EXPERIMENT_NAME=tiny-config1-cmaes
 
-say "embedded reference: imp learn --budget $BUDGET (CMA-ES)"
-EMB=$(run_embedded "$TMP/embedded" --budget "$BUDGET")
-
-say "distributed on DDS domain $DOMAIN: generator + 2 workers (1 slot each) + learner"
-start_generator gen
-start_worker w1 1
-start_worker w2 1
-start_learner learner "$TMP/dist" --budget "$BUDGET"
-expect_run_matches_embedded learner "$TMP/dist" "distributed"
+run_two_workers_against_embedded
 
 requests=$(sed -n 's/.*"requests_sent": *\([0-9][0-9]*\).*/\1/p' "$TMP/learner.out")
 samples=$(sed -n 's/.*"result_samples": *\([0-9][0-9]*\).*/\1/p' "$TMP/learner.out")

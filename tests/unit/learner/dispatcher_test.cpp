@@ -425,6 +425,14 @@ void send_generation(Dispatcher& d, std::uint64_t first, Clock::time_point t) {
   }
 }
 
+// Both workers, "a" and "b", report `in_flight` and `completed` at `t`; then deadlines are checked.
+void both_report_then_check(Dispatcher& d, Clock::time_point t, std::uint32_t in_flight,
+                            std::uint64_t completed) {
+  d.on_status(busy("a", in_flight, completed), t);
+  d.on_status(busy("b", in_flight, completed), t);
+  d.check(t);
+}
+
 TEST_F(DispatcherTest, ADeepQueueOfLongEpisodesIsNotADeadlinePassed) {
   d.on_status(busy("a", 0, 0), t0);
   d.on_status(busy("b", 0, 0), t0);
@@ -442,17 +450,13 @@ TEST_F(DispatcherTest, ADeepQueueOfLongEpisodesIsNotADeadlinePassed) {
   // 3.5 s later neither worker has answered (each answers its share whole, after 48 x 65 ms),
   // and their statuses show no progress yet: still within 3 s + 3.1 s.
   t = sent + milliseconds(3500);
-  d.on_status(busy("a", 48, 48), t);
-  d.on_status(busy("b", 48, 48), t);
-  d.check(t);
+  both_report_then_check(d, t, 48, 48);
   EXPECT_EQ(d.counters().resent_deadline, 0u);
   EXPECT_EQ(d.counters().deadline_kept, 0u);
   EXPECT_TRUE(d.dispatch(t).empty());
   // Past 3 s + 3.1 s with nothing finished: a stall, and each share goes to the other worker.
   t = sent + milliseconds(6300);
-  d.on_status(busy("a", 48, 48), t);
-  d.on_status(busy("b", 48, 48), t);
-  d.check(t);
+  both_report_then_check(d, t, 48, 48);
   EXPECT_EQ(d.counters().resent_deadline, 96u);
 }
 
@@ -471,14 +475,10 @@ TEST_F(DispatcherTest, AWorkerSharedWithOtherLearnersCountsTheirQueueAhead) {
   const auto batches = d.dispatch(t);
   ASSERT_EQ(batches.size(), 1u);
   t += milliseconds(8000);  // past 3 s + its own 88 ms, within 3 s + 101 x 88 ms
-  d.on_status(busy("a", 100, 1), t);
-  d.on_status(busy("b", 100, 1), t);
-  d.check(t);
+  both_report_then_check(d, t, 100, 1);
   EXPECT_EQ(d.counters().resent_deadline, 0u);
   t += milliseconds(4000);  // past 3 s + 101 x 88 ms, nothing finished: a stall
-  d.on_status(busy("a", 100, 1), t);
-  d.on_status(busy("b", 100, 1), t);
-  d.check(t);
+  both_report_then_check(d, t, 100, 1);
   EXPECT_EQ(d.counters().resent_deadline, 1u);
 }
 
@@ -532,9 +532,7 @@ TEST_F(DispatcherTest, AFirstGenerationLongerThanSeveralDeadlinesStaysWhereItRun
   auto t = t0;
   for (std::uint64_t deadline = 1; deadline <= 4; ++deadline) {
     t += milliseconds(3100);
-    d.on_status(busy("a", static_cast<std::uint32_t>(48 - 10 * deadline), 10 * deadline), t);
-    d.on_status(busy("b", static_cast<std::uint32_t>(48 - 10 * deadline), 10 * deadline), t);
-    d.check(t);
+    both_report_then_check(d, t, static_cast<std::uint32_t>(48 - 10 * deadline), 10 * deadline);
     EXPECT_TRUE(d.dispatch(t).empty());
   }
   EXPECT_EQ(d.counters().resent_deadline, 0u);
