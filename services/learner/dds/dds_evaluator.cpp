@@ -229,6 +229,7 @@ void DdsEvaluator::pump(std::chrono::milliseconds wait) {
   if (now - last_check_ >= std::chrono::milliseconds(50)) {
     last_check_ = now;
     for (const auto& line : dispatcher_.check(now)) rt_.log().warn("{}", text::printable(line));
+    for (const auto& line : dispatcher_.take_notes()) rt_.log().info("{}", text::printable(line));
     for (std::uint64_t id : dispatcher_.take_unplaceable(now, options_.dispatch.deadline_s)) {
       BestVerifier::Step step = verifier_.on_check_abandoned(id);
       for (const std::string& line : step.log) rt_.log().warn("{}", text::printable(line));

@@ -276,9 +276,12 @@ std::vector<std::string> Dispatcher::check(Clock::time_point now) {
   }
   for (const auto& [worker, k] : kept) {
     const std::string holds = std::to_string(workers_.at(worker).in_flight) + " episode(s)";
-    log.push_back(std::to_string(k.first) + " candidate(s) past the deadline kept on " + worker +
-                  (k.second ? ": it holds " + holds + " and finished episodes since (a queue, not a loss)"
-                            : ": no other worker, and it holds " + holds));
+    const std::string n = std::to_string(k.first) + " candidate(s) past the deadline kept on " + worker;
+    if (k.second) {
+      notes_.push_back(n + ": it holds " + holds + " and finished episodes since (a queue, not a loss)");
+    } else {
+      log.push_back(n + ": no other worker, and it holds " + holds);
+    }
   }
   for (auto id = expired.rbegin(); id != expired.rend(); ++id) {  // oldest first, at the front
     Pending& p = pending_.at(*id);

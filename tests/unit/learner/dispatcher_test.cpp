@@ -491,9 +491,15 @@ TEST_F(DispatcherTest, PastTheDeadlineAWorkerThatFinishesEpisodesKeepsItsQueue) 
   auto t = t0 + milliseconds(3100);
   d.on_status(busy("a", 2, 46), t);  // a works through its share
   d.on_status(busy("b", 48, 0), t);  // b has finished nothing
-  d.check(t);
+  const auto warnings = d.check(t);
   EXPECT_EQ(d.counters().deadline_kept, 48u);    // a's share stays at a
   EXPECT_EQ(d.counters().resent_deadline, 48u);  // b's goes to a (b holds copies)
+  // A queue is normal operation: said once, as a note, not among the warnings.
+  const auto notes = d.take_notes();
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_EQ(notes[0].rfind("48 candidate(s) past the deadline kept on a: ", 0), 0u) << notes[0];
+  for (const auto& w : warnings) EXPECT_EQ(w.find("kept on a"), std::string::npos) << w;
+  EXPECT_TRUE(d.take_notes().empty());
   for (const auto& batch : d.dispatch(t)) EXPECT_EQ(batch.worker, "a");
 }
 

@@ -55,6 +55,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace imp::learn {
@@ -192,8 +193,11 @@ class Dispatcher {
   /// Candidates that have waited `after_s` with no usable worker outside their `avoid`
   /// (e.g. a check's only other worker left): removed and returned, for the caller to settle.
   std::vector<std::uint64_t> take_unplaceable(Clock::time_point now, double after_s);
-  /// Lost workers and passed deadlines; returns log lines.
+  /// Lost workers and passed deadlines; returns log lines (warnings).
   std::vector<std::string> check(Clock::time_point now);
+  /// Lines of the checks since the last call about what is normal operation, not a warning:
+  /// candidates past their deadline kept at a worker that works through its queue.
+  std::vector<std::string> take_notes() { return std::exchange(notes_, {}); }
   /// What to send now, one batch per worker.
   std::vector<Batch> dispatch(Clock::time_point now);
   /// `worker_s`: the time the candidate spent at the worker (queued + running), so that the
@@ -320,6 +324,7 @@ class Dispatcher {
   /// worker hold no work, so the pipeline is deepened by 1 / (1 - share), at most 4x.
   double moot_share_ = 0.0;
   std::size_t generation_ = 1;
+  std::vector<std::string> notes_;  ///< see take_notes()
   DispatcherCounters counters_;
 };
 
