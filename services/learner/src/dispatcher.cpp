@@ -241,13 +241,16 @@ std::vector<std::string> Dispatcher::check(Clock::time_point now) {
     // episodes since the deadline started, but fewer since the candidate left than could
     // have run ahead of it (its queue then, twice over for other learners' work, and its
     // slots: a stuck slot, or a rogue's rising count, is found out), or there is no other
-    // worker to try: the copy there is the one to wait for.
+    // worker to try: the copy there is the one to wait for. Once episode times are measured
+    // the deadline holds the queue's wait already, and progress keeps it max_deadline_keeps
+    // times at most (a rogue that counts slowly and never answers); before, as long as that.
     bool holds_work = w != workers_.end() && usable(w->second, now) &&
                       w->second.last_seen > p.sent && w->second.in_flight > 0;
     const bool finished_some = w != workers_.end() && w->second.completed > p.completed_mark;
     const bool progressing =
         holds_work && finished_some &&
-        w->second.completed - p.completed_at_send < 2ull * p.queued_at_send + w->second.slots;
+        w->second.completed - p.completed_at_send < 2ull * p.queued_at_send + w->second.slots &&
+        (episode_s_ <= 0.0 || p.kept < options_.max_deadline_keeps);
     // One that finishes episodes is not mute, though it answered nothing yet (its share of a
     // generation may come whole).
     if (!finished_some && w != workers_.end() && !w->second.answered &&

@@ -528,6 +528,27 @@ TEST_F(DispatcherTest, KeepsForProgressEndOnceMoreEpisodesFinishedThanCouldRunAh
   EXPECT_EQ(batches[0].worker, "b");
 }
 
+TEST_F(DispatcherTest, OnceEpisodeTimesAreKnownProgressKeepsACandidateTwiceAtMost) {
+  // A rogue that announces a slowly rising count and never answers: with episode times known
+  // (from b), the deadline already covers the queue, and progress keeps a candidate twice
+  // (its count would allow 2 x 11 + 1: a says it holds 10 others').
+  d.on_status(busy("a", 10, 0), t0);
+  d.on_status(busy("b", 0, 0), t0);
+  d.submit(1, {1.0});
+  d.submit(2, {2.0});
+  ASSERT_EQ(total_sends(d.dispatch(t0)), 2u);  // 1 to a, 2 to b
+  ASSERT_EQ(d.on_result("b", 2, false, 0.002, t0 + milliseconds(5)), ResultAction::deliver);
+  auto t = t0;
+  for (std::uint64_t deadline = 1; deadline <= 3; ++deadline) {
+    t += milliseconds(3100);
+    d.on_status(busy("a", 10, deadline), t);
+    d.on_status(busy("b", 0, 1), t);
+    d.check(t);
+  }
+  EXPECT_EQ(d.counters().deadline_kept, 2u);
+  EXPECT_EQ(d.counters().resent_deadline, 1u);
+}
+
 TEST_F(DispatcherTest, AFirstGenerationLongerThanSeveralDeadlinesStaysWhereItRuns) {
   // Before any episode time is measured, a share of 48 episodes of 0.3 s takes 14 s: four
   // deadlines pass, each with episodes finished. Nothing is sent twice, and neither worker is

@@ -24,8 +24,8 @@
 //   worker's status says it holds work and it finished episodes since the deadline started,
 //   fewer since the candidate was sent than twice those queued before it and its slots (it
 //   works through its queue; before the first episode time is measured, a share of a
-//   generation may take many deadlines), or, at most max_deadline_keeps times, while no other
-//   worker is usable: the request was delivered
+//   generation may take many deadlines; after, max_deadline_keeps at most), or, at most
+//   max_deadline_keeps times, while no other worker is usable: the request was delivered
 //   (reliable, after the handshake), and a second copy behind the first only doubled the
 //   worker's queue under a stall. A worker that says
 //   it holds nothing has lost it, and after the keeps a copy goes anyway (a slot of the
