@@ -17,22 +17,21 @@
 //   its deadline is sent again to another worker, never to one that holds a copy while
 //   another can take it. The deadline is deadline_s plus the episodes queued before it at
 //   its worker (its whole batch when answered whole; other learners' as the worker's status
-//   counts them) times the measured episode time: long
-//   episodes in a deep queue are a queue, not a loss (65 ms episodes, a population of 96 on
-//   2 workers: half the candidates were sent twice, and the run went slower than on one
-//   process). Past its deadline it stays where it is (its deadline starts again) while that
-//   worker's status says it holds work and it finished episodes since the deadline started,
-//   fewer since the candidate was sent than twice those queued before it and its slots (it
-//   works through its queue; before the first episode time is measured, a share of a
-//   generation may take many deadlines; after, max_deadline_keeps at most), or, at most
-//   max_deadline_keeps times, while no other worker is usable: the request was delivered
-//   (reliable, after the handshake), and a second copy behind the first only doubled the
-//   worker's queue under a stall. A worker that says
-//   it holds nothing has lost it, and after the keeps a copy goes anyway (a slot of the
-//   worker may be stuck while another is free): it is sent again, to that worker if need be.
-//   A worker announcing "stopping" hands its
-//   candidates back at once (a hand-over, not a loss); a worker that lets requests pass their
-//   deadline without ever answering is demoted (not used for a while); a "not ready" answer
+//   counts them) times the measured episode time: long episodes in a deep queue are a queue,
+//   not a loss (88 ms episodes, a population of 96 on 2 workers: half the candidates were
+//   sent twice, and the run went no faster than on one process). Past its deadline it stays
+//   where it is (its deadline starts again) while that worker's status says it holds work
+//   and either it finished episodes since the deadline started, fewer since the candidate
+//   was sent than twice those queued before it plus its slots (it works through its queue;
+//   before the first episode time is measured a share of a generation may take many
+//   deadlines; after, max_deadline_keeps at most), or no other worker is usable (at most
+//   max_deadline_keeps times): the request was delivered (reliable, after the handshake),
+//   and a second copy behind the first only doubled the worker's queue under a stall. A
+//   worker that says it holds nothing has lost it, and after the keeps a copy goes anyway (a
+//   slot of the worker may be stuck while another is free): it is sent again, to that worker
+//   if need be. A worker announcing "stopping" hands its candidates back at once (a
+//   hand-over, not a loss); a worker that lets requests pass their deadline without ever
+//   answering or finishing an episode is demoted (not used for a while); a "not ready" answer
 //   (the worker lacks the scene, policy or trajectory yet) is retried without counting as an
 //   attempt until not_ready_limit; a late duplicate, a result for an id this learner does
 //   not have, and a result from a worker the candidate was never sent to are dropped and
