@@ -503,6 +503,20 @@ TEST_F(DispatcherTest, PastTheDeadlineAWorkerThatFinishesEpisodesKeepsItsQueue) 
   for (const auto& batch : d.dispatch(t)) EXPECT_EQ(batch.worker, "a");
 }
 
+// Three deadlines pass after `t`; at each, "a" says it holds `a_holds` episodes and has
+// finished as many as deadlines passed, "b" holds nothing and has finished `b_finished`.
+// Returns the time of the last check.
+Clock::time_point three_deadlines_with_a_counting(Dispatcher& d, Clock::time_point t,
+                                                  std::uint32_t a_holds, std::uint64_t b_finished) {
+  for (std::uint64_t deadline = 1; deadline <= 3; ++deadline) {
+    t += milliseconds(3100);
+    d.on_status(busy("a", a_holds, deadline), t);
+    d.on_status(busy("b", 0, b_finished), t);
+    d.check(t);
+  }
+  return t;
+}
+
 TEST_F(DispatcherTest, KeepsForProgressEndOnceMoreEpisodesFinishedThanCouldRunAhead) {
   // A worker whose count rises while the candidate's slot is stuck (or a rogue that only
   // says so) keeps it only while fewer episodes finished since it left than twice those
@@ -513,13 +527,7 @@ TEST_F(DispatcherTest, KeepsForProgressEndOnceMoreEpisodesFinishedThanCouldRunAh
   const auto first = d.dispatch(t0);
   ASSERT_EQ(first.size(), 1u);
   ASSERT_EQ(first[0].worker, "a");
-  auto t = t0;
-  for (int deadline = 1; deadline <= 3; ++deadline) {
-    t += milliseconds(3100);
-    d.on_status(busy("a", 1, deadline), t);
-    d.on_status(busy("b", 0, 0), t);
-    d.check(t);
-  }
+  const auto t = three_deadlines_with_a_counting(d, t0, 1, 0);
   EXPECT_EQ(d.counters().deadline_kept, 2u);
   EXPECT_EQ(d.counters().resent_deadline, 1u);
   EXPECT_EQ(d.counters().demotions, 0u);  // it finished episodes: not mute
@@ -538,13 +546,7 @@ TEST_F(DispatcherTest, OnceEpisodeTimesAreKnownProgressKeepsACandidateTwiceAtMos
   d.submit(2, {2.0});
   ASSERT_EQ(total_sends(d.dispatch(t0)), 2u);  // 1 to a, 2 to b
   ASSERT_EQ(d.on_result("b", 2, false, 0.002, t0 + milliseconds(5)), ResultAction::deliver);
-  auto t = t0;
-  for (std::uint64_t deadline = 1; deadline <= 3; ++deadline) {
-    t += milliseconds(3100);
-    d.on_status(busy("a", 10, deadline), t);
-    d.on_status(busy("b", 0, 1), t);
-    d.check(t);
-  }
+  three_deadlines_with_a_counting(d, t0, 10, 1);
   EXPECT_EQ(d.counters().deadline_kept, 2u);
   EXPECT_EQ(d.counters().resent_deadline, 1u);
 }
