@@ -390,6 +390,13 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
   }
   std::map<std::string, std::size_t> batch_of;
   std::map<std::string, std::size_t> sent_in_dispatch;  // by worker
+  // The episodes `w` holds, as far as this learner knows: its own candidates there, or all
+  // learners' as its last status said plus those sent in this dispatch (it serves learners
+  // in turn, so other learners' work is ahead too), whichever is more.
+  auto queued_at = [&](const std::string& id, const Worker& w) {
+    return static_cast<std::uint32_t>(
+        std::max<std::size_t>(w.outstanding.size(), std::size_t{w.in_flight} + sent_in_dispatch[id]));
+  };
   const std::uint32_t share = generation_share();
   std::deque<std::uint64_t> skipped;  // checks whose only free workers are those to avoid
   while (!unassigned_.empty()) {
@@ -437,10 +444,8 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     pending.sent_to.insert(best);
     Worker& to = workers_[best];
     to.outstanding.insert(id);
-    // Other learners' work at the worker is ahead too (it serves learners in turn).
-    const std::size_t sent_now = ++sent_in_dispatch[best];
-    pending.queued_at_send = static_cast<std::uint32_t>(
-        std::max<std::size_t>(to.outstanding.size(), std::size_t{to.in_flight} + sent_now));
+    ++sent_in_dispatch[best];
+    pending.queued_at_send = queued_at(best, to);
     pending.completed_mark = to.completed;
     pending.completed_at_send = to.completed;
     auto [slot, added] = batch_of.try_emplace(best, out.size());
@@ -460,9 +465,7 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
   // waits for all of them.
   for (const Batch& b : out) {
     if (!b.whole_share) continue;
-    const Worker& w = workers_.at(b.worker);
-    const auto queued = static_cast<std::uint32_t>(std::max<std::size_t>(
-        w.outstanding.size(), std::size_t{w.in_flight} + sent_in_dispatch[b.worker]));
+    const std::uint32_t queued = queued_at(b.worker, workers_.at(b.worker));
     for (const Send& s : b.sends) pending_.at(s.candidate).queued_at_send = queued;
   }
   return out;
