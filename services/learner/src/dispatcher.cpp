@@ -319,7 +319,7 @@ std::uint32_t Dispatcher::generation_share() const {
                                                           1u << 20));
 }
 
-std::uint32_t Dispatcher::capacity(const Worker& w, std::uint32_t share) const {
+Dispatcher::Depth Dispatcher::depth(const Worker& w, std::uint32_t share) const {
   // Enough queued at the worker to cover the round trip: slots x rtt / episode more, times
   // pipeline_margin (results wait in batches, a lost packet is late).
   // Episodes that take no measurable time (a stub worker, zero-step pings) need the deepest
@@ -340,10 +340,23 @@ std::uint32_t Dispatcher::capacity(const Worker& w, std::uint32_t share) const {
   // once costs it nothing and saves the round trips in between.
   std::uint32_t limit = static_cast<std::uint32_t>(std::ceil(options_.max_ahead / useful));
   if (share > w.slots) {
-    ahead = std::max(ahead, share - w.slots);
     limit = std::max(limit, options_.max_generation_ahead);
+    if (share - w.slots > limit) {
+      // Deeper than the queue may be: the share leaves in requests of half the queue, each
+      // answered whole, the next one once a half came back (the other half keeps the worker
+      // busy meanwhile). Refilled at every few free places instead, a share of 384 went in
+      // requests of 3-23 candidates and 20 ms result samples (IPOP-CMA-ES at population 768 on
+      // 2 workers: the learner's wake-ups tripled, its CPU per episode rose by half).
+      const std::uint32_t places = w.slots + limit;
+      return Depth{places, std::max<std::uint32_t>((places + 1) / 2, 1)};
+    }
+    ahead = std::max(ahead, share - w.slots);
   }
-  return w.slots + std::min(ahead, limit) + (refill_batch(w) - 1);
+  return Depth{w.slots + std::min(ahead, limit) + (refill_batch(w) - 1), 0};
+}
+
+std::uint32_t Dispatcher::capacity(const Worker& w, std::uint32_t share) const {
+  return depth(w, share).places;
 }
 
 std::uint32_t Dispatcher::refill_batch(const Worker& w) const {
@@ -366,13 +379,13 @@ std::uint32_t Dispatcher::refill_batch(const Worker& w) const {
 }
 
 bool Dispatcher::has_room(const Worker& w, std::uint32_t share, bool filling) const {
-  const std::size_t cap = capacity(w, share);
+  const Depth d = depth(w, share);
   const std::size_t held = w.outstanding.size();
-  if (held >= cap) return false;
+  if (held >= d.places) return false;
   // A request already opened in this dispatch fills up; a worker about to run out of queued
   // work takes whatever there is.
   if (filling || held <= w.slots) return true;
-  return cap - held >= refill_batch(w);
+  return d.places - held >= (d.request > 0 ? d.request : refill_batch(w));
 }
 
 std::uint32_t Dispatcher::capacity(const std::string& worker) const {
@@ -448,15 +461,17 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     pending.queued_at_send = queued_at(best, to);
     pending.completed_mark = to.completed;
     pending.completed_at_send = to.completed;
+    const Depth to_depth = depth(to, share);
+    const std::size_t per_request =
+        to_depth.request > 0 ? std::min<std::size_t>(to_depth.request, options_.max_batch)
+                             : options_.max_batch;
     auto [slot, added] = batch_of.try_emplace(best, out.size());
-    if (!added && out[slot->second].sends.size() >= options_.max_batch) {
-      slot->second = out.size();  // this worker's batch is full: a second request
+    if (!added && out[slot->second].sends.size() >= per_request) {
+      slot->second = out.size();  // this worker's request is full: another one
       added = true;
     }
-    if (added) {
-      const Worker& w = workers_[best];
-      out.push_back(Batch{best, {}, generation_ > 1 && share > 0 && share <= capacity(w, share)});
-    }
+    // A population's share is answered whole; so are the halves of a capped one.
+    if (added) out.push_back(Batch{best, {}, generation_ > 1 && share > 0});
     out[slot->second].sends.push_back(Send{id, pending.attempt, &pending.weights, &pending.speculation});
     started_ = true;
   }

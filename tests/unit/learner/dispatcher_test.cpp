@@ -117,22 +117,47 @@ TEST_F(DispatcherTest, APopulationLeavesAtOnceSharedAmongTheWorkers) {
   EXPECT_EQ(batches[0].sends.size() + batches[1].sends.size(), 7u);
   EXPECT_EQ(std::max(batches[0].sends.size(), batches[1].sends.size()), 4u);
   EXPECT_TRUE(batches[0].whole_share && batches[1].whole_share) << "answered in one sample each";
-  // Never deeper than max_generation_ahead beyond the slots, however large the population;
-  // a capped share is not answered whole (the learner must hear in time to send the rest).
+  // Never deeper than max_generation_ahead beyond the slots, however large the population.
   d.set_generation(1000);
   EXPECT_EQ(d.capacity("a"), 1u + 255u);
-  d.submit(100, {1.0});
-  const auto capped = d.dispatch(t0);
-  ASSERT_EQ(capped.size(), 1u);
-  EXPECT_FALSE(capped[0].whole_share);
   d.set_generation(1);
   EXPECT_EQ(d.capacity("a"), 2u);
 }
 
+// IPOP-CMA-ES at population 768 on 2 workers: each share of 384 went in requests of 3-23
+// candidates (refills at a few free places) answered every 20 ms, and the learner's wake-ups
+// tripled. A share deeper than the queue leaves in halves of it, each answered whole; the
+// next half leaves once one has come back, while the other keeps the worker busy.
+TEST_F(DispatcherTest, AShareDeeperThanTheQueueLeavesInHalvesEachAnsweredWhole) {
+  d.on_status(worker("a", 1), t0);
+  d.set_generation(600);
+  EXPECT_EQ(d.capacity("a"), 1u + 255u);
+  submit(600);
+  const auto first = d.dispatch(t0);
+  ASSERT_EQ(first.size(), 2u);
+  for (const Batch& b : first) {
+    EXPECT_EQ(b.sends.size(), 128u);
+    EXPECT_TRUE(b.whole_share);
+  }
+  // Half of the first half back: no request yet (127 places free, a half is 128).
+  for (std::uint64_t id = 1; id <= 127; ++id) {
+    ASSERT_EQ(d.on_result("a", id, false, 0.002, t0 + milliseconds(1), nullptr, 0.0),
+              ResultAction::deliver);
+  }
+  EXPECT_TRUE(d.dispatch(t0 + milliseconds(1)).empty());
+  ASSERT_EQ(d.on_result("a", 128, false, 0.002, t0 + milliseconds(1), nullptr, 0.0),
+            ResultAction::deliver);
+  const auto next = d.dispatch(t0 + milliseconds(1));
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_EQ(next[0].sends.size(), 128u);
+  EXPECT_EQ(next[0].sends.front().candidate, 257u);
+  EXPECT_TRUE(next[0].whole_share);
+}
+
 TEST_F(DispatcherTest, ABatchOverTheContractsBoundLeavesInSeveralRequests) {
   d.on_status(worker("big", 64), t0);
-  d.set_generation(400);
-  EXPECT_EQ(d.capacity("big"), 64u + 255u);
+  d.set_generation(300);
+  EXPECT_EQ(d.capacity("big"), 300u);  // the whole share: 64 slots + 236 queued
   submit(300);
   const auto batches = d.dispatch(t0);
   ASSERT_EQ(batches.size(), 2u);  // 256 + 44: a worker refuses candidates past 256

@@ -10,8 +10,9 @@
 //   measured round trip and episode time (the bandwidth-delay product, times
 //   `pipeline_margin`, divided by the share of places that moot answers held), at least
 //   `min_ahead`; with a population optimizer (set_generation), deep enough that a whole
-//   generation leaves at once, shared among the workers. Candidates for one worker leave in
-//   one batch. With short episodes a worker that still has queued work is refilled only once
+//   generation leaves at once, shared among the workers (a share deeper than
+//   max_generation_ahead in requests of half that, each answered whole, the next one sent
+//   when a half comes back). Candidates for one worker leave in one batch. With short episodes a worker that still has queued work is refilled only once
 //   `refill_batch` candidates fit (fewer, larger requests and result samples).
 // - Nothing is lost: a candidate whose worker is lost (no status for lost_after) or passes
 //   its deadline is sent again to another worker, never to one that holds a copy while
@@ -75,7 +76,8 @@ struct DispatcherOptions {
   /// At most this many queued beyond its slots (2 x the 22 episodes of a 40 ms round trip
   /// with 1.8 ms episodes, with room).
   std::uint32_t max_ahead = 64;
-  /// The deepest queue for a population's share (it is evaluated whole anyway).
+  /// The deepest queue for a population's share (it is evaluated whole anyway). A share
+  /// deeper than this leaves in requests of half the queue, each answered whole.
   std::uint32_t max_generation_ahead = 255;
   /// Candidates per request at most (the contract's bound, idl/imp.idl: a worker refuses the
   /// rest): a worker's batch larger than this leaves in several requests.
@@ -137,8 +139,8 @@ struct Batch {
   std::vector<Send> sends;
   /// The worker holds its whole share of a population's generation: the learner will send it
   /// nothing more until these are answered, so it may answer them in one sample
-  /// (EpisodeRequest.answer_whole). Not when the share was capped (the learner must hear in
-  /// time to send the rest).
+  /// (EpisodeRequest.answer_whole). A share deeper than the worker's queue may be leaves in
+  /// halves of the queue, each answered whole (the next half is sent while the other runs).
   bool whole_share = false;
 };
 
@@ -272,6 +274,14 @@ class Dispatcher {
   bool usable(const Worker& w, Clock::time_point now) const;
   /// Whether a usable worker other than those in `except` could take `p` (checks: no hardware).
   bool usable_outside(const Pending& p, const std::set<std::string>& except, Clock::time_point now) const;
+  /// How many candidates `w` may hold; `request`: when a population's share is deeper than
+  /// that (max_generation_ahead), the size of each of the requests it leaves in (half the
+  /// places), else 0.
+  struct Depth {
+    std::uint32_t places = 0;
+    std::uint32_t request = 0;
+  };
+  Depth depth(const Worker& w, std::uint32_t share) const;
   std::uint32_t capacity(const Worker& w, std::uint32_t share) const;
   /// Whether `w` may get a candidate now (DispatcherOptions::refill_batch); `filling`: a
   /// request to it was opened in this dispatch.
