@@ -102,8 +102,8 @@ awk -v m="$embedded" -v a="$embedded_before" -v b="$embedded_after" \
   'BEGIN { printf "| embedded (imp learn), mean of a run before (%.1f) and after (%.1f) the others | %.1f, 1.00 | - | - | 1.00 | - |\n", a, b, m }'
 row() {  # row LABEL RATE CPU ROWS BUDGET RATE_AFTER CPU_AFTER START SWITCHES_AFTER [stub]
   awk -v e="$embedded" -v l="$1" -v r="$2" -v c="$3" -v n="$4" -v b="$5" -v ra="$6" -v ca="$7" -v s="$8" -v sw="$9" -v stub="${10:-}" \
-    'BEGIN { if (stub == "") printf "| %s | %.1f, %.2f | %.0f us, %.1f | %.1f, %.2f, %.0f | %.2f | %.2f |\n", l, ra, ra / e, ca, sw, r, r / e, c, n / b, s;
-             else printf "| %s | %.1f | %.0f us, %.1f | %.1f, -, %.0f | %.2f | %.2f |\n", l, ra, ca, sw, r, c, n / b, s }'
+    'BEGIN { if (stub == "") printf "| %s | %.1f, %.2f | %.1f us, %.2f | %.1f, %.2f, %.0f | %.2f | %.2f |\n", l, ra, ra / e, ca, sw, r, r / e, c, n / b, s;
+             else printf "| %s | %.1f | %.1f us, %.2f | %.1f, -, %.0f | %.2f | %.2f |\n", l, ra, ca, sw, r, c, n / b, s }'
 }
 row "services, 1 worker (target >= 0.95)" "$one" "$cpu1" "$rows1" "$budget" "$one_a" "$cpu1_a" "$start1" "$sw1"
 row "services, 2 workers (target >= 1.7)" "$two" "$cpu2" "$rows2" "$budget" "$two_a" "$cpu2_a" "$start2" "$sw2"
