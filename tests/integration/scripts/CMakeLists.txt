@@ -51,6 +51,17 @@ if(TARGET imp-arm-bridge AND TARGET imp-arm-emulator)
     ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
 endif()
 
+# Two learners' populations queued on one hardware worker (emulated arm) far past the
+# deadline: nothing sent twice (about 25 s).
+if(TARGET imp-arm-bridge AND TARGET imp-arm-emulator)
+  add_test(NAME integration.hardware_queue
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardware_queue.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(integration.hardware_queue PROPERTIES
+    TIMEOUT 120 LABELS integration SKIP_RETURN_CODE 77 PROCESSORS 2
+    ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
+endif()
+
 # Issue 10 against the hardware bridge: imp-arm-emulator (pty) + imp-arm-bridge under
 # imp-rogue hostile-arm, hostile-fields and hostile-raw, then a legitimate operator (about 32 s).
 if(TARGET imp-arm-bridge AND TARGET imp-arm-emulator AND TARGET imp-rogue)
