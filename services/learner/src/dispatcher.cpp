@@ -378,8 +378,11 @@ std::uint32_t Dispatcher::refill_batch(const Worker& w) const {
   return static_cast<std::uint32_t>(std::max<std::size_t>(batch, 1));
 }
 
-bool Dispatcher::has_room(const Worker& w, std::uint32_t share, bool filling) const {
-  const Depth d = depth(w, share);
+std::size_t Dispatcher::request_size(const Depth& d) const {
+  return d.request > 0 ? std::min<std::size_t>(d.request, options_.max_batch) : options_.max_batch;
+}
+
+bool Dispatcher::has_room(const Worker& w, const Depth& d, bool filling) const {
   const std::size_t held = w.outstanding.size();
   if (held >= d.places) return false;
   // A request already opened in this dispatch fills up; a worker about to run out of queued
@@ -428,7 +431,14 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     double best_load = 0.0;
     bool any_room = false;
     for (const auto& [wid, w] : workers_) {
-      if (!usable(w, now) || !has_room(w, share, batch_of.count(wid) > 0)) continue;
+      if (!usable(w, now)) continue;
+      const Depth d = depth(w, share);
+      // Filling: a request to it opened in this dispatch still has room; a full one is
+      // followed by another only on the same terms as a refill (a share's half left the
+      // learner with 129 free places in a 128-candidate request and a 1-candidate one).
+      const auto open = batch_of.find(wid);
+      const bool filling = open != batch_of.end() && out[open->second].sends.size() < request_size(d);
+      if (!has_room(w, d, filling)) continue;
       any_room = true;
       // A check must be reproducible bit for bit: never on a real-time (hardware) worker.
       if (!p->second.avoid.empty() && (w.hardware || p->second.avoid.count(wid))) continue;
@@ -461,12 +471,8 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     pending.queued_at_send = queued_at(best, to);
     pending.completed_mark = to.completed;
     pending.completed_at_send = to.completed;
-    const Depth to_depth = depth(to, share);
-    const std::size_t per_request =
-        to_depth.request > 0 ? std::min<std::size_t>(to_depth.request, options_.max_batch)
-                             : options_.max_batch;
     auto [slot, added] = batch_of.try_emplace(best, out.size());
-    if (!added && out[slot->second].sends.size() >= per_request) {
+    if (!added && out[slot->second].sends.size() >= request_size(depth(to, share))) {
       slot->second = out.size();  // this worker's request is full: another one
       added = true;
     }

@@ -147,6 +147,10 @@ TEST_F(DispatcherTest, AShareDeeperThanTheQueueLeavesInHalvesEachAnsweredWhole) 
   EXPECT_TRUE(d.dispatch(t0 + milliseconds(1)).empty());
   ASSERT_EQ(d.on_result("a", 128, false, 0.002, t0 + milliseconds(1), nullptr, 0.0),
             ResultAction::deliver);
+  // One of the second half back too: 129 places free, still one request of 128 (not a
+  // second of 1).
+  ASSERT_EQ(d.on_result("a", 129, false, 0.002, t0 + milliseconds(1), nullptr, 0.0),
+            ResultAction::deliver);
   const auto next = d.dispatch(t0 + milliseconds(1));
   ASSERT_EQ(next.size(), 1u);
   EXPECT_EQ(next[0].sends.size(), 128u);

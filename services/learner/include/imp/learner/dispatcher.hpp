@@ -12,8 +12,9 @@
 //   `min_ahead`; with a population optimizer (set_generation), deep enough that a whole
 //   generation leaves at once, shared among the workers (a share deeper than
 //   max_generation_ahead in requests of half that, each answered whole, the next one sent
-//   when a half comes back). Candidates for one worker leave in one batch. With short episodes a worker that still has queued work is refilled only once
-//   `refill_batch` candidates fit (fewer, larger requests and result samples).
+//   when a half comes back). Candidates for one worker leave in one batch. With short
+//   episodes a worker that still has queued work is refilled only once `refill_batch`
+//   candidates fit (fewer, larger requests and result samples).
 // - Nothing is lost: a candidate whose worker is lost (no status for lost_after) or passes
 //   its deadline is sent again to another worker, never to one that holds a copy while
 //   another can take it. The deadline is deadline_s plus the episodes queued before it at
@@ -283,9 +284,11 @@ class Dispatcher {
   };
   Depth depth(const Worker& w, std::uint32_t share) const;
   std::uint32_t capacity(const Worker& w, std::uint32_t share) const;
-  /// Whether `w` may get a candidate now (DispatcherOptions::refill_batch); `filling`: a
-  /// request to it was opened in this dispatch.
-  bool has_room(const Worker& w, std::uint32_t share, bool filling) const;
+  /// Candidates per request to a worker of that depth (max_batch, or a capped share's half).
+  std::size_t request_size(const Depth& d) const;
+  /// Whether `w` (of depth `d`) may get a candidate now (DispatcherOptions::refill_batch);
+  /// `filling`: a request to it opened in this dispatch still has room.
+  bool has_room(const Worker& w, const Depth& d, bool filling) const;
   /// Candidates a refill of `w` waits for (1 unless its episodes are short; more with many
   /// independent runs).
   std::uint32_t refill_batch(const Worker& w) const;
