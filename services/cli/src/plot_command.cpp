@@ -4,6 +4,7 @@
 #include "imp/learner/experiment.hpp"
 #include "imp/physics/episode_io.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <memory>
@@ -11,6 +12,7 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace imp::cli {
 namespace {
@@ -34,6 +36,33 @@ std::string first_line(const std::string& path) {
 
 std::string gp(const std::string& text) { return gnuplot_literal(text); }
 
+// Data rows of a CSV (lines after the header), read in blocks: the file may be gigabytes.
+std::uint64_t data_rows(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> block(1 << 20);
+  std::uint64_t lines = 0;
+  bool ends_with_newline = true;
+  while (in) {
+    in.read(block.data(), static_cast<std::streamsize>(block.size()));
+    const std::streamsize n = in.gcount();
+    if (n <= 0) break;
+    lines += static_cast<std::uint64_t>(std::count(block.data(), block.data() + n, '\n'));
+    ends_with_newline = block[static_cast<std::size_t>(n - 1)] == '\n';
+  }
+  if (!ends_with_newline) ++lines;  // a last row without its newline (a run killed mid-write)
+  return lines > 0 ? lines - 1 : 0;
+}
+
+std::string ordinal(std::uint64_t n) {
+  const std::uint64_t tens = n % 100;
+  const char* suffix = tens >= 11 && tens <= 13 ? "th"
+                       : n % 10 == 1            ? "st"
+                       : n % 10 == 2            ? "nd"
+                       : n % 10 == 3            ? "rd"
+                                                : "th";
+  return std::to_string(n) + suffix;
+}
+
 }  // namespace
 
 CLI::App* add_plot_command(CLI::App& app, PlotArgs& a) {
@@ -42,6 +71,11 @@ CLI::App* add_plot_command(CLI::App& app, PlotArgs& a) {
   cmd->add_option("run_dir", a.run_dir, "Run directory written by imp learn")
       ->required()
       ->check(CLI::ExistingDirectory);
+  cmd->add_option("--max-points", a.max_points,
+                  "The learning curve draws every k-th evaluation, k the smallest that keeps "
+                  "it at or below this many")
+      ->capture_default_str()
+      ->check(CLI::Range(std::uint64_t{10}, std::uint64_t{100000000}));
   return cmd;
 }
 
@@ -81,25 +115,38 @@ int run_plot_command(const PlotArgs& a) {
   const physics::ArmSpec& arm = setup.scene().learner();
   const std::string objective = learn::to_string(spec.objective.kind);
   std::string curve_script, tracking_script, energy_script;
+  const std::string evaluations_csv = dir + "/evaluations.csv";
+  const std::uint64_t rows = data_rows(evaluations_csv);
+  const std::uint64_t stride = rows > a.max_points ? (rows + a.max_points - 1) / a.max_points : 1;
+  const std::string every = stride > 1 ? " every " + std::to_string(stride) : "";
+  std::string drawn;
+  if (stride > 1) {
+    drawn = " (every " + ordinal(stride) + " of " + std::to_string(rows) + " drawn)";
+    std::cerr << "imp plot: " << rows << " evaluations: the learning curve draws every "
+              << ordinal(stride) << " (--max-points " << a.max_points << ")\n";
+  }
   try {
     std::ostringstream curve;
     curve << "set terminal pngcairo size 900,500 noenhanced\n"
           << "set output " << gp(dir + "/learning_curve.png") << "\n"
           << "set datafile separator ','\n"
           << "set title " << gp(spec.name + " (" + spec.algorithm + "): " + objective) << "\n"
-          << "set xlabel 'evaluation'\nset ylabel " << gp(objective) << "\nset grid\n"
+          << "set xlabel " << gp("evaluation" + drawn) << "\nset ylabel " << gp(objective)
+          << "\nset grid\n"
           << "set key outside right top\n"
-          << "plot " << gp(dir + "/evaluations.csv");
+          << "plot " << gp(evaluations_csv);
     // Column 13 says whether the optimizer used the value: discarded speculations (DHC with
     // several candidates in flight) are drawn apart, pale, so none looks above the best.
-    if (column_of(first_line(dir + "/evaluations.csv"), "committed") == 13) {
-      curve << " using 1:($13 == 1 ? $3 : 1/0) skip 1 with points pt 7 ps 0.4 "
-            << "lc rgb '#5555aa' title 'committed', '' using 1:($13 == 0 ? $3 : 1/0) skip 1 "
+    if (column_of(first_line(evaluations_csv), "committed") == 13) {
+      curve << every << " using 1:($13 == 1 ? $3 : 1/0) skip 1 with points pt 7 ps 0.4 "
+            << "lc rgb '#5555aa' title 'committed', ''" << every
+            << " using 1:($13 == 0 ? $3 : 1/0) skip 1 "
             << "with points pt 6 ps 0.4 lc rgb '#cccccc' title 'discarded speculation', ''";
     } else {  // a run written before the column existed
-      curve << " using 1:3 skip 1 with points pt 7 ps 0.4 lc rgb '#9999cc' title 'evaluated', ''";
+      curve << every
+            << " using 1:3 skip 1 with points pt 7 ps 0.4 lc rgb '#9999cc' title 'evaluated', ''";
     }
-    curve << " using 1:12 skip 1 with lines lw 2 lc rgb '#cc3333' title 'best so far'\n";
+    curve << every << " using 1:12 skip 1 with lines lw 2 lc rgb '#cc3333' title 'best so far'\n";
     curve_script = curve.str();
 
     std::ostringstream tracking;

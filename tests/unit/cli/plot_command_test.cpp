@@ -101,6 +101,30 @@ TEST_F(PlotPaths, ShellAndGnuplotSyntaxInThePathIsNotExecuted) {
   expect_pngs(run);
 }
 
+// gnuplot holds every point it draws: a run of 3 million evaluations took 52 s and 580 MB to
+// plot. Past --max-points the learning curve draws every k-th evaluation, and says so.
+TEST_F(PlotPaths, ALongRunsLearningCurveDrawsEveryKthEvaluationAndSaysSo) {
+  const fs::path run = learn_into("long");
+  ASSERT_FALSE(run.empty());
+  ASSERT_EQ(run_imp({"plot", run.string(), "--max-points", "10"}, root_, root_ / "plot.log"), 0)
+      << read_file(root_ / "plot.log");
+  expect_pngs(run);
+  const std::string script = read_file(run / "learning_curve.gp");
+  // 20 evaluations, at most 10 drawn: every 2nd, in each of the curve's three series.
+  std::size_t series = 0;
+  for (std::size_t at = script.find(" every 2 using "); at != std::string::npos;
+       at = script.find(" every 2 using ", at + 1)) {
+    ++series;
+  }
+  EXPECT_EQ(series, 3u) << script;
+  EXPECT_NE(script.find("every 2nd of 20 drawn"), std::string::npos) << script;
+  EXPECT_NE(read_file(root_ / "plot.log").find("every 2nd"), std::string::npos)
+      << read_file(root_ / "plot.log");
+  // The default draws all of them.
+  ASSERT_EQ(run_imp({"plot", run.string()}, root_, root_ / "plot.log"), 0);
+  EXPECT_EQ(read_file(run / "learning_curve.gp").find(" every "), std::string::npos);
+}
+
 TEST_F(PlotPaths, AControlCharacterInThePathIsABadInputNotAScriptBreak) {
   const fs::path run = learn_into("new\nline");
   ASSERT_FALSE(run.empty());

@@ -28,6 +28,10 @@ int run_learn_command(const LearnArgs& args);
 
 struct PlotArgs {
   std::string run_dir;
+  /// The learning curve draws every k-th evaluation, k the smallest that keeps it at or
+  /// below this many (gnuplot holds every point it draws: 3 million evaluations took 52 s
+  /// and 580 MB to plot).
+  std::uint64_t max_points = 200000;
 };
 
 CLI::App* add_plot_command(CLI::App& app, PlotArgs& args);
