@@ -89,14 +89,8 @@ rogue_report() { # NAME: the rogue's JSON report (its last stdout line) into $TM
 }
 
 say "imp-arm-emulator (pty) + imp-arm-bridge on domain $DOMAIN, allowed: ${ALLOWED[*]}"
-start_bg emulator "$SERVICE_LIMIT" "$EMU_BIN" --scene "$ARM_SCENE" --ids 1,2,3 --return-delay-us 0 --print-state 0.1
-pty=""
-for _ in $(seq 100); do
-  [ -s "$TMP/emulator.out" ] && pty=$(head -n 1 "$TMP/emulator.out") && break
-  sleep 0.05
-done
-[ -n "$pty" ] || fail "the emulator printed no pty"
-start_bg bridge "$SERVICE_LIMIT" "$BRIDGE_BIN" --arm-config "$ARM_CONFIG" --device "$pty" \
+start_arm_emulator emulator "$SERVICE_LIMIT" --scene "$ARM_SCENE" --ids 1,2,3 --return-delay-us 0 --print-state 0.1
+start_bg bridge "$SERVICE_LIMIT" "$BRIDGE_BIN" --arm-config "$ARM_CONFIG" --device "$EMU_PTY" \
   --id bridge --domain "$DOMAIN" --log-level info
 for _ in $(seq 150); do
   grep -q "until activated" "$TMP/bridge.log" && break

@@ -30,22 +30,12 @@ sed -e 's/"name": "real-arm-short"/"name": "real-arm-cmaes8"/' \
   -e 's/"optimizer": { "algorithm": "dhc" }/"optimizer": { "algorithm": "cmaes", "parameters": { "population": 8 } }/' \
   "$REPO_ROOT/deploy/experiments/real-arm-short.json" >"$EXPERIMENT"
 grep -q '"population": 8' "$EXPERIMENT" || fail "could not adapt deploy/experiments/real-arm-short.json"
-# The shipped bridge configuration with the margins the other tests on this shared, loaded
-# machine use (a stalled test process must not read as a lost link).
 ARM_CONFIG=$TMP/openmanipulator-x.json
-sed -e 's/"lost_link_reads": 5/"lost_link_reads": 20/' -e 's/"bus_watchdog_s": 0.1,/"bus_watchdog_s": 0.5,/' \
-  "$REPO_ROOT/services/arm_bridge/bridge/config/openmanipulator-x.json" >"$ARM_CONFIG"
-grep -q '"lost_link_reads": 20' "$ARM_CONFIG" || fail "could not adapt the bridge configuration"
+loaded_machine_arm_config "$ARM_CONFIG"
 
 say "imp-arm-emulator (pty) + imp-arm-bridge --worker + imp-generator + 2 learners on domain $DOMAIN"
-start_bg emulator "$SERVICE_LIMIT" "$EMU_BIN" --scene "$ARM_SCENE" --ids 1,2,3 --return-delay-us 0
-pty=""
-for _ in $(seq 100); do
-  [ -s "$TMP/emulator.out" ] && pty=$(head -n 1 "$TMP/emulator.out") && break
-  sleep 0.05
-done
-[ -n "$pty" ] || fail "the emulator printed no pty"
-start_bg bridge "$SERVICE_LIMIT" "$BRIDGE_BIN" --arm-config "$ARM_CONFIG" --device "$pty" \
+start_arm_emulator emulator "$SERVICE_LIMIT" --scene "$ARM_SCENE" --ids 1,2,3 --return-delay-us 0
+start_bg bridge "$SERVICE_LIMIT" "$BRIDGE_BIN" --arm-config "$ARM_CONFIG" --device "$EMU_PTY" \
   --worker --scene "$ARM_SCENE" --id hw1 --domain "$DOMAIN" --log-level info
 start_generator gen
 start_learner la "$TMP/a" --budget 8

@@ -33,12 +33,8 @@ for b in "$BRIDGE_BIN" "$EMU_BIN"; do
   [ -x "$b" ] || fail "missing binary $b (build targets imp-arm-bridge imp-arm-emulator)"
 done
 ARM_SCENE=$REPO/deploy/scenes/openmanipulator-x.json
-# The shipped configuration, with the link-loss and Bus Watchdog margins the other tests on this
-# shared, loaded machine use (a stalled test process must not read as a lost link).
 ARM_CONFIG=$TMP/openmanipulator-x.json
-sed -e 's/"lost_link_reads": 5/"lost_link_reads": 20/' -e 's/"bus_watchdog_s": 0.1,/"bus_watchdog_s": 0.5,/' \
-  "$REPO/services/arm_bridge/bridge/config/openmanipulator-x.json" >"$ARM_CONFIG"
-grep -q '"lost_link_reads": 20' "$ARM_CONFIG" || fail "could not adapt the bridge configuration"
+loaded_machine_arm_config "$ARM_CONFIG"
 # The learner's options, identical in both runs: one candidate ahead at most (a real arm runs
 # one episode at a time; speculation would cost real seconds).
 LEARNER_ARGS=(--queue-ahead 0)
@@ -65,14 +61,8 @@ expect_completed "$SIM" "$BUDGET" "simulator"
 DOMAIN=$((DOMAIN + 1))
 say "2/2 hardware: imp-arm-emulator (pty) + imp-arm-bridge --worker + imp-generator + imp-learner on domain $DOMAIN"
 t0=$(now)
-start_bg emulator "$SERVICE_LIMIT" "$EMU_BIN" --scene "$ARM_SCENE" --ids 1,2,3 --return-delay-us 0
-pty=""
-for _ in $(seq 100); do
-  [ -s "$TMP/emulator.out" ] && pty=$(head -n 1 "$TMP/emulator.out") && break
-  sleep 0.05
-done
-[ -n "$pty" ] || fail "the emulator printed no pty"
-start_bg bridge "$SERVICE_LIMIT" "$BRIDGE_BIN" --arm-config "$ARM_CONFIG" --device "$pty" \
+start_arm_emulator emulator "$SERVICE_LIMIT" --scene "$ARM_SCENE" --ids 1,2,3 --return-delay-us 0
+start_bg bridge "$SERVICE_LIMIT" "$BRIDGE_BIN" --arm-config "$ARM_CONFIG" --device "$EMU_PTY" \
   --worker --scene "$ARM_SCENE" --id hw1 --domain "$DOMAIN" --log-level info
 start_generator gen2
 WAIT_ROWS_LEARNER=learner2
