@@ -40,26 +40,19 @@ foreach(script IN LISTS IMP_INTEGRATION_SCRIPTS)
     ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
 endforeach()
 
-# The swap of issue 8 item 5: one experiment learnt on imp-physics, then on imp-arm-bridge
-# --worker + imp-arm-emulator on a pty (real time: about a minute).
+# On imp-arm-bridge --worker + imp-arm-emulator on a pty (real time): the swap of issue 8
+# item 5, one experiment learnt on imp-physics and then on the emulated arm (about a minute);
+# two learners' populations queued on the one hardware worker far past the deadline, nothing
+# sent twice (about 25 s).
 if(TARGET imp-arm-bridge AND TARGET imp-arm-emulator)
-  add_test(NAME integration.hardware_swap
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardware_swap.sh
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(integration.hardware_swap PROPERTIES
-    TIMEOUT 120 LABELS integration SKIP_RETURN_CODE 77 PROCESSORS 2
-    ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
-endif()
-
-# Two learners' populations queued on one hardware worker (emulated arm) far past the
-# deadline: nothing sent twice (about 25 s).
-if(TARGET imp-arm-bridge AND TARGET imp-arm-emulator)
-  add_test(NAME integration.hardware_queue
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardware_queue.sh
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(integration.hardware_queue PROPERTIES
-    TIMEOUT 120 LABELS integration SKIP_RETURN_CODE 77 PROCESSORS 2
-    ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
+  foreach(script IN ITEMS hardware_swap hardware_queue)
+    add_test(NAME integration.${script}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(integration.${script} PROPERTIES
+      TIMEOUT 120 LABELS integration SKIP_RETURN_CODE 77 PROCESSORS 2
+      ENVIRONMENT "IMP_BIN=${PROJECT_BINARY_DIR}")
+  endforeach()
 endif()
 
 # Issue 10 against the hardware bridge: imp-arm-emulator (pty) + imp-arm-bridge under
