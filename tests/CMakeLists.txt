@@ -78,6 +78,7 @@ imp_add_test(logger_test
           unit/logger/status_table_test.cpp
           unit/logger/status_board_clock_test.cpp
           unit/logger/log_gaps_test.cpp
+          unit/logger/sample_losses_test.cpp
   LIBS imp::logger)
 
 # The MCAP recording (docs/logger.md): writer, scanning reader, rotation, CDR of the types.

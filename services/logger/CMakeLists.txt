@@ -25,6 +25,7 @@ add_library(imp_logger
   src/mcap_recording.cpp
   src/topic_types.cpp
   src/log_gaps.cpp
+  src/sample_losses.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_text.cpp
 )
 add_library(imp::logger ALIAS imp_logger)

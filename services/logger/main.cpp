@@ -8,6 +8,7 @@
 #include "imp/dds/service_runtime.hpp"
 #include "imp/dds/topics.hpp"
 #include "imp/logger/log_gaps.hpp"
+#include "imp/logger/sample_losses.hpp"
 #include "imp/logger/mcap_recording.hpp"
 #include "imp/logger/recording.hpp"
 #include "imp/logger/topic_types.hpp"
@@ -74,6 +75,8 @@ class ChannelBase {
   virtual std::size_t drain(Sink& out, std::chrono::milliseconds wait) = 0;
   virtual std::vector<std::string> matched_writers() const = 0;
   virtual const std::string& topic() const = 0;
+  /// Samples the middleware reported lost on this topic (never to arrive).
+  virtual std::uint64_t lost() const = 0;
 };
 
 template <class PubSub, class Data>
@@ -99,6 +102,7 @@ class Channel final : public ChannelBase {
   }
   std::vector<std::string> matched_writers() const override { return reader_.matched_writers(); }
   const std::string& topic() const override { return name_; }
+  std::uint64_t lost() const override { return reader_.lost(); }
 
  private:
   std::string name_;
@@ -121,6 +125,11 @@ struct Channels {
     std::size_t n = all.front()->drain(out, timeout);  // imp/log is first
     for (auto& c : all) n += c->drain(out, 0ms);
     return n;
+  }
+  lg::TopicLosses losses() const {
+    lg::TopicLosses out;
+    for (const auto& c : all) out.emplace_back(c->topic(), c->lost());
+    return out;
   }
   std::vector<std::unique_ptr<ChannelBase>> all;
   ChannelBase* requests = nullptr;
@@ -210,10 +219,14 @@ int main(int argc, char** argv) {
     std::vector<std::string> announced;
     std::uint64_t rotations = 0;
     lg::LossWarnings loss_warnings;  // at most one line per 10 s
+    lg::SampleLosses sample_losses;  // likewise
     while (!runtime->stopping()) {
       channels.drain(sink, 50ms);
       sink.tick();
       if (auto lost = loss_warnings.poll(sink.gaps, std::chrono::steady_clock::now())) {
+        log.warn("{}", *lost);
+      }
+      if (auto lost = sample_losses.poll(channels.losses(), std::chrono::steady_clock::now())) {
         log.warn("{}", *lost);
       }
       if (sink.rotations() != rotations) {
@@ -232,14 +245,15 @@ int main(int argc, char** argv) {
           next_status = std::chrono::steady_clock::now() + 500ms;
       }
     }
-    log.info("stopping: recorded {} records to {}; {}", sink.records(), sink.path(),
-             sink.gaps.summary());
+    log.info("stopping: recorded {} records to {}; {}; {}", sink.records(), sink.path(),
+             sink.gaps.summary(), lg::SampleLosses::summary(channels.losses()));
     runtime->publish_status("stopping", 0, 0, sink.records());
     channels.drain(sink, 200ms);  // what arrived meanwhile, our own last records included
     sink.finish();
     // On stderr only (after the last record): what a reader of the file can check it against.
     std::cerr << "imp-logger: recorded " << sink.records() << " records per topic: "
               << per_topic(sink, channels) << '\n'
+              << "imp-logger: " << lg::SampleLosses::summary(channels.losses()) << '\n'
               << "imp-logger: " << sink.gaps.summary() << '\n';
   } catch (const std::exception& e) {
     log.error("recording failed: {}", e.what());

@@ -14,6 +14,7 @@ set(IMP_INTEGRATION_SCRIPTS
   chaos_workers
   restart_same_id
   logger_first_request
+  logger_losses
   two_learners
   independent_runs
   main_job_parallel

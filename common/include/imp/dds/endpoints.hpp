@@ -316,6 +316,9 @@ class Reader {
   }
   /// Samples the gate dropped so far.
   std::uint64_t gated() const { return gated_.load(); }
+  /// Samples lost so far: the middleware saw them sent but could not get them (their writer
+  /// had already dropped them), so they never arrive.
+  std::uint64_t lost() const { return lost_.load(); }
 
   /// Every sample received since the last call (possibly none).
   std::vector<Data> take() {
@@ -402,6 +405,13 @@ class Reader {
         // Never let an exception into the middleware's thread; the sample is dropped.
       }
     }
+    // A reliable reader loses a sample when its writer no longer holds it by the time the
+    // reader asks for it again (keep-last writers drop the oldest: writer_qos), e.g. a
+    // recorder that fell behind under a flood or missed a datagram.
+    void on_sample_lost(eprosima::fastdds::dds::DataReader*,
+                        const eprosima::fastdds::dds::SampleLostStatus& status) override {
+      if (status.total_count_change > 0) owner_->lost_ += static_cast<std::uint64_t>(status.total_count_change);
+    }
     void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override {
       try {
@@ -433,6 +443,7 @@ class Reader {
   Gate gate_;
   Consumer consumer_;
   std::atomic<std::uint64_t> gated_{0};
+  std::atomic<std::uint64_t> lost_{0};
 };
 
 }  // namespace imp::dds
