@@ -159,26 +159,23 @@ BestVerifier::Step BestVerifier::on_check_abandoned(std::uint64_t check_id) {
 
 void BestVerifier::settle_waiting(Step& step) {
   // Every result waiting here beat the verified best when it came; those that no longer do
-  // (a better one was confirmed since) can never become the best.
+  // (a better one was confirmed since) can never become the best. Of the others, the best
+  // needs a check unless one under way is at least as good (if that one is confirmed, these
+  // are no longer bests; if not, this runs again). Ties: lowest id.
   const Held* best_checking = nullptr;
+  auto next = held_.end();
   for (auto it = held_.begin(); it != held_.end();) {
     Held& h = it->second;
     if (h.checking) {
       if (!best_checking || better(h.result.value, best_checking->result.value)) best_checking = &h;
-      ++it;
     } else if (!beats_best(h.result.value)) {
       step.deliver.push_back(std::move(h.result));
       it = held_.erase(it);
-    } else {
-      ++it;
+      continue;
+    } else if (next == held_.end() || better(h.result.value, next->second.result.value)) {
+      next = it;
     }
-  }
-  // The best of the others needs a check unless one under way is at least as good (if that
-  // one is confirmed, these are no longer bests; if not, this runs again). Ties: lowest id.
-  std::map<std::uint64_t, Held>::iterator next = held_.end();
-  for (auto it = held_.begin(); it != held_.end(); ++it) {
-    if (it->second.checking) continue;
-    if (next == held_.end() || better(it->second.result.value, next->second.result.value)) next = it;
+    ++it;
   }
   if (next == held_.end() || step.check) return;
   if (best_checking && !better(next->second.result.value, best_checking->result.value)) return;

@@ -414,6 +414,17 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
         std::max<std::size_t>(w.outstanding.size(), std::size_t{w.in_flight} + sent_in_dispatch[id]));
   };
   const std::uint32_t share = generation_share();
+  // The usable workers and their depths, in id order (ties go to the first): neither changes
+  // within a dispatch, and both were computed per worker for every candidate.
+  struct Usable {
+    const std::string* id;
+    Worker* worker;
+    Depth depth;
+  };
+  std::vector<Usable> usable_workers;
+  for (auto& [wid, w] : workers_) {
+    if (usable(w, now)) usable_workers.push_back(Usable{&wid, &w, depth(w, share)});
+  }
   std::deque<std::uint64_t> skipped;  // checks whose only free workers are those to avoid
   while (!unassigned_.empty()) {
     const std::uint64_t id = unassigned_.front();
@@ -427,57 +438,58 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
       p->second.elsewhere = false;
     }
     // The least loaded usable worker with room; ties: the first by id.
-    std::string best;
+    const Usable* best = nullptr;
     double best_load = 0.0;
     bool any_room = false;
-    for (const auto& [wid, w] : workers_) {
-      if (!usable(w, now)) continue;
-      const Depth d = depth(w, share);
+    for (const Usable& u : usable_workers) {
+      const std::string& wid = *u.id;
+      const Worker& w = *u.worker;
       // Filling: a request to it opened in this dispatch still has room; a full one is
       // followed by another only on the same terms as a refill (a share's half left the
       // learner with 129 free places in a 128-candidate request and a 1-candidate one).
       const auto open = batch_of.find(wid);
-      const bool filling = open != batch_of.end() && out[open->second].sends.size() < request_size(d);
-      if (!has_room(w, d, filling)) continue;
+      const bool filling = open != batch_of.end() && out[open->second].sends.size() < request_size(u.depth);
+      if (!has_room(w, u.depth, filling)) continue;
       any_room = true;
       // A check must be reproducible bit for bit: never on a real-time (hardware) worker.
       if (!p->second.avoid.empty() && (w.hardware || p->second.avoid.count(wid))) continue;
       if (p->second.elsewhere && p->second.sent_to.count(wid)) continue;
       const double load = static_cast<double>(w.outstanding.size()) / w.slots;
-      if (best.empty() || load < best_load) {
+      if (!best || load < best_load) {
         best_load = load;
-        best = wid;
+        best = &u;
       }
     }
-    if (best.empty()) {
+    if (!best) {
       if (!any_room) break;
       skipped.push_back(id);
       unassigned_.pop_front();
       continue;
     }
     unassigned_.pop_front();
+    const std::string& to_id = *best->id;
+    Worker& to = *best->worker;
     Pending& pending = p->second;
     ++pending.attempt;
-    pending.worker = best;
+    pending.worker = to_id;
     --unsent_;
     pending.sent = now;
     pending.deadline_from = now;
     pending.kept = 0;
     pending.elsewhere = false;
-    pending.sent_to.insert(best);
-    Worker& to = workers_[best];
+    pending.sent_to.insert(to_id);
     to.outstanding.insert(id);
-    ++sent_in_dispatch[best];
-    pending.queued_at_send = queued_at(best, to);
+    ++sent_in_dispatch[to_id];
+    pending.queued_at_send = queued_at(to_id, to);
     pending.completed_mark = to.completed;
     pending.completed_at_send = to.completed;
-    auto [slot, added] = batch_of.try_emplace(best, out.size());
-    if (!added && out[slot->second].sends.size() >= request_size(depth(to, share))) {
+    auto [slot, added] = batch_of.try_emplace(to_id, out.size());
+    if (!added && out[slot->second].sends.size() >= request_size(best->depth)) {
       slot->second = out.size();  // this worker's request is full: another one
       added = true;
     }
     // A population's share is answered whole; so are the halves of a capped one.
-    if (added) out.push_back(Batch{best, {}, generation_ > 1 && share > 0});
+    if (added) out.push_back(Batch{to_id, {}, generation_ > 1 && share > 0});
     out[slot->second].sends.push_back(Send{id, pending.attempt, &pending.weights, &pending.speculation});
     started_ = true;
   }

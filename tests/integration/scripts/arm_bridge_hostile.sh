@@ -27,11 +27,8 @@ PHASE1_S=4
 PHASE2_S=12
 source "$(dirname "$0")/common.sh"
 ROGUE=${IMP_ROGUE:-$IMP_BIN/tests/security/imp-rogue}
-BRIDGE_BIN=$IMP_BIN/services/arm_bridge/bridge/imp-arm-bridge
-EMU_BIN=$IMP_BIN/services/arm_bridge/emulator/imp-arm-emulator
-for b in "$ROGUE" "$BRIDGE_BIN" "$EMU_BIN"; do
-  [ -x "$b" ] || fail "missing binary $b (build targets imp-rogue imp-arm-bridge imp-arm-emulator)"
-done
+[ -x "$ROGUE" ] || fail "missing binary $ROGUE (build target imp-rogue)"
+require_arm_binaries
 ARM_SCENE=$REPO_ROOT/deploy/scenes/openmanipulator-x.json
 # The longest id the configuration takes (63 characters): cut at 64, a 70-character forgery of
 # it is 64 characters, never it; the NUL forgeries are what a cutting decoder let through.

@@ -106,6 +106,16 @@ start_bg() {
   PIDS+=("$pid")
   PID_OF[$name]=$pid
 }
+# require_arm_binaries: sets BRIDGE_BIN and EMU_BIN (imp-arm-bridge, imp-arm-emulator); fails
+# unless both are built.
+require_arm_binaries() {
+  BRIDGE_BIN=$IMP_BIN/services/arm_bridge/bridge/imp-arm-bridge
+  EMU_BIN=$IMP_BIN/services/arm_bridge/emulator/imp-arm-emulator
+  local b
+  for b in "$BRIDGE_BIN" "$EMU_BIN"; do
+    [ -x "$b" ] || fail "missing binary $b (build targets imp-arm-bridge imp-arm-emulator)"
+  done
+}
 # start_arm_emulator NAME LIMIT ARGS...: imp-arm-emulator (EMU_BIN) on a pty under start_bg;
 # sets EMU_PTY to the pty it prints first (fails if none within 5 s).
 start_arm_emulator() {

@@ -16,11 +16,7 @@ DOMAIN=${IMP_TEST_DOMAIN:-57}
 LEARNER_LIMIT=70
 SERVICE_LIMIT=80
 source "$(dirname "$0")/common.sh"
-BRIDGE_BIN=$IMP_BIN/services/arm_bridge/bridge/imp-arm-bridge
-EMU_BIN=$IMP_BIN/services/arm_bridge/emulator/imp-arm-emulator
-for b in "$BRIDGE_BIN" "$EMU_BIN"; do
-  [ -x "$b" ] || fail "missing binary $b (build targets imp-arm-bridge imp-arm-emulator)"
-done
+require_arm_binaries
 ARM_SCENE=$REPO_ROOT/deploy/scenes/openmanipulator-x.json
 # The shipped experiment for the arm, with CMA-ES of population 8 instead of DHC.
 EXPERIMENT=$TMP/real-arm-cmaes8.json

@@ -27,11 +27,7 @@ LEARNER_LIMIT=75
 SERVICE_LIMIT=85
 source "$(dirname "$0")/common.sh"
 EXPERIMENT_NAME=real-arm-short
-BRIDGE_BIN=$IMP_BIN/services/arm_bridge/bridge/imp-arm-bridge
-EMU_BIN=$IMP_BIN/services/arm_bridge/emulator/imp-arm-emulator
-for b in "$BRIDGE_BIN" "$EMU_BIN"; do
-  [ -x "$b" ] || fail "missing binary $b (build targets imp-arm-bridge imp-arm-emulator)"
-done
+require_arm_binaries
 ARM_SCENE=$REPO/deploy/scenes/openmanipulator-x.json
 ARM_CONFIG=$TMP/openmanipulator-x.json
 loaded_machine_arm_config "$ARM_CONFIG"

@@ -410,7 +410,9 @@ class Reader {
     // recorder that fell behind under a flood or missed a datagram.
     void on_sample_lost(eprosima::fastdds::dds::DataReader*,
                         const eprosima::fastdds::dds::SampleLostStatus& status) override {
-      if (status.total_count_change > 0) owner_->lost_ += static_cast<std::uint64_t>(status.total_count_change);
+      if (status.total_count_change > 0) {
+        owner_->lost_ += static_cast<std::uint64_t>(status.total_count_change);
+      }
     }
     void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override {
