@@ -132,13 +132,13 @@ DataWriterQos writer_qos(TopicKind kind) {
   // the learner waited for ever); large requests and results fragment on loopback too.
   q.writer_resource_limits().reader_filters_allocation =
       eprosima::fastrtps::ResourceLimitedContainerConfig(0, 0, 0);
-  if (kind == TopicKind::state) {
-    // Liveliness lease 2 s: readers see a writer's instances lose their writer when its
-    // process dies (the learner's own check is the status heartbeat's age).
-    q.liveliness().kind = AUTOMATIC_LIVELINESS_QOS;
-    q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(2, 0);
-    q.liveliness().announcement_period = eprosima::fastrtps::Duration_t(0, 500000000);
-  }
+  // Liveliness stays Fast DDS's default (automatic, no lease): nothing here reads a writer's
+  // liveliness. A dead service is noticed by its status heartbeat's age (the learner's loss
+  // rule, imp ps's freshness) and its participant by the participant lease. A 2 s lease on
+  // the state writers (until the twenty-first session) made every participant assert it to
+  // every other one every 0.5 s, each a reliable message with its heartbeat and ACKNACK:
+  // 28 packets sent and 19 received a second at a learner among 3 services, a sixth of its
+  // CPU while idle.
   return q;
 }
 
