@@ -57,6 +57,7 @@ imp_add_test(learner_test
           unit/learner/learning_run_test.cpp
           unit/learner/run_files_test.cpp
           unit/learner/independent_runs_test.cpp
+          unit/learner/ordered_ids_test.cpp
   LIBS imp::learner)
 
 # The viewer (docs/viewer.md) and ROS 2 JointState (docs/ros2.md).

@@ -92,13 +92,21 @@ std::size_t forward_into(const std::vector<std::size_t>& layers, Activation outp
 
 std::vector<double> FeedForwardNetwork::forward(const std::vector<double>& weights,
                                                 const std::vector<double>& inputs) const {
+  std::vector<double> outputs;
+  forward(weights, inputs, outputs);
+  return outputs;
+}
+
+void FeedForwardNetwork::forward(const std::vector<double>& weights,
+                                 const std::vector<double>& inputs,
+                                 std::vector<double>& outputs) const {
   check_size("weights", weight_count_, weights.size());
   check_size("inputs", input_count(), inputs.size());
   auto& a = scratch().activations;
   const std::size_t out = forward_into(layers_, output_activation_, weights.data(),
                                        inputs.data(), a);
-  return std::vector<double>(a.begin() + static_cast<std::ptrdiff_t>(out),
-                             a.begin() + static_cast<std::ptrdiff_t>(out + output_count()));
+  outputs.assign(a.begin() + static_cast<std::ptrdiff_t>(out),
+                 a.begin() + static_cast<std::ptrdiff_t>(out + output_count()));
 }
 
 double FeedForwardNetwork::loss_gradient(const std::vector<double>& weights,

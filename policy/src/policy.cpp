@@ -67,6 +67,7 @@ Policy::Policy(PolicySpec spec, std::size_t joints)
       throw std::invalid_argument("policy: bad output range");
     }
   }
+  zero_inputs_.assign(network_.input_count(), 0.0);
 }
 
 std::size_t Policy::input_size() const { return network_.input_count(); }
@@ -98,16 +99,15 @@ std::vector<double> Policy::features(const physics::StepObservation& obs,
   return in;
 }
 
-physics::Impedance Policy::impedance(const std::vector<double>& weights,
-                                     const std::vector<double>& inputs,
-                                     const physics::Impedance& base) const {
-  const std::vector<double> y = network_.forward(weights, inputs);
-  physics::Impedance imp = base;
+void Policy::write_impedance(const std::vector<double>& weights, const std::vector<double>& inputs,
+                             physics::Impedance& imp) const {
+  thread_local std::vector<double> y;
+  network_.forward(weights, inputs, y);
   for (std::size_t k = 0; k < spec_.outputs.size(); ++k) {
     const OutputMapping& o = spec_.outputs[k];
     const double value = o.log_scale ? o.lower * std::pow(o.upper / o.lower, y[k])
                                      : o.lower + y[k] * (o.upper - o.lower);
-    physics::JointImpedance& j = imp.joints[o.joint];
+    physics::JointImpedance& j = imp.joints.at(o.joint);
     switch (o.param) {
       case ImpedanceParam::kp: j.kp = value; break;
       case ImpedanceParam::ki: j.ki = value; break;
@@ -115,12 +115,23 @@ physics::Impedance Policy::impedance(const std::vector<double>& weights,
       case ImpedanceParam::max_impulse: j.max_impulse = value; break;
     }
   }
+}
+
+void Policy::write_impedance(const std::vector<double>& weights, physics::Impedance& imp) const {
+  write_impedance(weights, zero_inputs_, imp);
+}
+
+physics::Impedance Policy::impedance(const std::vector<double>& weights,
+                                     const std::vector<double>& inputs,
+                                     const physics::Impedance& base) const {
+  physics::Impedance imp = base;
+  write_impedance(weights, inputs, imp);
   return imp;
 }
 
 physics::Impedance Policy::impedance(const std::vector<double>& weights,
                                      const physics::Impedance& base) const {
-  return impedance(weights, std::vector<double>(input_size(), 0.0), base);
+  return impedance(weights, zero_inputs_, base);
 }
 
 }  // namespace imp::policy

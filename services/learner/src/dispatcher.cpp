@@ -38,7 +38,7 @@ std::vector<std::string> Dispatcher::on_status(const WorkerAnnouncement& a, Cloc
   if (a.state == "stopping") {
     if (it == workers_.end()) return log;
     std::size_t n = 0;
-    const std::set<std::uint64_t> held = it->second.outstanding;  // requeue() edits it
+    const OrderedIds held = it->second.outstanding;  // requeue() edits it
     for (auto id = held.rbegin(); id != held.rend(); ++id) {  // front-pushed: keep the order
       auto p = pending_.find(*id);
       if (p == pending_.end() || p->second.worker != a.id) continue;
@@ -134,7 +134,7 @@ void Dispatcher::distrust(const std::string& worker) {
   distrusted_.insert(worker);
   auto it = workers_.find(worker);
   if (it == workers_.end()) return;
-  const std::set<std::uint64_t> held = it->second.outstanding;
+  const OrderedIds held = it->second.outstanding;
   for (auto id = held.rbegin(); id != held.rend(); ++id) {
     auto p = pending_.find(*id);
     if (p != pending_.end() && p->second.worker == worker) requeue(*id, p->second, true);
@@ -206,7 +206,7 @@ std::vector<std::string> Dispatcher::check(Clock::time_point now) {
     if (now - it->second.last_seen > seconds(options_.lost_after_s)) {
       const std::string lost = it->first;
       std::size_t n = 0;
-      const std::set<std::uint64_t>& held = it->second.outstanding;
+      const OrderedIds& held = it->second.outstanding;
       for (auto id = held.rbegin(); id != held.rend(); ++id) {  // front-pushed: keep the order
         auto p = pending_.find(*id);
         if (p == pending_.end() || p->second.worker != lost) continue;
@@ -404,27 +404,30 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     const bool settled = now - last_discovery_ >= seconds(options_.discovery_quiet_s);
     if (!(recorders_ready && settled) && now - start_ < seconds(options_.recorder_wait_s)) return out;
   }
-  std::map<std::string, std::size_t> batch_of;
-  std::map<std::string, std::size_t> sent_in_dispatch;  // by worker
-  // The episodes `w` holds, as far as this learner knows: its own candidates there, or all
-  // learners' as its last status said plus those sent in this dispatch (it serves learners
-  // in turn, so other learners' work is ahead too), whichever is more.
-  auto queued_at = [&](const std::string& id, const Worker& w) {
-    return static_cast<std::uint32_t>(
-        std::max<std::size_t>(w.outstanding.size(), std::size_t{w.in_flight} + sent_in_dispatch[id]));
-  };
   const std::uint32_t share = generation_share();
   // The usable workers and their depths, in id order (ties go to the first): neither changes
-  // within a dispatch, and both were computed per worker for every candidate.
+  // within a dispatch, and both were computed per worker for every candidate. What this
+  // dispatch gave each is kept beside them (string-keyed maps were a tenth of its cost).
+  constexpr std::size_t kNoRequest = static_cast<std::size_t>(-1);
   struct Usable {
     const std::string* id;
     Worker* worker;
     Depth depth;
+    std::size_t sent = 0;           ///< candidates sent to it in this dispatch
+    std::size_t open = kNoRequest;  ///< its request being filled (index in `out`)
   };
   std::vector<Usable> usable_workers;
   for (auto& [wid, w] : workers_) {
     if (usable(w, now)) usable_workers.push_back(Usable{&wid, &w, depth(w, share)});
   }
+  // The episodes `u` holds, as far as this learner knows: its own candidates there, or all
+  // learners' as its last status said plus those sent in this dispatch (it serves learners
+  // in turn, so other learners' work is ahead too), whichever is more.
+  auto queued_at = [](const Usable& u) {
+    return static_cast<std::uint32_t>(
+        std::max<std::size_t>(u.worker->outstanding.size(), std::size_t{u.worker->in_flight} + u.sent));
+  };
+  std::vector<std::size_t> request_owner;  // per request in `out`: its worker in usable_workers
   std::deque<std::uint64_t> skipped;  // checks whose only free workers are those to avoid
   while (!unassigned_.empty()) {
     const std::uint64_t id = unassigned_.front();
@@ -438,17 +441,16 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
       p->second.elsewhere = false;
     }
     // The least loaded usable worker with room; ties: the first by id.
-    const Usable* best = nullptr;
+    Usable* best = nullptr;
     double best_load = 0.0;
     bool any_room = false;
-    for (const Usable& u : usable_workers) {
+    for (Usable& u : usable_workers) {
       const std::string& wid = *u.id;
       const Worker& w = *u.worker;
       // Filling: a request to it opened in this dispatch still has room; a full one is
       // followed by another only on the same terms as a refill (a share's half left the
       // learner with 129 free places in a 128-candidate request and a 1-candidate one).
-      const auto open = batch_of.find(wid);
-      const bool filling = open != batch_of.end() && out[open->second].sends.size() < request_size(u.depth);
+      const bool filling = u.open != kNoRequest && out[u.open].sends.size() < request_size(u.depth);
       if (!has_room(w, u.depth, filling)) continue;
       any_room = true;
       // A check must be reproducible bit for bit: never on a real-time (hardware) worker.
@@ -479,27 +481,29 @@ std::vector<Batch> Dispatcher::dispatch(Clock::time_point now) {
     pending.elsewhere = false;
     pending.sent_to.insert(to_id);
     to.outstanding.insert(id);
-    ++sent_in_dispatch[to_id];
-    pending.queued_at_send = queued_at(to_id, to);
+    ++best->sent;
+    pending.queued_at_send = queued_at(*best);
     pending.completed_mark = to.completed;
     pending.completed_at_send = to.completed;
-    auto [slot, added] = batch_of.try_emplace(to_id, out.size());
-    if (!added && out[slot->second].sends.size() >= request_size(best->depth)) {
-      slot->second = out.size();  // this worker's request is full: another one
-      added = true;
+    const std::size_t size = request_size(best->depth);
+    if (best->open == kNoRequest || out[best->open].sends.size() >= size) {
+      // Its first request in this dispatch, or the last one is full: another one.
+      best->open = out.size();
+      request_owner.push_back(static_cast<std::size_t>(best - usable_workers.data()));
+      // A population's share is answered whole; so are the halves of a capped one.
+      out.push_back(Batch{to_id, {}, generation_ > 1 && share > 0});
+      out.back().sends.reserve(std::min(size, unassigned_.size() + 1));
     }
-    // A population's share is answered whole; so are the halves of a capped one.
-    if (added) out.push_back(Batch{to_id, {}, generation_ > 1 && share > 0});
-    out[slot->second].sends.push_back(Send{id, pending.attempt, &pending.weights, &pending.speculation});
+    out[best->open].sends.push_back(Send{id, pending.attempt, &pending.weights, &pending.speculation});
     started_ = true;
   }
   unassigned_.insert(unassigned_.begin(), skipped.begin(), skipped.end());
   // A batch answered whole comes back when its last episode is done: each of its candidates
   // waits for all of them.
-  for (const Batch& b : out) {
-    if (!b.whole_share) continue;
-    const std::uint32_t queued = queued_at(b.worker, workers_.at(b.worker));
-    for (const Send& s : b.sends) pending_.at(s.candidate).queued_at_send = queued;
+  for (std::size_t b = 0; b < out.size(); ++b) {
+    if (!out[b].whole_share) continue;
+    const std::uint32_t queued = queued_at(usable_workers[request_owner[b]]);
+    for (const Send& s : out[b].sends) pending_.at(s.candidate).queued_at_send = queued;
   }
   return out;
 }
@@ -574,8 +578,8 @@ ResultAction Dispatcher::on_result(const std::string& worker, std::uint64_t cand
   forget(p);
   delivered_.insert(candidate);
   if (delivered_.size() > kDeliveredKept) {
-    forgotten_delivered_ = std::max(forgotten_delivered_, *delivered_.begin());
-    delivered_.erase(delivered_.begin());
+    forgotten_delivered_ = std::max(forgotten_delivered_, delivered_.front());
+    delivered_.pop_front();
   }
   return gave_up ? ResultAction::give_up : ResultAction::deliver;
 }

@@ -301,10 +301,12 @@ LearnResult learn(ExperimentSetup& setup, Evaluator& evaluator, const LearnOptio
   std::map<std::uint64_t, Row> unresolved;        // told, fate not known yet
   std::set<std::uint64_t> discarded_untold;        // discarded before their value came
   std::map<std::uint64_t, std::vector<double>> moot;  // answered moot, not yet discarded
+  // The row's impedance columns: every one is a mapped output, so each row overwrites them all.
+  physics::Impedance row_impedance = setup.base_impedance();
   auto append_row = [&](std::size_t evaluation, const EvaluationResult& r, double best_value,
                         bool committed) {
-    log.append(evaluation, r, best_value, setup.policy().impedance(r.weights, setup.base_impedance()),
-               setup.policy(), committed);
+    setup.policy().write_impedance(r.weights, row_impedance);
+    log.append(evaluation, r, best_value, row_impedance, setup.policy(), committed);
   };
   auto write_row = [&](const Row& row, bool committed) {
     append_row(row.evaluation, row.result, row.best, committed);

@@ -34,6 +34,9 @@ class FeedForwardNetwork {
   /// outputs = net(weights, inputs). Sizes are checked (std::invalid_argument).
   std::vector<double> forward(const std::vector<double>& weights,
                               const std::vector<double>& inputs) const;
+  /// The same into `outputs` (resized to output_count(): no allocation once it has room).
+  void forward(const std::vector<double>& weights, const std::vector<double>& inputs,
+               std::vector<double>& outputs) const;
 
   /// Gradient of 0.5 * sum_k (y_k - target_k)^2 with respect to the weights, by
   /// back-propagation (exact). Returns the loss; `gradient` is resized to weight_count().

@@ -72,12 +72,21 @@ class Policy {
   /// The bias-only impedance (inputs all zero), for reports.
   physics::Impedance impedance(const std::vector<double>& weights,
                                const physics::Impedance& base) const;
+  /// Writes the mapped outputs of net(weights, inputs) into `imp` (a copy of the base: a
+  /// joint per arm joint), leaving the rest as it is. Allocates nothing once the calling
+  /// thread has run it: a learner writes the bias-only impedance into every row of
+  /// evaluations.csv, and three allocations a row were a twentieth of its CPU.
+  void write_impedance(const std::vector<double>& weights, const std::vector<double>& inputs,
+                       physics::Impedance& imp) const;
+  /// The same with every input 0 (the bias-only impedance).
+  void write_impedance(const std::vector<double>& weights, physics::Impedance& imp) const;
 
  private:
   std::size_t input_size() const;
   PolicySpec spec_;
   std::size_t joints_;
   FeedForwardNetwork network_;
+  std::vector<double> zero_inputs_;  ///< input_size() zeros
 };
 
 }  // namespace imp::policy

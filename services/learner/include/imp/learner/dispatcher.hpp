@@ -47,6 +47,7 @@
 // - Deterministic where it matters: the committed run does not depend on which worker
 //   answers (workers of one build give bit-identical values); ties go to the first id.
 
+#include "imp/learner/ordered_ids.hpp"
 #include "imp/learner/speculation.hpp"
 
 #include <chrono>
@@ -246,7 +247,7 @@ class Dispatcher {
     /// handshake otherwise held every new best for the whole wait).
     bool waited_in_vain = false;
     Clock::time_point last_seen, resting_until, demoted_until;
-    std::set<std::uint64_t> outstanding;
+    OrderedIds outstanding;
   };
   struct Pending {
     std::vector<double> weights;
@@ -328,7 +329,7 @@ class Dispatcher {
   // counts as a duplicate too. Unbounded, the set grew by a node per episode for the whole
   // run (~50 MB per million episodes).
   static constexpr std::size_t kDeliveredKept = 1u << 16;
-  std::set<std::uint64_t> delivered_;
+  OrderedIds delivered_;
   std::uint64_t forgotten_delivered_ = 0;  ///< highest id dropped from delivered_ (0: none)
   double rtt_s_ = 0.0;      ///< EWMA of (result time - send time - queue time - run time)
   double episode_s_ = 0.0;  ///< EWMA of the workers' run time per episode
