@@ -370,16 +370,21 @@ class Cmaes final : public Optimizer {
       return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
     };
     first_id_ = next_id_base();
-    population_.assign(lambda_, Sample{});
+    // The samples of the last generation are overwritten, not freed and allocated again (a
+    // heap vector per sample and two temporaries each were half of this function's time).
+    population_.resize(lambda_);
     in_flight_ = 0;
     told_ = 0;
     next_unasked_ = 0;
     const auto n = static_cast<Eigen::Index>(n_);
+    Vec z(n), y(n);
     for (Sample& p : population_) {
-      Vec z(n);
       for (Eigen::Index i = 0; i < n; ++i) z[i] = normal();
-      const Vec x = mean_ + sigma_ * (b_ * d_.cwiseProduct(z));
-      p.u = x.cwiseMax(0.0).cwiseMin(1.0);
+      y.noalias() = b_ * d_.cwiseProduct(z);
+      p.u = (mean_ + sigma_ * y).cwiseMax(0.0).cwiseMin(1.0);
+      p.cost = kInf;
+      p.told = false;
+      p.asked = false;
     }
     rng_ = rng.state();
   }
