@@ -109,7 +109,9 @@ _netns_drop_program() {
 _netns_emulator_state() { echo "$NETNS_STATE_DIR/$1-h$2"; }  # PREFIX K: path without .pid/.log
 
 _netns_is_emulator() {  # PID: a live imp-link-emulator (a zombie's cmdline is empty)
-  [ -n "$1" ] && [ -r "/proc/$1/cmdline" ] && tr '\0' ' ' <"/proc/$1/cmdline" 2>/dev/null | grep -q imp-link-emulator
+  # stderr goes first: an emulator that exits between the test and the read made the shell
+  # print "/proc/PID/cmdline: No such file or directory" for the failed input redirection.
+  [ -n "$1" ] && [ -r "/proc/$1/cmdline" ] && tr '\0' ' ' 2>/dev/null <"/proc/$1/cmdline" | grep -q imp-link-emulator
 }
 
 # _netns_emulator_bin: the emulator's path, or status 3 naming every place looked at.
