@@ -204,18 +204,25 @@ class Cmaes final : public Optimizer {
   }
   double best_value() const override { return from_cost(best_cost_); }
 
+  // The generation's samples are not saved: restore() draws them again from the random state
+  // they were drawn from. They were four fifths of a checkpoint at population 768 (42 of
+  // 55 KB) and most of the CPU its state took to build.
   nlohmann::json save() const override {
-    std::vector<std::vector<double>> c(n_), samples;
+    std::vector<std::vector<double>> c(n_);
     for (std::size_t i = 0; i < n_; ++i) c[i] = to_std(cov_.row(static_cast<Eigen::Index>(i)).transpose());
     nlohmann::json costs = nlohmann::json::array(), told = nlohmann::json::array();
     for (const Sample& p : population_) {
-      samples.push_back(to_std(p.u));
       costs.push_back(cost_to_json(p.cost));
       told.push_back(p.told);
     }
+    nlohmann::json samples;  // only for a generation restored from a state that held them
+    if (samples_saved_) {
+      samples = nlohmann::json::array();
+      for (const Sample& p : population_) samples.push_back(to_std(p.u));
+    }
     nlohmann::json history = nlohmann::json::array();
     for (double h : history_) history.push_back(cost_to_json(h));
-    return {{"algorithm", "cmaes"},
+    nlohmann::json state = {{"algorithm", "cmaes"},
             {"dimension", n_},
             {"lambda", lambda_},
             {"mean", to_std(mean_)},
@@ -225,7 +232,7 @@ class Cmaes final : public Optimizer {
             {"ps", to_std(ps_)},
             {"generation", generation_},
             {"history", history},
-            {"samples", samples},
+            {"generation_rng", generation_rng_},
             {"sample_costs", costs},
             {"sample_told", told},
             {"first_id", first_id_},
@@ -238,6 +245,13 @@ class Cmaes final : public Optimizer {
             {"best_id", best_id_},
             {"have_best", have_best_},
             {"last_generation_best", cost_to_json(last_generation_best_)}};
+    if (samples_saved_) {
+      // Its random state at the start is unknown: its samples go on being saved until the
+      // next generation.
+      state.erase("generation_rng");
+      state["samples"] = std::move(samples);
+    }
+    return state;
   }
 
   void restore(const nlohmann::json& j) override {
@@ -268,26 +282,52 @@ class Cmaes final : public Optimizer {
     for (std::size_t r = 0; r < n_; ++r) {
       for (std::size_t k = 0; k < n_; ++k) cov_(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k)) = c.at(r).at(k);
     }
-    decompose();  // the decomposition is a function of C: the same B and D as when saved
+    // B and D are a function of C: decomposed again, they are those the samples were drawn
+    // with (after a restart, the identity the solver returns for C = I; a test checks both).
+    decompose();
+    const bool with_samples = j.contains("samples");  // a state saved before they were drawn again
     pc_ = from_std(sized("pc", n_));
     ps_ = from_std(sized("ps", n_));
     generation_ = saved::integer<std::size_t>(j, "generation");
     history_.clear();
     for (const auto& h : j.at("history")) history_.push_back(cost_from_json(h));
-    const auto samples = j.at("samples").get<std::vector<std::vector<double>>>();
     const auto& costs = j.at("sample_costs");
     const auto& told = j.at("sample_told");
-    if (samples.size() > lambda_ || costs.size() != samples.size() ||
-        told.size() != samples.size()) {
-      throw std::invalid_argument("cmaes: saved state: samples, sample_costs and sample_told "
-                                  "differ in length or exceed lambda");
+    rng_ = saved::rng(j);
+    if (with_samples) {
+      const auto samples = j.at("samples").get<std::vector<std::vector<double>>>();
+      if (samples.size() > lambda_ || costs.size() != samples.size() ||
+          told.size() != samples.size()) {
+        throw std::invalid_argument("cmaes: saved state: samples, sample_costs and sample_told "
+                                    "differ in length or exceed lambda");
+      }
+      for (const auto& u : samples) {
+        if (u.size() != n_) throw std::invalid_argument("cmaes: saved state: a sample is not of size n");
+      }
+      population_.assign(samples.size(), Sample{});
+      for (std::size_t k = 0; k < samples.size(); ++k) population_[k].u = from_std(samples[k]);
+      generation_rng_ = {};
+      samples_saved_ = true;
+    } else {
+      if (costs.size() != lambda_ || told.size() != lambda_) {
+        throw std::invalid_argument("cmaes: saved state: sample_costs and sample_told have " +
+                                    std::to_string(costs.size()) + " and " +
+                                    std::to_string(told.size()) + " entries, expected lambda " +
+                                    std::to_string(lambda_));
+      }
+      // The same draws as when the generation began; the random state they end in must be the
+      // one saved, or the state is not one this code wrote.
+      generation_rng_ = saved::rng(j, "generation_rng");
+      samples_saved_ = false;
+      const Xoshiro256::State after = rng_;
+      rng_ = generation_rng_;
+      draw_samples();
+      if (rng_ != after) {
+        throw std::invalid_argument("cmaes: saved state: generation_rng does not lead to rng "
+                                    "after drawing the generation");
+      }
     }
-    for (const auto& u : samples) {
-      if (u.size() != n_) throw std::invalid_argument("cmaes: saved state: a sample is not of size n");
-    }
-    population_.assign(samples.size(), Sample{});
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      population_[k].u = from_std(samples[k]);
+    for (std::size_t k = 0; k < population_.size(); ++k) {
       population_[k].cost = cost_from_json(costs.at(k));
       population_[k].told = told.at(k).get<bool>();
       population_[k].asked = population_[k].told;  // in flight at save: asked again
@@ -297,7 +337,6 @@ class Cmaes final : public Optimizer {
         std::count_if(population_.begin(), population_.end(), [](const Sample& x) { return x.told; }));
     next_unasked_ = 0;
     first_id_ = saved::integer<std::uint64_t>(j, "first_id");
-    rng_ = saved::rng(j);
     evaluations_ = saved::integer<std::size_t>(j, "evaluations");
     asked_ = saved::integer<std::size_t>(j, "asked");
     restarts_ = saved::integer<std::size_t>(j, "restarts");
@@ -362,6 +401,19 @@ class Cmaes final : public Optimizer {
   // Draws the whole generation now, so that the random stream does not depend on how the
   // samples are asked for.
   void sample_generation() {
+    first_id_ = next_id_base();
+    in_flight_ = 0;
+    told_ = 0;
+    next_unasked_ = 0;
+    generation_rng_ = rng_;
+    samples_saved_ = false;
+    draw_samples();
+  }
+
+  // lambda samples from rng_ (advanced past them) with the current mean, step, B and D. The
+  // last generation's samples are overwritten, not freed and allocated again (a heap vector
+  // per sample and two temporaries each were half of the drawing's time).
+  void draw_samples() {
     Xoshiro256 rng(rng_);
     auto normal = [&] {  // Box-Muller, one deviate per pair of uniforms (simple, and exact to restore)
       double u1 = rng.uniform();
@@ -369,13 +421,7 @@ class Cmaes final : public Optimizer {
       const double u2 = rng.uniform();
       return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
     };
-    first_id_ = next_id_base();
-    // The samples of the last generation are overwritten, not freed and allocated again (a
-    // heap vector per sample and two temporaries each were half of this function's time).
     population_.resize(lambda_);
-    in_flight_ = 0;
-    told_ = 0;
-    next_unasked_ = 0;
     const auto n = static_cast<Eigen::Index>(n_);
     Vec z(n), y(n);
     for (Sample& p : population_) {
@@ -471,6 +517,8 @@ class Cmaes final : public Optimizer {
   std::vector<Sample> population_;
   std::uint64_t first_id_ = 1;  // id of population_[0]; ids run on across generations
   Xoshiro256::State rng_{};
+  Xoshiro256::State generation_rng_{};  ///< rng_ before this generation was drawn
+  bool samples_saved_ = false;  ///< this generation came from a state with its samples
   std::size_t evaluations_ = 0;
   std::size_t asked_ = 0;
   // The generation's counts, kept as samples are asked and told: a scan of the population per

@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
+#include <string>
 
 namespace imp::learn {
 namespace {
@@ -162,6 +164,95 @@ TEST(Cmaes, RestoredMidGenerationContinuesBitIdentically) {
   saved_second.erase("asked");
   saved_whole.erase("asked");
   EXPECT_EQ(saved_second, saved_whole);
+}
+
+// Saved right after each IPOP restart, where B and D were set to the identity rather than
+// decomposed from C (restore() decomposes C again, and the samples are drawn again with
+// them): each such state resumes to the same run.
+TEST(Cmaes, ResumesBitIdenticallyFromAStateSavedJustAfterARestart) {
+  auto rastrigin = [](const std::vector<double>& x) {
+    double s = 10.0 * static_cast<double>(x.size());
+    for (double v : x) s += v * v - 10.0 * std::cos(2.0 * M_PI * v);
+    return s;
+  };
+  OptimizerSettings s = box(3, -5.12, 5.12, 4000, 2);
+  s.parameters = {{"tol_x", 1e-8}};
+  auto whole = make_cmaes(s);
+  const Trace full = run_traced(*whole, rastrigin);
+  auto opt = make_cmaes(s);
+  std::size_t restarts = 0, checked = 0;
+  for (std::size_t done = 0; !opt->done(); ++done) {
+    if (opt->progress().restarts != restarts) {
+      restarts = opt->progress().restarts;
+      auto resumed = make_cmaes(s);
+      resumed->restore(nlohmann::json::parse(opt->save().dump()));
+      const Trace rest = run_traced(*resumed, rastrigin);
+      ASSERT_EQ(rest.points.size(), full.points.size() - done) << "after restart " << restarts;
+      EXPECT_TRUE(std::equal(rest.points.begin(), rest.points.end(), full.points.begin() + static_cast<std::ptrdiff_t>(done)))
+          << "after restart " << restarts;
+      ++checked;
+    }
+    const auto c = opt->ask();
+    ASSERT_TRUE(c);
+    opt->tell(c->id, rastrigin(c->x));
+  }
+  EXPECT_GE(checked, 1u);
+}
+
+// A state holds no samples: they are drawn again from the random state the generation began
+// with. A state whose generation_rng does not lead to its rng is refused.
+TEST(Cmaes, SavesNoSamplesAndRefusesAGenerationRngThatDoesNotLeadToItsRng) {
+  auto opt = make_cmaes(box(2, -2.048, 2.048, 600, 9));
+  for (int i = 0; i < 20; ++i) {
+    const auto c = opt->ask();
+    ASSERT_TRUE(c);
+    opt->tell(c->id, rosenbrock(c->x));
+  }
+  const nlohmann::json state = opt->save();
+  EXPECT_FALSE(state.contains("samples"));
+  ASSERT_TRUE(state.contains("generation_rng"));
+  auto again = make_cmaes(box(2, -2.048, 2.048, 600, 9));
+  EXPECT_NO_THROW(again->restore(state));
+  nlohmann::json tampered = state;
+  tampered["generation_rng"][0] = tampered["generation_rng"][0].get<std::uint64_t>() ^ 1u;
+  auto refused = make_cmaes(box(2, -2.048, 2.048, 600, 9));
+  try {
+    refused->restore(tampered);
+    ADD_FAILURE() << "a generation_rng that does not lead to rng was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("generation_rng"), std::string::npos) << e.what();
+  }
+  nlohmann::json short_costs = state;
+  short_costs["sample_costs"].erase(0);
+  EXPECT_THROW(make_cmaes(box(2, -2.048, 2.048, 600, 9))->restore(short_costs), std::invalid_argument);
+}
+
+// A checkpoint written before the samples were drawn again (it holds them: the asset was
+// saved by that code at 134 evaluations, lambda 6, two candidates in flight) resumes bit for
+// bit; until its generation ends, its samples go on being saved.
+TEST(Cmaes, RestoresAStateThatHoldsItsSamplesBitIdentically) {
+  const auto f = rosenbrock;
+  auto whole = make_cmaes(box(2, -2.048, 2.048, 600, 9));
+  const Trace full = run_traced(*whole, f);
+  std::ifstream in(std::string(IMP_TEST_ASSETS) + "/checkpoints/cmaes-state-with-samples.json");
+  ASSERT_TRUE(in) << "missing asset";
+  const nlohmann::json old_state = nlohmann::json::parse(in);
+  ASSERT_TRUE(old_state.contains("samples"));
+  auto resumed = make_cmaes(box(2, -2.048, 2.048, 600, 9));
+  resumed->restore(old_state);
+  // Mid-generation, saved again: still with its samples, and that restores too.
+  const nlohmann::json mid = resumed->save();
+  EXPECT_TRUE(mid.contains("samples"));
+  EXPECT_FALSE(mid.contains("generation_rng"));
+  auto resumed_twice = make_cmaes(box(2, -2.048, 2.048, 600, 9));
+  resumed_twice->restore(nlohmann::json::parse(mid.dump()));
+  const Trace rest = run_traced(*resumed_twice, f);
+  ASSERT_EQ(rest.points.size(), full.points.size() - 134);
+  EXPECT_TRUE(std::equal(rest.points.begin(), rest.points.end(), full.points.begin() + 134));
+  const double a = resumed_twice->best_value(), b = whole->best_value();
+  EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0);
+  // A later generation's state holds no samples again.
+  EXPECT_FALSE(resumed_twice->save().contains("samples"));
 }
 
 TEST(Cmaes, RejectsBadSettingsAndForeignStates) {
