@@ -23,6 +23,13 @@ double sphere(const std::vector<double>& x) {
   return s;
 }
 
+// Many local optima: IPOP restarts double lambda.
+double rastrigin(const std::vector<double>& x) {
+  double s = 10.0 * static_cast<double>(x.size());
+  for (double v : x) s += v * v - 10.0 * std::cos(2.0 * M_PI * v);
+  return s;
+}
+
 double rosenbrock(const std::vector<double>& x) {
   return 100.0 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1.0 - x[0], 2);
 }
@@ -110,12 +117,7 @@ TEST(Cmaes, AsksAWholeGenerationAtOnceAndAcceptsTellsInAnyOrder) {
 }
 
 TEST(Cmaes, RestartsWithALargerPopulationWhenTheStepCollapses) {
-  // Rastrigin: many local optima; IPOP restarts double lambda.
-  auto rastrigin = [](const std::vector<double>& x) {
-    double s = 10.0 * static_cast<double>(x.size());
-    for (double v : x) s += v * v - 10.0 * std::cos(2.0 * M_PI * v);
-    return s;
-  };
+  // Rastrigin: IPOP restarts double lambda.
   OptimizerSettings s = box(3, -5.12, 5.12, 20000, 2);
   s.parameters = {{"tol_x", 1e-8}};
   auto opt = make_cmaes(s);
@@ -170,11 +172,6 @@ TEST(Cmaes, RestoredMidGenerationContinuesBitIdentically) {
 // decomposed from C (restore() decomposes C again, and the samples are drawn again with
 // them): each such state resumes to the same run.
 TEST(Cmaes, ResumesBitIdenticallyFromAStateSavedJustAfterARestart) {
-  auto rastrigin = [](const std::vector<double>& x) {
-    double s = 10.0 * static_cast<double>(x.size());
-    for (double v : x) s += v * v - 10.0 * std::cos(2.0 * M_PI * v);
-    return s;
-  };
   OptimizerSettings s = box(3, -5.12, 5.12, 4000, 2);
   s.parameters = {{"tol_x", 1e-8}};
   auto whole = make_cmaes(s);
