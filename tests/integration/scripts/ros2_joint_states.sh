@@ -10,11 +10,7 @@ TEST_NAME=ros2_joint_states
 DOMAIN=${IMP_TEST_DOMAIN:-63}
 source "$(dirname "${BASH_SOURCE[0]}")/viewer_lib.sh"
 [ -x "$PROBE_BIN" ] || fail "missing binary $PROBE_BIN"
-BRIDGE_BIN=$IMP_BIN/services/arm_bridge/bridge/imp-arm-bridge
-EMU_BIN=$IMP_BIN/services/arm_bridge/emulator/imp-arm-emulator
-for b in "$BRIDGE_BIN" "$EMU_BIN"; do
-  [ -x "$b" ] || fail "missing binary $b (build imp-arm-bridge imp-arm-emulator)"
-done
+require_arm_binaries
 
 start_live --ros2
 timeout 30 "$PROBE_BIN" --domain "$DOMAIN" --names joint2,joint3,joint4 --count 100 --duration 20 \
@@ -32,21 +28,11 @@ fi
 kill -TERM "${PIDS[1]}"; wait "${PIDS[1]}" 2>/dev/null || true
 
 say "imp-arm-bridge --ros2 on imp-arm-emulator (pty)"
-# The shipped configuration with the margins of the other emulator tests on this loaded
-# machine (a stalled test process must not read as a lost link).
-sed -e 's/"lost_link_reads": 5/"lost_link_reads": 20/' -e 's/"bus_watchdog_s": 0.1,/"bus_watchdog_s": 0.5,/' \
-  "$ARM_CONFIG" >"$TMP/bridge-config.json"
-grep -q '"lost_link_reads": 20' "$TMP/bridge-config.json" || fail "could not adapt the bridge configuration"
+loaded_machine_arm_config "$TMP/bridge-config.json"
 # The swinging scene: torque off, the emulated arm moves, so that equal positions mean the same
 # cycle and not a resting arm.
-start_bg emulator 60 "$EMU_BIN" --scene "$SCENE" --ids 1,2,3 --return-delay-us 0
-pty=""
-for _ in $(seq 100); do
-  [ -s "$TMP/emulator.out" ] && pty=$(head -n 1 "$TMP/emulator.out") && break
-  sleep 0.05
-done
-[ -n "$pty" ] || fail "the emulator printed no pty"
-start_bg bridge 60 "$BRIDGE_BIN" --arm-config "$TMP/bridge-config.json" --device "$pty" --ros2 \
+start_arm_emulator emulator 60 --scene "$SCENE" --ids 1,2,3 --return-delay-us 0
+start_bg bridge 60 "$BRIDGE_BIN" --arm-config "$TMP/bridge-config.json" --device "$EMU_PTY" --ros2 \
   --domain "$DOMAIN" --log-level info
 timeout 30 "$PROBE_BIN" --domain "$DOMAIN" --names joint2,joint3,joint4 --count 100 --duration 20 \
   > "$TMP/probe3.out" 2> "$TMP/probe3.log" || fail "the ROS 2 probe failed against the bridge: $(tail -n 3 "$TMP/probe3.log")"

@@ -71,6 +71,7 @@ start_bg() {
   PIDS+=("$!")
   LAST_PID=$!
 }
+source "$SCRIPT_DIR/arm_lib.sh"
 
 # start_live [EXTRA ARGS...]: the simulated arm in real time, inactive (torque off) until
 # activated: it falls under gravity and swings, so its joint angles change from cycle to cycle.
