@@ -63,7 +63,8 @@ Policy::Policy(PolicySpec spec, std::size_t joints)
   if (spec_.outputs.empty()) throw std::invalid_argument("policy: no outputs");
   for (const OutputMapping& o : spec_.outputs) {
     if (o.joint >= joints) throw std::invalid_argument("policy: output joint out of range");
-    if (!(o.lower <= o.upper) || (o.log_scale && !(o.lower > 0.0))) {
+    if (!(o.lower <= o.upper) ||
+        (o.log_scale && !(o.lower > 0.0 && std::isfinite(o.upper / o.lower)))) {
       throw std::invalid_argument("policy: bad output range");
     }
   }

@@ -2,6 +2,7 @@
 
 #include "imp/common/input_limits.hpp"
 
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
@@ -27,6 +28,9 @@ void parse_outputs(const Node& list, std::size_t joints, PolicySpec& policy) {
     const ImpedanceParam param = parse_param(o);
     std::vector<std::size_t> which;
     if (auto js = o.find("joints")) {
+      // An empty list would be an output that sets nothing (and, as the only one, a network
+      // with no output layer): a mistake, not a way to switch an output off.
+      if (js->size() == 0) js->fail("a non-empty array of joint indices (leave \"joints\" out for every joint)");
       for (std::size_t i = 0; i < js->size(); ++i) {
         const long long j = (*js)[i].as_integer();
         if (j < 0 || j >= static_cast<long long>(joints)) {
@@ -51,6 +55,18 @@ void parse_outputs(const Node& list, std::size_t joints, PolicySpec& policy) {
         pair.fail("[lower, upper] with 0 <= lower < upper <= 1e9");
       }
       if (log_scale && !(r[0] > 0.0)) pair.fail("lower > 0 for a log scale");
+      // The log mapping is lower * (upper / lower)^y: a ratio past the largest double (a lower
+      // bound of 1e-308) would map every weight to infinity, refused by the episode.
+      if (log_scale && !std::isfinite(r[1] / r[0])) {
+        pair.fail("a log-scale [lower, upper] whose ratio upper / lower is a finite number");
+      }
+      // Two outputs for one parameter of one joint: the later one would silently win.
+      for (const OutputMapping& earlier : policy.outputs) {
+        if (earlier.param == param && earlier.joint == which[k]) {
+          o.fail_message(std::string("sets ") + o.string("param") + " of joint " +
+                         std::to_string(which[k]) + ", which an earlier output already sets");
+        }
+      }
       policy.outputs.push_back({param, which[k], r[0], r[1], log_scale});
     }
   }

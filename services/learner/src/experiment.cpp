@@ -103,6 +103,10 @@ ExperimentSetup::ExperimentSetup(const ExperimentSpec& spec) : spec_(spec) {
   } catch (const std::invalid_argument& e) {
     throw config::ConfigError(spec_.trajectory_origin + ": does not fit the scene: " + e.what());
   }
+  if (const std::string why = physics::check_trajectory(scene_, trajectory_); !why.empty()) {
+    throw config::ConfigError(spec_.trajectory_origin + ": does not fit the scene " +
+                              spec_.scene_origin + ": " + why);
+  }
   policy_ = std::make_unique<Policy>(spec_.policy, scene_.learner().joints.size());
   base_ = physics::scene_impedance(scene_);
   runner_ = std::make_unique<physics::EpisodeRunner>(scene_);

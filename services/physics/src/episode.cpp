@@ -17,7 +17,38 @@ constexpr double kMaxJointSpeed = 1e3;     // rad/s: beyond this the state has b
 constexpr double kMaxLimitOvershoot = 0.5; // rad past a limit: the limit solver has failed
 constexpr double kLimitTolerance = 1e-3;   // rad: "at the limit" for limit_hits
 
-// Returns why the trajectory does not fit the scene, or an empty string.
+JointActuation with_impedance(JointActuation a, const JointImpedance& imp) {
+  a.kp = imp.kp;
+  a.ki = imp.ki;
+  a.kd = imp.kd;
+  a.max_impulse = imp.max_impulse;
+  return a;
+}
+
+bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("spring modulation: " + what);
+}
+
+void check_time(const DrawnTime& t, bool positive, const char* name) {
+  require(std::isfinite(t.lo) && std::isfinite(t.hi) && t.lo <= t.hi,
+          std::string(name) + " must be finite with lo <= hi");
+  require(positive ? t.lo > 0.0 : t.lo >= 0.0,
+          std::string(name) + (positive ? " must be > 0" : " must be >= 0"));
+}
+
+bool valid_factor(double f) { return std::isfinite(f) && f >= 0.0; }
+
+// A fixed time consumes a draw all the same, so that which draw goes to which time does not
+// depend on whether earlier ones were ranges (as the trajectory's frequency modulation).
+double draw(Xoshiro256& rng, const DrawnTime& t) {
+  const double u = rng.uniform();
+  return t.lo == t.hi ? t.lo : t.lo + (t.hi - t.lo) * u;
+}
+
+}  // namespace
+
 std::string check_trajectory(const Scene& scene, const gen::SampledTrajectory& t) {
   const Timing& timing = scene.timing;
   if (std::fabs(t.control_period - timing.control_period) > 1e-12 * timing.control_period) {
@@ -53,38 +84,6 @@ std::string check_trajectory(const Scene& scene, const gen::SampledTrajectory& t
   }
   return {};
 }
-
-JointActuation with_impedance(JointActuation a, const JointImpedance& imp) {
-  a.kp = imp.kp;
-  a.ki = imp.ki;
-  a.kd = imp.kd;
-  a.max_impulse = imp.max_impulse;
-  return a;
-}
-
-bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
-
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("spring modulation: " + what);
-}
-
-void check_time(const DrawnTime& t, bool positive, const char* name) {
-  require(std::isfinite(t.lo) && std::isfinite(t.hi) && t.lo <= t.hi,
-          std::string(name) + " must be finite with lo <= hi");
-  require(positive ? t.lo > 0.0 : t.lo >= 0.0,
-          std::string(name) + (positive ? " must be > 0" : " must be >= 0"));
-}
-
-bool valid_factor(double f) { return std::isfinite(f) && f >= 0.0; }
-
-// A fixed time consumes a draw all the same, so that which draw goes to which time does not
-// depend on whether earlier ones were ranges (as the trajectory's frequency modulation).
-double draw(Xoshiro256& rng, const DrawnTime& t) {
-  const double u = rng.uniform();
-  return t.lo == t.hi ? t.lo : t.lo + (t.hi - t.lo) * u;
-}
-
-}  // namespace
 
 SpringSchedule::SpringSchedule(const SpringModulation& m) : kind_(m.kind), cosine_(m.cosine) {
   Xoshiro256 rng(m.seed);

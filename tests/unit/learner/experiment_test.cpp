@@ -96,6 +96,49 @@ TEST(Experiment, ErrorsNameThePathAndTheExpectation) {
   EXPECT_NE(error_of(j).find("$.optimizer.algorithm"), std::string::npos);
 }
 
+// Found by mutating the shipped experiments (README, "Input limits and fuzzing"): each of these
+// was accepted and then aborted the program or ran a budget of failed episodes.
+TEST(Experiment, RefusesOutputsThatSetNothingOverflowOrSetAParameterTwice) {
+  auto j = valid();
+  j["policy"]["outputs"] = {{{"param", "kd"}, {"joints", nlohmann::json::array()}, {"range", {1, 9}}}};
+  // Was: a network with no output layer, std::invalid_argument out of main (abort).
+  EXPECT_NE(error_of(j).find("$.policy.outputs[0].joints: expected a non-empty array of joint "
+                             "indices"),
+            std::string::npos)
+      << error_of(j);
+
+  j = valid();
+  j["policy"]["outputs"][0]["range"] = {1e-308, 60000};
+  // Was: 60000 / 1e-308 is infinite, so every kp was inf and every episode invalid.
+  EXPECT_NE(error_of(j).find("$.policy.outputs[0].range: expected a log-scale [lower, upper] "
+                             "whose ratio upper / lower is a finite number"),
+            std::string::npos)
+      << error_of(j);
+  j["policy"]["outputs"][0]["range"] = {1e-300, 60000};  // tiny but representable: accepted
+  EXPECT_EQ(error_of(j), "(accepted)");
+
+  j = valid();
+  j["policy"]["outputs"].push_back({{"param", "kd"}, {"joints", {0, 2}}, {"range", {1, 9}}});
+  EXPECT_NE(error_of(j).find("$.policy.outputs[2]: sets kd of joint 2, which an earlier output "
+                             "already sets"),
+            std::string::npos)
+      << error_of(j);
+}
+
+TEST(Experiment, ATrajectoryWithoutThePartnerTheSceneNeedsIsAUsageError) {
+  auto j = valid();  // paper-config1: a spring to a partner path
+  j["trajectory"] = "../../deploy/trajectories/paper-config2.json";  // a partner force
+  try {
+    ExperimentSetup setup(parse(j));
+    FAIL() << "accepted";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not fit the scene"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("needs a trajectory with a partner path"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Policy, MapsOutputsIntoTheirRanges) {
   const ExperimentSpec e = parse(valid());
   ExperimentSetup setup(e);

@@ -124,6 +124,11 @@ class SpringSchedule {
   bool cosine_ = false;
 };
 
+/// Why `t` does not fit `scene` (its timing, the driven arm's joints, the partner the scene
+/// needs), or an empty string. The episode checks it first; a learner checks it before it
+/// starts a run, so that a mismatch is a usage error, not a run of failed episodes.
+std::string check_trajectory(const Scene& scene, const gen::SampledTrajectory& t);
+
 /// Runs episodes of one scene; keeps its Bullet world between episodes (an exact reset is
 /// 500x cheaper than building a world). Not thread-safe: one runner per thread.
 class EpisodeRunner {
