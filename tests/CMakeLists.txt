@@ -145,6 +145,14 @@ if(IMP_FUZZ_TESTS)
     ENVIRONMENT "IMP_FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz;IMP_FUZZ_TARGETS=fuzz_idl_readers fuzz_dynamixel_parser")
 endif()
 
+# Mutations of the shipped scenes, trajectories and experiments through imp episode and imp
+# learn (tests/fuzz/mutate_inputs.py, seeded: the same 900 documents every run, ~25 s): every
+# run ends with a documented exit code, never a signal, an abort or a hang.
+add_test(NAME fuzz.mutated_inputs
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/mutate_inputs.py --imp $<TARGET_FILE:imp>
+          --count 300 --seed 1)
+set_tests_properties(fuzz.mutated_inputs PROPERTIES TIMEOUT 600 LABELS fuzz)
+
 # README.md's result tables against the runs that produce them (tools/readme_results.py: seven
 # embedded imp learn runs, about 45 s): a README number that the code no longer gives fails.
 add_test(NAME docs.readme_results
