@@ -88,7 +88,7 @@ read -r two cpu2 resent2 rows2 two_a cpu2_a start2 sw2 <<<"$(run_stack 2)"
 # again on the other worker before the optimizer may use it): what they cost.
 read -r twon cpu2n resent2n rows2n twon_a cpu2n_a start2n sw2n <<<"$(run_stack 2 "$bin/services/physics/imp-physics" "$budget" --no-verify-best)"
 # The same with the learner in Linux's default scheduling class instead of its default 'batch'
-# (docs/services.md): what not preempting on every wake-up saves.
+# (docs/services-measurements.md): what not preempting on every wake-up saves.
 read -r twos cpu2s resent2s rows2s twos_a cpu2s_a start2s sw2s <<<"$(run_stack 2 "$bin/services/physics/imp-physics" "$budget" "--cpu-scheduling normal")"
 stub_budget=$((budget * 10))
 read -r stub cpus resents rowss stub_a cpus_a starts sws <<<"$(run_stack 1 "$bin/tests/bench/stub_worker" "$stub_budget")"
@@ -111,7 +111,7 @@ row "services, 2 workers, best checks off (--no-verify-best)" "$twon" "$cpu2n" "
 row "services, 2 workers, learner --cpu-scheduling normal" "$twos" "$cpu2s" "$rows2s" "$budget" "$twos_a" "$cpu2s_a" "$start2s" "$sw2s"
 # No ratio to the embedded run for instant episodes.
 row "learner + stub worker, budget $stub_budget (target >= 20000/s, 10 us)" "$stub" "$cpus" "$rowss" "$stub_budget" "$stub_a" "$cpus_a" "$starts" "$sws" stub
-awk -v ep="$episode_us" -v c="$cpu2_a" 'BEGIN { printf "\nan episode takes about %d us here; one learner could keep about %.0f workers busy (episode time / learner CPU per episode with 2 workers; fewer in fact: a request reaches every worker, so its cost grows with them, docs/services.md)\n", ep, ep / c }'
+awk -v ep="$episode_us" -v c="$cpu2_a" 'BEGIN { printf "\nan episode takes about %d us here; one learner could keep about %.0f workers busy (episode time / learner CPU per episode with 2 workers; fewer in fact: a request reaches every worker, so its cost grows with them, docs/services-measurements.md)\n", ep, ep / c }'
 echo "requests sent again: $resent1 (1 worker), $resent2 (2 workers)"
 awk -v a="$embedded_before" -v b="$embedded_after" \
   'BEGIN { d = (b - a) / a * 100; printf "the machine drifted %+.1f %% between the embedded runs (before -> after)%s\n", d, (d > 5 || d < -5) ? ": ratios uncertain by that much, run again" : "" }'

@@ -1,6 +1,6 @@
 #pragma once
 // A process's CPU scheduling class (Linux), for the services whose work is coordination rather
-// than latency: see docs/services.md ("The learner's scheduling class").
+// than latency: see docs/services-measurements.md ("The learner's scheduling class").
 #include <optional>
 #include <string>
 #include <string_view>
