@@ -1,6 +1,7 @@
 #include <algorithm>
 #include "imp/dds/service_runtime.hpp"
 
+#include "imp/common/json_config.hpp"
 #include "imp/common/version.hpp"
 #include "imp/dds/domain.hpp"
 #include "imp/dds/log_sink.hpp"
@@ -112,7 +113,8 @@ ServiceRuntime::ServiceRuntime(std::string kind, const ServiceOptions& options)
   id_ = options.id.empty() ? kind_ + "-" + host_name() + "-" + std::to_string(::getpid())
                            : options.id;
   if (id_.size() > 128) {  // the contract bounds service ids (idl/imp.idl)
-    throw std::invalid_argument("--id: at most 128 characters, got " + std::to_string(id_.size()));
+    // A usage error like a bad file (exit 2 in every service's main), not a failure.
+    throw config::ConfigError("--id: at most 128 characters, got " + std::to_string(id_.size()));
   }
   DdsConfig dds = options.dds;
   dds.name = id_;
