@@ -146,8 +146,9 @@ if(IMP_FUZZ_TESTS)
 endif()
 
 # Mutations of the shipped scenes, trajectories and experiments through imp episode and imp
-# learn (tests/fuzz/mutate_inputs.py, seeded: the same 900 documents every run, ~25 s): every
-# run ends with a documented exit code, never a signal, an abort or a hang.
+# learn, and of short runs' checkpoints through imp learn --resume (tests/fuzz/mutate_inputs.py;
+# seeded: the same 1200 documents every run, ~35 s): every run ends with a documented exit
+# code, never a signal, an abort or a hang.
 add_test(NAME fuzz.mutated_inputs
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/mutate_inputs.py --imp $<TARGET_FILE:imp>
           --count 300 --seed 1)

@@ -5,10 +5,13 @@ The libFuzzer targets (run.sh) feed bytes to the JSON readers; this feeds *valid
 documents to the whole program: each shipped scene, trajectory and experiment, with one to
 three of its values replaced (a number scaled by 10^k, negated or set to an extreme, a key
 deleted, an array grown or shrunk, a value of the wrong type), run through `imp episode` or
-`imp learn`. Every run must end with one of the program's documented exit codes and must not
+`imp learn`, and the checkpoints of finished runs (DHC, CMA-ES, BOBYQA, independent runs) through
+`imp learn --resume`. Every run must end with one of the program's documented exit codes and must not
 die by a signal, abort ("terminate called") or hang. It found an experiment output with an
 empty `joints` list that aborted `imp learn` and `imp-learner`, and log-scale ranges whose
-upper / lower overflows (every gain infinite, a budget of failed episodes).
+upper / lower overflows (every gain infinite, a budget of failed episodes), and a CMA-ES
+checkpoint with a short covariance row that `--resume` reported as a failure (exit 1) instead
+of naming the field.
 
 The mutations come from a seeded generator: the same seed and count give the same documents,
 so a failure seen once is seen again (the failing document is kept in --keep).
@@ -20,6 +23,7 @@ import copy
 import json
 import os
 import random
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -110,7 +114,43 @@ def inlined_experiment(path):
     return e
 
 
-def cases(kind):
+# Runs whose checkpoints are mutated: (label, experiment, optimizer override).
+CHECKPOINT_RUNS = [
+    ("dhc", "config1-kp.json", None),
+    ("cmaes", "config1-kp-cmaes.json", None),
+    ("bobyqa", "config1-kp.json", {"algorithm": "bobyqa"}),
+    ("dhc-4-runs", "config1-kp.json", {"algorithm": "dhc", "parameters": {"independent_runs": 4}}),
+]
+
+
+def finished_runs(imp, work):
+    """One short run per CHECKPOINT_RUNS entry, run to its budget: {label: run directory}."""
+    runs = {}
+    for label, name, optimizer in CHECKPOINT_RUNS:
+        e = inlined_experiment(os.path.join(ROOT, "deploy/experiments", name))
+        if optimizer:
+            e["optimizer"] = optimizer
+        e["name"] = label
+        path = os.path.join(work, f"base-{label}.json")
+        with open(path, "w") as f:
+            json.dump(e, f)
+        out = os.path.join(work, "bases", label)
+        subprocess.run([imp, "learn", path, "--budget", "40", "--quiet", "--out", out],
+                       check=True, capture_output=True)
+        (run,) = os.listdir(out)
+        run = os.path.join(out, run)
+        # A completed run is not resumed at all; marked interrupted, its checkpoint is read and
+        # restored, and the resume ends at once (nothing of the budget is left).
+        summary_path = os.path.join(run, "summary.json")
+        summary = load(summary_path)
+        summary["status"] = "interrupted"
+        with open(summary_path, "w") as f:
+            json.dump(summary, f)
+        runs[label] = run
+    return runs
+
+
+def cases(kind, imp=None, work=None):
     """(label, document, command builder) for every shipped file of the kind."""
     out = []
     if kind == "scene":
@@ -123,6 +163,14 @@ def cases(kind):
             extra = ["--scene", os.path.join(ROOT, "deploy/scenes", scene)]
             out.append((name, load(os.path.join(ROOT, "deploy/trajectories", name)),
                         lambda f, extra=extra: ["episode", "--trajectory", f] + extra))
+    elif kind == "checkpoint":
+        for label, run in sorted(finished_runs(imp, work).items()):
+            def resume(f, run=run):
+                copy_dir = f[:-len(".json")]
+                shutil.copytree(run, copy_dir)
+                shutil.move(f, os.path.join(copy_dir, "checkpoint.json"))
+                return ["learn", "--resume", copy_dir, "--quiet"]
+            out.append((label, load(os.path.join(run, "checkpoint.json")), resume))
     else:
         folder = os.path.join(ROOT, "deploy/experiments")
         for name in sorted(os.listdir(folder)):
@@ -139,17 +187,18 @@ def main():
     ap.add_argument("--imp", required=True, help="the imp executable")
     ap.add_argument("--count", type=int, default=150, help="mutated documents per kind")
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--kind", choices=["scene", "trajectory", "experiment", "all"], default="all")
+    ap.add_argument("--kind", choices=["scene", "trajectory", "experiment", "checkpoint", "all"],
+                    default="all")
     ap.add_argument("--timeout", type=float, default=60.0, help="seconds one run may take")
     ap.add_argument("--keep", default=None, help="directory for failing documents (default: a temporary one)")
     a = ap.parse_args()
-    kinds = ["scene", "trajectory", "experiment"] if a.kind == "all" else [a.kind]
+    kinds = ["scene", "trajectory", "experiment", "checkpoint"] if a.kind == "all" else [a.kind]
     keep = a.keep or tempfile.mkdtemp(prefix="imp-mutate-findings-")
     findings = 0
     with tempfile.TemporaryDirectory(prefix="imp-mutate-") as work:
         for kind in kinds:
             rng = random.Random(f"{a.seed}/{kind}")
-            base = cases(kind)
+            base = cases(kind, a.imp, work)
             codes = {}
             for i in range(a.count):
                 label, doc, command = rng.choice(base)
@@ -174,7 +223,9 @@ def main():
                     tail = err.strip().splitlines()[-1:] or [""]
                     print(f"FINDING {kind} #{i} (from {label}): exit {rc}: {tail[0][:300]}\n"
                           f"  document: {kept}\n  command: {' '.join(argv[1:2])} ...", flush=True)
-                os.remove(path)
+                if os.path.exists(path):
+                    os.remove(path)
+                shutil.rmtree(path[:-len(".json")], ignore_errors=True)
             summary = ", ".join(f"exit {k}: {v}" for k, v in sorted(codes.items(), key=str))
             print(f"{kind}: {a.count} mutated documents ({summary})", flush=True)
     if findings:

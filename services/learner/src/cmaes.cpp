@@ -278,6 +278,13 @@ class Cmaes final : public Optimizer {
     sigma_ = j.at("sigma").get<double>();
     const auto c = j.at("cov").get<std::vector<std::vector<double>>>();
     if (c.size() != n_) throw std::invalid_argument("cmaes: saved state: cov is not n x n");
+    for (std::size_t r = 0; r < n_; ++r) {
+      if (c[r].size() != n_) {
+        throw std::invalid_argument("cmaes: saved state: cov row " + std::to_string(r) + " has " +
+                                    std::to_string(c[r].size()) + " numbers, expected " +
+                                    std::to_string(n_));
+      }
+    }
     cov_.resize(static_cast<Eigen::Index>(n_), static_cast<Eigen::Index>(n_));
     for (std::size_t r = 0; r < n_; ++r) {
       for (std::size_t k = 0; k < n_; ++k) cov_(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k)) = c.at(r).at(k);

@@ -222,6 +222,17 @@ TEST(Cmaes, SavesNoSamplesAndRefusesAGenerationRngThatDoesNotLeadToItsRng) {
   nlohmann::json short_costs = state;
   short_costs["sample_costs"].erase(0);
   EXPECT_THROW(make_cmaes(box(2, -2.048, 2.048, 600, 9))->restore(short_costs), std::invalid_argument);
+  // A short row of the covariance (found by mutating checkpoints) was read past its end by
+  // at(): std::out_of_range, which the resume did not take for a bad file (exit 1, no field).
+  nlohmann::json short_row = state;
+  short_row["cov"][1].erase(0);
+  try {
+    make_cmaes(box(2, -2.048, 2.048, 600, 9))->restore(short_row);
+    ADD_FAILURE() << "a covariance row of the wrong size was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cov row 1 has 1 numbers, expected 2"), std::string::npos)
+        << e.what();
+  }
 }
 
 // A checkpoint written before the samples were drawn again (it holds them: the asset was
