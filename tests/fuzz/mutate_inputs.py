@@ -79,7 +79,10 @@ def parent_of(doc, at):
 def mutate(rng, doc):
     doc = copy.deepcopy(doc)
     for _ in range(rng.choice([1, 1, 1, 2, 3])):
-        at, value = rng.choice([p for p in paths(doc) if p[0]])
+        inner = [p for p in paths(doc) if p[0]]
+        if not inner:  # everything deleted already: an empty document is a mutation too
+            break
+        at, value = rng.choice(inner)
         parent, key = parent_of(doc, at), at[-1]
         r = rng.random()
         if r < 0.15:
@@ -177,8 +180,9 @@ def cases(kind, imp=None, work=None):
             if not name.endswith(".json") or name.startswith("real-arm"):  # needs the arm
                 continue
             out.append((name, inlined_experiment(os.path.join(folder, name)),
-                        lambda f: ["learn", f, "--budget", "3", "--quiet", "--out",
-                                   os.path.join(os.path.dirname(f), "runs")]))
+                        # A run directory of its own (removed with the document's): names
+                        # are <name>-<second>, and a few hundred in one second run out of them.
+                        lambda f: ["learn", f, "--budget", "3", "--quiet", "--out", f[:-len(".json")]]))
     return out
 
 

@@ -125,6 +125,22 @@ TEST(Experiment, RefusesOutputsThatSetNothingOverflowOrSetAParameterTwice) {
       << error_of(j);
 }
 
+TEST(Experiment, ANameThatCannotNameADirectoryIsRefused) {
+  // A NUL (accepted by JSON) made every mkdir fail: "no free run directory name", exit 1.
+  for (const std::string& name : {std::string("a\0b", 3), std::string("line\nbreak"),
+                                  std::string(201, 'x'), std::string("a/b"), std::string()}) {
+    auto j = valid();
+    j["name"] = name;
+    EXPECT_NE(error_of(j).find("$.name: expected a name of 1 to 200 characters without '/' or "
+                               "control characters"),
+              std::string::npos)
+        << error_of(j);
+  }
+  auto j = valid();
+  j["name"] = std::string(200, 'x');
+  EXPECT_EQ(error_of(j), "(accepted)");
+}
+
 TEST(Experiment, ATrajectoryWithoutThePartnerTheSceneNeedsIsAUsageError) {
   auto j = valid();  // paper-config1: a spring to a partner path
   j["trajectory"] = "../../deploy/trajectories/paper-config2.json";  // a partner force
