@@ -30,7 +30,9 @@ void parse_outputs(const Node& list, std::size_t joints, PolicySpec& policy) {
     if (auto js = o.find("joints")) {
       // An empty list would be an output that sets nothing (and, as the only one, a network
       // with no output layer): a mistake, not a way to switch an output off.
-      if (js->size() == 0) js->fail("a non-empty array of joint indices (leave \"joints\" out for every joint)");
+      if (js->size() == 0) {
+        js->fail("a non-empty array of joint indices (leave \"joints\" out for every joint)");
+      }
       for (std::size_t i = 0; i < js->size(); ++i) {
         const long long j = (*js)[i].as_integer();
         if (j < 0 || j >= static_cast<long long>(joints)) {

@@ -115,9 +115,9 @@ DataWriterQos writer_qos(TopicKind kind) {
   times.nackResponseDelay = eprosima::fastrtps::Duration_t(0, 1000000);
   // After each sample sent, the writer arms a NACK-suppression timer per reader; at Fast DDS's
   // default of 0 it fires at once, a wake-up of the event thread (and a lock on the writer)
-  // for every request and result (measured, docs/services-measurements.md: DHC on 2 real workers, 5 ms
-  // instead of 0 took the learner's context switches from 15.3k to 11.6-12.7k per 3000
-  // episodes). As long as the heartbeat period, it expires together with the heartbeat the
+  // for every request and result (measured, docs/services-measurements.md: DHC on 2 real
+  // workers, 5 ms instead of 0 took the learner's context switches from 15.3k to 11.6-12.7k
+  // per 3000 episodes). As long as the heartbeat period, it expires together with the heartbeat the
   // same sample armed, and one wake-up of the event thread serves both: learner context
   // switches per committed episode 1.69 -> 1.48 (DHC, 2 workers; CMA-ES of population 96,
   // with a few messages per generation, within the noise), the same rate. The price: a NACK

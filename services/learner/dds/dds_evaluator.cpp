@@ -321,7 +321,8 @@ std::optional<EvaluationResult> DdsEvaluator::next_result(std::chrono::milliseco
     // A result wakes the pump at once; the cap bounds only what has no sample of its own to
     // wake it: a new or stopping worker's status, deadlines, a worker back from its rest. Short
     // while the run starts (discovery settling, the first dispatch), longer after: every
-    // timeout is a wake-up, and at 20 ms those were half of an idle learner's (docs/services-measurements.md).
+    // timeout is a wake-up, and at 20 ms those were half of an idle learner's
+    // (docs/services-measurements.md).
     const auto cap =
         first_request_.sent ? std::chrono::milliseconds(100) : std::chrono::milliseconds(20);
     pump(std::max(std::chrono::milliseconds(1), std::min(left, cap)));

@@ -64,7 +64,8 @@ int main(int argc, char** argv) {
   app.add_option("--cpu-scheduling", cpu_scheduling,
                  "CPU scheduling class of the learner's threads: 'batch' (default: a middleware "
                  "thread it wakes, or that wakes it, does not preempt the running one, which "
-                 "cut its context switches per episode by a third to two fifths, docs/services-measurements.md) "
+                 "cut its context switches per episode by a third to two fifths, "
+                 "docs/services-measurements.md) "
                  "or 'normal' (the Linux default)")
       ->check(CLI::IsMember({"batch", "normal"}));
   bool no_verify_best = false;
@@ -205,8 +206,9 @@ int main(int argc, char** argv) {
       summary["evaluations_per_s_after_first_request"] = after_s > 0 ? committed / after_s : 0.0;
       summary["learner_cpu_us_per_evaluation_after_first_request"] =
           committed > 0 ? 1e6 * (cpu_s - first.usage.cpu_s) / committed : 0.0;
-      // Wake-ups are what a learner's CPU per episode is mostly made of (docs/services-measurements.md):
-      // counted, they compare across machines where microseconds do not.
+      // Wake-ups are what a learner's CPU per episode is mostly made of
+      // (docs/services-measurements.md): counted, they compare across machines where
+      // microseconds do not.
       const auto switches =
           static_cast<double>(used.context_switches - first.usage.context_switches);
       summary["learner_context_switches_per_evaluation_after_first_request"] =

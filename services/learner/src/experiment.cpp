@@ -39,8 +39,9 @@ ExperimentSpec parse_experiment(const Node& n, const std::string& base_dir) {
   e.name = n.string("name");
   // It names the run directory (<name>-<date>-<time>): a file name's rules, and no control
   // characters (a NUL cannot be in a file name at all; others garble every listing).
-  const bool control = std::any_of(e.name.begin(), e.name.end(),
-                                   [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+  const bool control = std::any_of(e.name.begin(), e.name.end(), [](char c) {
+    return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+  });
   if (e.name.empty() || e.name.size() > 200 || e.name.find('/') != std::string::npos || control) {
     n.at("name").fail("a name of 1 to 200 characters without '/' or control characters (it names "
                       "the run directory)");
