@@ -100,6 +100,11 @@ imp_add_test(dds_network_test
   SOURCES unit/common/dds_network_test.cpp
   LIBS imp::dds)
 
+# The options every service shares: --config files bounded and checked (no participant).
+imp_add_test(service_options_test
+  SOURCES unit/common/service_options_test.cpp
+  LIBS imp::dds)
+
 # The content filter on requests' worker_id and results' learner_id (a real Fast DDS reader).
 imp_add_test(leading_string_filter_test
   SOURCES unit/common/leading_string_filter_test.cpp

@@ -2,6 +2,7 @@
 #include "imp/dds/service_runtime.hpp"
 
 #include "imp/common/json_config.hpp"
+#include "imp/common/regular_file.hpp"
 #include "imp/common/version.hpp"
 #include "imp/dds/domain.hpp"
 #include "imp/dds/log_sink.hpp"
@@ -13,6 +14,8 @@
 
 #include <chrono>
 #include <csignal>
+#include <filesystem>
+#include <iostream>
 #include <mutex>
 #include <stdexcept>
 
@@ -52,15 +55,22 @@ struct RejectedReport {
 };
 RejectedReport g_rejected;
 constexpr std::chrono::seconds rejected_warn_interval{10};
+constexpr std::uintmax_t kMaxConfigFileBytes = 1 << 20;  // a few dozen options need a few KB
 
 }  // namespace
 
 void add_service_options(CLI::App& app, ServiceOptions& o) {
-  app.set_config("--config", "", "Read options from this INI/TOML file (keys: long option names)");
+  app.set_config("--config", "",
+                 "Read options from this INI/TOML file (keys: long option names; an unknown key "
+                 "is an error; a regular file of at most 1 MiB)");
+  // A misspelt key that is skipped is a setting the user believes in and does not have: an
+  // error, as an unknown flag is.
+  app.allow_config_extras(CLI::config_extras_mode::error);
   app.add_option("--dds-profile", o.dds.profile_file,
                  "Fast DDS XML profile (deploy/profiles/); default: loopback only, or "
                  "$IMP_DDS_PROFILE")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::Validator([](std::string& path) { return files::regular_file_check(path); },
+                             "FILE", "REGULAR_FILE"));
   add_domain_option(app, o.dds.domain);  // --domain, else $IMP_DOMAIN, else $ROS_DOMAIN_ID
   add_version_flag(app);
   // Network settings of the DDS layer (participant.hpp; each also an environment variable).
@@ -92,6 +102,30 @@ void add_version_flag(CLI::App& app) {
 }
 
 std::optional<int> parse_service_command_line(CLI::App& app, int argc, char** argv) {
+  // CLI11 reads the --config file before any check of the option runs, with a plain ifstream:
+  // a FIFO blocks the open for ever and /dev/zero is read until memory runs out. Checked here,
+  // before the parse (a regular file, bounded like every other input).
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    std::string path;
+    if (arg == "--config" && i + 1 < argc) {
+      path = argv[i + 1];
+    } else if (arg.rfind("--config=", 0) == 0) {
+      path = arg.substr(9);
+    } else {
+      continue;
+    }
+    std::string why = files::regular_file_check(path);  // names the path
+    std::error_code ec;
+    if (why.empty() && std::filesystem::file_size(path, ec) > kMaxConfigFileBytes) {
+      why = path + " is larger than " + std::to_string(kMaxConfigFileBytes) + " bytes";
+    }
+    if (!why.empty()) {
+      const std::string self = argv[0];  // app's name is set only by parse()
+      std::cerr << self.substr(self.find_last_of('/') + 1) << ": --config: " << why << "\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -29,14 +29,16 @@ struct ServiceOptions {
 
 /// Adds --dds-profile, --domain (imp/dds/domain.hpp: else $IMP_DOMAIN, else $ROS_DOMAIN_ID),
 /// --id, --log-level, --version and --config (an INI/TOML file whose keys are the long option
-/// names) to `app`. Sets the app's final callback (add_domain_option).
+/// names; a key that names no option is an error) to `app`. Sets the app's final callback
+/// (add_domain_option).
 void add_service_options(CLI::App& app, ServiceOptions& options);
 
 /// Adds --version to `app`: "<program> <version> (build <git describe>)", exit 0.
 void add_version_flag(CLI::App& app);
 
 /// Parses the command line; on --help or bad usage returns the exit code to leave with
-/// (0 or 2, CLI11 having printed the help or the error), otherwise nothing.
+/// (0 or 2, CLI11 having printed the help or the error), otherwise nothing. A --config that is
+/// not a regular file of at most 1 MiB is bad usage, refused before CLI11 opens it.
 std::optional<int> parse_service_command_line(CLI::App& app, int argc, char** argv);
 
 std::string host_name();
