@@ -1,6 +1,7 @@
 #include "imp/cli/urdf_import.hpp"
 
 #include "imp/common/json_config.hpp"
+#include "imp/common/regular_file.hpp"
 
 #include <console_bridge/console.h>
 #include <urdf_model/model.h>
@@ -368,16 +369,9 @@ UrdfImport arm_from_urdf(const std::string& xml, const std::string& origin,
 }
 
 UrdfImport load_urdf_arm(const std::string& path, const physics::ArmSpec& template_arm) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw config::ConfigError(path + ": cannot open it");
-  constexpr std::size_t max_bytes = 16u << 20;
-  std::string xml;
-  xml.resize(max_bytes + 1);
-  in.read(xml.data(), static_cast<std::streamsize>(xml.size()));
-  xml.resize(static_cast<std::size_t>(in.gcount()));
-  if (xml.size() > max_bytes) {
-    throw config::ConfigError(path + ": larger than 16 MiB; not a URDF arm this importer reads");
-  }
+  // A regular file only (an ifstream on a FIFO blocked for ever), of at most 16 MiB: the
+  // largest arm description this importer has a use for is a few hundred KB.
+  const std::string xml = files::read_regular_file(path, 16u << 20);
   return arm_from_urdf(xml, path, template_arm);
 }
 

@@ -1,5 +1,6 @@
 #include "imp/logger/mcap_reader.hpp"
 
+#include "imp/common/regular_file.hpp"
 #include "imp/logger/mcap_writer.hpp"
 #include "mcap_format.hpp"
 
@@ -53,15 +54,25 @@ std::string hex(std::uint8_t op) {
   return b;
 }
 
+// The file as a stream, once it is known to be a regular file: an ifstream on a FIFO blocks
+// in the open until a writer comes, and a device never ends.
+std::ifstream open_regular(const std::string& path) {
+  const std::string why = files::not_regular_reason(path);
+  if (why == "missing") throw std::runtime_error(path + ": cannot open it (no such file)");
+  if (!why.empty()) throw std::runtime_error(path + ": not a regular file (" + why + ")");
+  return std::ifstream(path, std::ios::binary);
+}
+
 }  // namespace
 
 bool is_mcap_file(const std::string& path) {
+  if (!files::not_regular_reason(path).empty()) return false;  // a FIFO would block the open
   std::ifstream in(path, std::ios::binary);
   char head[8] = {};
   return in.read(head, 8) && std::memcmp(head, mcap::magic, 8) == 0;
 }
 
-McapReader::McapReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
+McapReader::McapReader(const std::string& path) : path_(path), in_(open_regular(path)) {
   if (!in_) throw std::runtime_error(path + ": cannot open it");
   std::error_code ec;
   size_ = std::filesystem::file_size(path, ec);
