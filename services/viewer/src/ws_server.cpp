@@ -1,5 +1,6 @@
 #include "imp/viewer/ws_server.hpp"
 
+#include "imp/common/regular_file.hpp"
 #include "imp/viewer/static_files.hpp"
 
 #define ASIO_STANDALONE
@@ -126,13 +127,15 @@ struct ViewerServer::Impl {
                           ? resolve_static(options.http_roots, resource)
                           : std::nullopt;
     std::string body;
+    bool readable = false;
     if (file) {
-      std::ifstream in(*file, std::ios::binary);
-      std::ostringstream ss;
-      ss << in.rdbuf();
-      body = ss.str();
+      try {  // bounded before it is read, not after: a large file is not held to be refused
+        body = files::read_regular_file(*file, max_http_file);
+        readable = true;
+      } catch (const std::exception&) {
+      }
     }
-    if (!file || body.size() > max_http_file) {
+    if (!readable) {
       con->set_status(websocketpp::http::status_code::not_found);
       con->set_body("not found: " + resource.substr(0, 200) + "\n");
       con->append_header("Content-Type", "text/plain; charset=utf-8");
