@@ -1,11 +1,17 @@
 #pragma once
-// Helpers shared by the unit tests: paths to the source tree and scenes built in code.
+// Helpers shared by the unit tests: paths to the source tree and assets, waits, a trap FIFO.
 
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <chrono>
 #include <string>
 #include <thread>
+#include <utility>
 
 namespace imp::test {
 
@@ -27,5 +33,38 @@ bool wait_until(Done done, std::chrono::milliseconds timeout = std::chrono::seco
   }
   return done();
 }
+
+/// A FIFO at `path` for a test that a reader must refuse without opening it. Should the code
+/// under test block in the open after all, a writer comes after 10 s and leaves (end of file),
+/// so that the test fails instead of hanging. Removed with the object.
+class TrapFifo {
+ public:
+  explicit TrapFifo(std::string path) : path_(std::move(path)) {
+    ok_ = ::mkfifo(path_.c_str(), 0600) == 0;
+    if (!ok_) return;
+    unblock_ = std::thread([this] {
+      for (int i = 0; i < 200 && !done_; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+      const int w = ::open(path_.c_str(), O_WRONLY | O_NONBLOCK);
+      if (w >= 0) ::close(w);
+    });
+  }
+  ~TrapFifo() {
+    done_ = true;
+    if (unblock_.joinable()) unblock_.join();
+    ::unlink(path_.c_str());
+  }
+  TrapFifo(const TrapFifo&) = delete;
+  TrapFifo& operator=(const TrapFifo&) = delete;
+  bool made() const { return ok_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  bool ok_ = false;
+  std::atomic<bool> done_{false};
+  std::thread unblock_;
+};
 
 }  // namespace imp::test

@@ -10,17 +10,12 @@
 
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <regex>
 #include <string>
-#include <thread>
 
 namespace fs = std::filesystem;
 using imp::cli::arm_from_urdf;
@@ -157,18 +152,11 @@ TEST(UrdfImport, CylinderIsTheSquareBoxWithItsInertia) {
 TEST(UrdfImport, OnlyARegularFileIsRead) {
   const auto template_scene =
       imp::physics::load_scene(source_path("deploy/scenes/paper-config1.json"));
-  const std::filesystem::path fifo =
-      std::filesystem::temp_directory_path() / ("imp-urdf-fifo-" + std::to_string(::getpid()));
-  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  std::atomic<bool> done{false};
-  std::thread unblock([&] {  // should the open block after all, a writer ends it
-    for (int i = 0; i < 200 && !done; ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    const int w = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
-    if (w >= 0) ::close(w);
-  });
-  for (const std::string& path : {fifo.string(), std::string("/dev/zero")}) {
+  const imp::test::TrapFifo fifo(
+      (std::filesystem::temp_directory_path() / ("imp-urdf-fifo-" + std::to_string(::getpid())))
+          .string());
+  ASSERT_TRUE(fifo.made());
+  for (const std::string& path : {fifo.path(), std::string("/dev/zero")}) {
     try {
       load_urdf_arm(path, template_scene.arms[0]);
       ADD_FAILURE() << path << " accepted";
@@ -177,9 +165,6 @@ TEST(UrdfImport, OnlyARegularFileIsRead) {
           << e.what();
     }
   }
-  done = true;
-  unblock.join();
-  std::filesystem::remove(fifo);
 }
 
 TEST(UrdfImport, WhatASceneCannotRepresentIsAnErrorNamingIt) {

@@ -5,16 +5,14 @@
 #include "imp/logger/mcap_recording.hpp"
 #include "imp/logger/mcap_writer.hpp"
 #include "imp/logger/topic_types.hpp"
+#include "imp_test_support.hpp"
 
 #include <gtest/gtest.h>
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -142,28 +140,18 @@ TEST(Mcap, NotMcapIsRefusedNamingTheFile) {
 // An ifstream on a FIFO blocks in the open until a writer comes: imp replay hung on one.
 TEST(Mcap, AFifoIsRefusedWithoutBlocking) {
   const auto dir = temp_dir("fifo");
-  const std::string path = (dir / "x.mcap").string();
-  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
-  std::atomic<bool> done{false};
-  std::thread unblock([&] {  // should the open block after all, a writer ends it
-    for (int i = 0; i < 200 && !done; ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    const int w = ::open(path.c_str(), O_WRONLY | O_NONBLOCK);
-    if (w >= 0) ::close(w);
-  });
+  const imp::test::TrapFifo fifo((dir / "x.mcap").string());
+  ASSERT_TRUE(fifo.made());
   const auto start = std::chrono::steady_clock::now();
-  EXPECT_FALSE(lg::is_mcap_file(path));
+  EXPECT_FALSE(lg::is_mcap_file(fifo.path()));
   try {
-    lg::McapReader reader(path);
+    lg::McapReader reader(fifo.path());
     ADD_FAILURE() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("not a regular file (a FIFO)"), std::string::npos)
         << e.what();
   }
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5)) << "blocked";
-  done = true;
-  unblock.join();
   fs::remove_all(dir);
 }
 
