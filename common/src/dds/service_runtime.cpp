@@ -3,6 +3,7 @@
 
 #include "imp/common/json_config.hpp"
 #include "imp/common/regular_file.hpp"
+#include "imp/common/regular_file_option.hpp"
 #include "imp/common/version.hpp"
 #include "imp/dds/domain.hpp"
 #include "imp/dds/log_sink.hpp"
@@ -69,8 +70,7 @@ void add_service_options(CLI::App& app, ServiceOptions& o) {
   app.add_option("--dds-profile", o.dds.profile_file,
                  "Fast DDS XML profile (deploy/profiles/); default: loopback only, or "
                  "$IMP_DDS_PROFILE")
-      ->check(CLI::Validator([](std::string& path) { return files::regular_file_check(path); },
-                             "FILE", "REGULAR_FILE"));
+      ->check(files::kRegularFile);
   add_domain_option(app, o.dds.domain);  // --domain, else $IMP_DOMAIN, else $ROS_DOMAIN_ID
   add_version_flag(app);
   // Network settings of the DDS layer (participant.hpp; each also an environment variable).

@@ -1,5 +1,5 @@
 #include "imp/cli/episode_command.hpp"
-#include "regular_file_option.hpp"
+#include "imp/common/regular_file_option.hpp"
 
 #include "episode_plot.hpp"
 #include "gnuplot.hpp"
@@ -42,14 +42,14 @@ CLI::App* add_episode_command(CLI::App& app, EpisodeArgs& a) {
   CLI::App* cmd = app.add_subcommand(
       "episode", "Run one episode in-process and print its summary as JSON");
   cmd->add_option("--scene", a.scene_file, "Scene file (JSON); default: the paper's arm")
-      ->check(kRegularFile);
+      ->check(files::kRegularFile);
   cmd->add_option("--trajectory", a.trajectory_file,
                   "Trajectory spec (JSON); default: random interpolated joint targets")
-      ->check(kRegularFile);
+      ->check(files::kRegularFile);
   cmd->add_option("--impedance", a.impedance_file,
                   "Impedance file (JSON: kp, ki, kd, max_impulse arrays); default: the scene's "
                   "gains")
-      ->check(kRegularFile);
+      ->check(files::kRegularFile);
   cmd->add_option("--kp", a.kp, "kp per learner joint, comma-separated")->delimiter(',');
   cmd->add_option("--ki", a.ki, "ki per learner joint, comma-separated")->delimiter(',');
   cmd->add_option("--kd", a.kd, "kd per learner joint, comma-separated")->delimiter(',');

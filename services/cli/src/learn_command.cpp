@@ -1,6 +1,6 @@
 #include "imp/cli/learn_command.hpp"
 
-#include "regular_file_option.hpp"
+#include "imp/common/regular_file_option.hpp"
 
 #include "imp/common/input_limits.hpp"
 #include "imp/common/regular_file.hpp"
@@ -50,7 +50,7 @@ CLI::App* add_learn_command(CLI::App& app, LearnArgs& a) {
       "learn",
       "Learn an impedance policy in-process (no DDS); results go to runs/<experiment>-<time>/");
   cmd->add_option("experiment", a.experiment_file, "Experiment file (JSON)")
-      ->check(kRegularFile);
+      ->check(files::kRegularFile);
   cmd->add_option("--resume", a.resume_dir,
                   "Continue the run in this directory from its checkpoint")
       ->check(CLI::ExistingDirectory);

@@ -3,7 +3,7 @@
 // of that topic's QoS, at log_time offsets divided by --speed. Glue: the reading is
 // imp::logger's McapReader, the writers imp::dds's.
 #include "imp/cli/replay_command.hpp"
-#include "regular_file_option.hpp"
+#include "imp/common/regular_file_option.hpp"
 
 #include "imp/common/printable.hpp"
 #include "imp/common/teardown_watchdog.hpp"
@@ -121,7 +121,7 @@ CLI::App* add_replay_command(CLI::App& app, ReplayArgs& a) {
                 "or scaled by --speed");
   cmd->add_option("FILE", a.file, "A recording (.mcap) of imp-logger")
       ->required()
-      ->check(kRegularFile);
+      ->check(files::kRegularFile);
   cmd->add_flag("--set", a.whole_set,
                 "Replay every rotated part of FILE's recording (.N ... .1, then the active file)");
   cmd->add_option("--topic", a.topics, "Only this topic (repeatable; default: every topic)");

@@ -1,7 +1,7 @@
 // `imp tail` (live imp/log) and `imp log-read` (a recording): log records as
 // "HH:MM:SS.mmm LEVEL service_id@host: message". The logic is imp::logger's; this is glue.
 #include "imp/cli/observe_commands.hpp"
-#include "regular_file_option.hpp"
+#include "imp/common/regular_file_option.hpp"
 
 #include "imp/dds/endpoints.hpp"
 #include "imp/dds/participant.hpp"
@@ -91,7 +91,7 @@ void add_observe_dds_options(CLI::App& cmd, ObserveDdsArgs& a) {
   cmd.add_option("--dds-profile", a.profile_file,
                  "Fast DDS XML profile (deploy/profiles/); default: loopback only, or "
                  "$IMP_DDS_PROFILE")
-      ->check(kRegularFile);
+      ->check(files::kRegularFile);
 }
 
 CLI::App* add_tail_command(CLI::App& app, TailArgs& a) {
@@ -165,7 +165,7 @@ CLI::App* add_log_read_command(CLI::App& app, LogReadArgs& a) {
       "'<time> <topic> <json>'");
   cmd->add_option("FILE", a.file, "A recording (.mcap, or the older .jsonl) of imp-logger")
       ->required()
-      ->check(kRegularFile);
+      ->check(files::kRegularFile);
   cmd->add_option("--topic", a.topics,
                   "Only samples of this topic (repeatable; default: all, "
                   "or imp/log when a log filter is given)");

@@ -1,7 +1,7 @@
 #include "imp/cli/urdf_command.hpp"
 
 #include "imp/cli/urdf_import.hpp"
-#include "regular_file_option.hpp"
+#include "imp/common/regular_file_option.hpp"
 #include "imp/common/json_config.hpp"
 #include "imp/physics/scene_file.hpp"
 
@@ -14,11 +14,13 @@ CLI::App* add_urdf_command(CLI::App& app, UrdfArgs& a) {
   CLI::App* cmd = app.add_subcommand(
       "scene-from-urdf",
       "Write a scene whose arm is a URDF's serial chain of revolute joints (docs/urdf.md)");
-  cmd->add_option("urdf", a.urdf_file, "The arm's URDF file")->required()->check(kRegularFile);
+  cmd->add_option("urdf", a.urdf_file, "The arm's URDF file")
+      ->required()
+      ->check(files::kRegularFile);
   cmd->add_option("--template", a.template_file,
                   "Scene giving what a URDF does not say: timing, gravity, partner, the arm's "
                   "role, gains and initial angles (default: the paper's scene, no partner)")
-      ->check(kRegularFile);
+      ->check(files::kRegularFile);
   cmd->add_option("--arm", a.arm, "Name of the template's arm to replace (default: its learner)");
   cmd->add_option("--name", a.name, "The scene's name (default: the template's)");
   cmd->add_option("--out", a.out_file, "Write the scene here (default: stdout)");

@@ -215,11 +215,6 @@ class Cmaes final : public Optimizer {
       costs.push_back(cost_to_json(p.cost));
       told.push_back(p.told);
     }
-    nlohmann::json samples;  // only for a generation restored from a state that held them
-    if (samples_saved_) {
-      samples = nlohmann::json::array();
-      for (const Sample& p : population_) samples.push_back(to_std(p.u));
-    }
     nlohmann::json history = nlohmann::json::array();
     for (double h : history_) history.push_back(cost_to_json(h));
     nlohmann::json state = {{"algorithm", "cmaes"},
@@ -246,9 +241,11 @@ class Cmaes final : public Optimizer {
             {"have_best", have_best_},
             {"last_generation_best", cost_to_json(last_generation_best_)}};
     if (samples_saved_) {
-      // Its random state at the start is unknown: its samples go on being saved until the
-      // next generation.
+      // A generation restored from a state that held its samples: the random state it was
+      // drawn from is unknown, so its samples go on being saved until the next generation.
       state.erase("generation_rng");
+      nlohmann::json samples = nlohmann::json::array();
+      for (const Sample& p : population_) samples.push_back(to_std(p.u));
       state["samples"] = std::move(samples);
     }
     return state;
@@ -278,16 +275,16 @@ class Cmaes final : public Optimizer {
     sigma_ = j.at("sigma").get<double>();
     const auto c = j.at("cov").get<std::vector<std::vector<double>>>();
     if (c.size() != n_) throw std::invalid_argument("cmaes: saved state: cov is not n x n");
+    cov_.resize(static_cast<Eigen::Index>(n_), static_cast<Eigen::Index>(n_));
     for (std::size_t r = 0; r < n_; ++r) {
       if (c[r].size() != n_) {
         throw std::invalid_argument("cmaes: saved state: cov row " + std::to_string(r) + " has " +
                                     std::to_string(c[r].size()) + " numbers, expected " +
                                     std::to_string(n_));
       }
-    }
-    cov_.resize(static_cast<Eigen::Index>(n_), static_cast<Eigen::Index>(n_));
-    for (std::size_t r = 0; r < n_; ++r) {
-      for (std::size_t k = 0; k < n_; ++k) cov_(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k)) = c.at(r).at(k);
+      for (std::size_t k = 0; k < n_; ++k) {
+        cov_(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k)) = c[r][k];
+      }
     }
     // B and D are a function of C: decomposed again, they are those the samples were drawn
     // with (after a restart, the identity the solver returns for C = I; a test checks both).

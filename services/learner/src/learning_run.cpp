@@ -216,11 +216,9 @@ Checkpoint read_checkpoint(const std::string& path, const std::string& csv_path,
   } catch (const nlohmann::json::exception& e) {
     state.fail_message("not a saved state of this optimizer: " +
                        config::library_message(e.what()));
-  } catch (const std::invalid_argument& e) {
-    state.fail_message(e.what());
   } catch (const std::exception& e) {
-    // Any other refusal of the optimizer (a size its own checks missed, out_of_range from an
-    // at()) is still a bad file, not a failure of the run.
+    // The optimizer's refusal (invalid_argument), or a size its own checks missed
+    // (out_of_range from an at()): a bad file either way, not a failure of the run.
     state.fail_message(e.what());
   }
   const std::size_t evaluations = optimizer.progress().evaluations;
